@@ -6,7 +6,7 @@
 #include "caging/feature_json.hpp"
 #include "caging/scene.hpp"
 #include "robots/gripper.hpp"
-#include "sim/certified_synthesis.hpp"
+#include "sim/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -29,23 +29,15 @@ std::string vec_text(const Vec3& p) {
   return s.str();
 }
 
-nlohmann::json attempt_json(const nlohmann::json& attempts, const CertifiedSynthesis& s,
-                            std::size_t i) {
-  nlohmann::json j = attempts[i];
-  const int c = s.certificate_of[i];
-  if (c >= 0) {
-    j["verdict"] = s.certificates[c].verdict;
-    j["reasons"] = s.certificates[c].reasons;
-  }
-  return j;
-}
-
-void print_text(const std::string& name, const CagingFeature& feature, const GripperModel& model,
-                const CertifiedSynthesis& s, double seconds) {
+void print_text(const std::string& name, const GripperModel& model, const SceneSynthesis& scene) {
+  const CertifiedSynthesis& s = scene.synthesis;
+  const CagingFeature& feature = *scene.feature();
   const SynthesisResult& r = s.result;
   std::cout << name << ": " << feature.kind << " (d "
             << (feature.kind == "neck" ? feature.neck.d : feature.fork.d) << ", epsilon "
-            << (feature.kind == "neck" ? feature.neck.epsilon : feature.fork.epsilon) << ")\n";
+            << (feature.kind == "neck" ? feature.neck.epsilon : feature.fork.epsilon) << "), "
+            << scene.features.size() << " candidate feature(s), " << scene.method << " method, "
+            << scene.hands << " hand(s)\n";
   if (r.caged) {
     std::cout << "caged by " << s.certificate.theorem << " after " << r.attempts.size()
               << " attempts\n";
@@ -76,7 +68,8 @@ void print_text(const std::string& name, const CagingFeature& feature, const Gri
     std::cout << "certificate refusals (# stands for the attempt's numbers):\n";
     for (const auto& [why, n] : reasons) std::cout << "  " << n << "x " << why << '\n';
   }
-  std::cout << "time: " << seconds << " s\n";
+  std::cout << "time: features " << scene.features_ms << " ms, synthesis " << scene.synthesis_ms
+            << " ms\n";
 }
 
 const CommandRegistration registration{Command{
@@ -104,62 +97,26 @@ const CommandRegistration registration{Command{
           ->check(CLI::PositiveNumber);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
-        const auto t0 = std::chrono::steady_clock::now();
         const ObjectInput object = load_object_argument(o->scene, false);
         Scene scene;
         if (std::filesystem::path(o->scene).extension() == ".json") scene = load_scene(o->scene);
-        if (o->method == "loop")
-          throw InputError(
-              "synth: --method loop needs a precomputed surface loop, which this build does not "
-              "compute; use --method region");
-        FeatureSearch search;
-        search.necks = scene.features.necks;
-        search.forks = scene.features.forks;
-        if (scene.features.d) search.min_d = *scene.features.d;
-        const auto feature = detect_caging_feature(object.mesh, search);
-        SynthesisOptions options;
-        options.seed = o->seed >= 0 ? static_cast<std::uint64_t>(o->seed) : scene.seed;
-        options.hands =
-            o->hands > 0 ? o->hands : (scene.grippers.empty() ? 1 : scene.grippers[0].hands);
-        options.tries_per_edge = o->tries;
         const GripperModel model = load_gripper(default_gripper_path());
-        CertifiedSynthesis s;
-        if (feature) {
-          GripperWorld world(object.mesh, model);
-          const SurfaceQueries queries(object.mesh);
-          s = region_certified_synthesis(world, queries, *feature, options);
-        }
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        SceneSynthesisOptions options;
+        options.method = o->method;
+        options.hands = o->hands;
+        options.seed = o->seed;
+        options.tries_per_edge = o->tries;
+        const SceneSynthesis s = synthesize_scene(scene, object.mesh, model, options);
         if (o->json) {
-          nlohmann::json j;
+          nlohmann::json j = to_json(model, s);
           j["object"] = object.name;
-          j["method"] = o->method;
-          j["hands"] = options.hands;
-          j["seed"] = options.seed;
-          j["feature"] = feature ? feature->kind : "none";
-          if (feature)
-            j["feature_value"] =
-                feature->kind == "neck" ? to_json(feature->neck) : to_json(feature->fork);
-          j["caged"] = s.result.caged;
-          j["poses"] = nlohmann::json::array();
-          for (const GripperPose& p : s.result.poses) j["poses"].push_back(pose_to_json(model, p));
-          if (s.result.caged) {
-            j["loop"] = to_json(s.result.loop);
-            j["certificate"] = to_json(s.certificate);
-          }
-          j["attempts"] = nlohmann::json::array();
-          const nlohmann::json attempts = to_json(model, s.result)["attempts"];
-          for (std::size_t i = 0; i < s.result.attempts.size(); ++i)
-            j["attempts"].push_back(attempt_json(attempts, s, i));
-          j["time_s"] = seconds;
           std::cout << j.dump(2) << '\n';
-        } else if (!feature) {
+        } else if (s.features.empty()) {
           std::cout << object.name << ": no neck and no double fork found; nothing to cage\n";
         } else {
-          print_text(object.name, *feature, model, s, seconds);
+          print_text(object.name, model, s);
         }
-        return s.result.caged ? kExitOk : kExitNotCaged;
+        return s.synthesis.result.caged ? kExitOk : kExitNotCaged;
       };
     }}};
 

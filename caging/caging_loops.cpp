@@ -126,7 +126,7 @@ Vec3 fork_loop_start(const SurfaceQueries& surface, const DoubleFork& fork) {
 FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const Neck& neck, const CagingLoopOptions& options) {
   return grow(
-      "neck", graph, surface, neck_loop_start(surface, neck),
+      "neck", graph, surface, options.start ? *options.start : neck_loop_start(surface, neck),
       [&](const Loop& loop) { return verify_neck(surface, loop, neck, options.certificate); },
       options);
 }
@@ -134,7 +134,7 @@ FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& su
 FeatureLoop fork_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const DoubleFork& fork, const CagingLoopOptions& options) {
   return grow(
-      "fork", graph, surface, fork_loop_start(surface, fork),
+      "fork", graph, surface, options.start ? *options.start : fork_loop_start(surface, fork),
       [&](const Loop& loop) { return verify_fork(surface, loop, fork, options.certificate); },
       options);
 }

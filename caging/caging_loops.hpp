@@ -6,6 +6,7 @@
 #include "caging/surface_queries.hpp"
 #include "caging/types.hpp"
 
+#include <optional>
 #include <string>
 
 namespace cage {
@@ -18,6 +19,8 @@ struct CagingLoopOptions {
   // Shorten a verified loop by straightening it (chords clear of the surface); the shorter loop
   // is kept only when it verifies too.
   bool shorten = true;
+  // The point M the region grows around; unset: neck_loop_start / fork_loop_start.
+  std::optional<Vec3> start;
   LoopGrowthOptions growth;
   CertificateOptions certificate;
 };

@@ -145,11 +145,7 @@ double distance_to_polyline(const Vec3& p, const Polyline& path) {
 // proven is the distance computed from the triangles near each segment.
 double path_epsilon(const SurfaceQueries& object, const PathLinking& link, const Polyline& path,
                     double claimed) {
-  if (!link.inside_object) return 0;
-  if (claimed > 0)
-    for (double fraction : {1.0, 0.75, 0.5, 0.25})
-      if (polyline_clear_of_surface(object, path, fraction * claimed, 1)) return fraction * claimed;
-  return polyline_surface_distance(object, path);
+  return link.inside_object ? proven_path_epsilon(object, path, claimed) : 0;
 }
 
 // A proven lower bound on the distance from an end point inside the object to the surface: the
@@ -172,6 +168,13 @@ void finish(Certificate& c) {
 }
 
 }  // namespace
+
+double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed) {
+  if (claimed > 0)
+    for (double fraction : {1.0, 0.75, 0.5, 0.25})
+      if (polyline_clear_of_surface(object, path, fraction * claimed, 1)) return fraction * claimed;
+  return polyline_surface_distance(object, path);
+}
 
 Polyline close_with_augmentation(const Polyline& path, const Polyline& augmentation) {
   Polyline closed = path;

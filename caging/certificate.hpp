@@ -82,6 +82,11 @@ struct Certificate {
   bool caged() const { return verdict == "caged"; }
 };
 
+// The epsilon a certificate uses for `path` when the path lies inside the object: `claimed`
+// (or 3/4, 1/2, 1/4 of it) when ball tests prove the path that clear of the surface, else the
+// path's measured distance to the surface. It depends on the path alone, not on the loop.
+double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed);
+
 // Certifies a neck caged by a loop (Theorem 2 for diam(S(l)) < d or the reach condition
 // rho(l) < d; with Corollary 1 for an augmented loop, which also needs epsilon' < epsilon).
 // `object` must be a closed surface. Every failing condition is listed in `reasons`.

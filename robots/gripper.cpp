@@ -668,13 +668,128 @@ GripperPose pose_from_json(const json& j, const std::string& what) {
   return pose;
 }
 
+namespace {
+
+// One hand's tool curve extended at both ends along the pads' inner faces to their front
+// corners (the corners opposite the gap corners in the box's x), in the world.
+Polyline hand_outline(const GripperModel& model, const GripperPose& pose) {
+  Polyline tool = caging_loop(model, pose).tools.front();
+  const auto fr = link_frames(model, pose.phi);
+  std::array<Vec3, 2> front;
+  for (int k = 0; k < 2; ++k) {
+    BoxCorner c = model.pad_corners[k];
+    c.sx = -c.sx;
+    const V2 p = pad_corner_palm(model, fr, c);
+    front[k] = pose.palm * Vec3(p.x(), p.y(), 0.0);
+  }
+  if ((front[0] - tool.front()).norm() > 1e-12) tool.insert(tool.begin(), front[0]);
+  if ((front[1] - tool.back()).norm() > 1e-12) tool.push_back(front[1]);
+  return tool;
+}
+
+// Splits a polyline at its arc-length middle (a vertex is inserted there); returns the index of
+// the middle vertex.
+std::size_t split_at_middle(Polyline& line) {
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) total += (line[i + 1] - line[i]).norm();
+  double walked = 0;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const double len = (line[i + 1] - line[i]).norm();
+    if (walked + len >= 0.5 * total && len > 0) {
+      const double t = (0.5 * total - walked) / len;
+      if (t <= 1e-12) return i;
+      if (t >= 1 - 1e-12) return i + 1;
+      line.insert(line.begin() + static_cast<long>(i) + 1, line[i] + t * (line[i + 1] - line[i]));
+      return i + 1;
+    }
+    walked += len;
+  }
+  return line.size() / 2;
+}
+
+// Closest points of the segments [p0, p1] and [q0, q1]: parameters (s, t) in [0, 1].
+std::pair<double, double> closest_segment_parameters(const Vec3& p0, const Vec3& p1, const Vec3& q0,
+                                                     const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  if (a <= 1e-24 && e <= 1e-24) return {0, 0};
+  if (a <= 1e-24) return {0, std::clamp(f / e, 0.0, 1.0)};
+  const double c = d1.dot(r);
+  if (e <= 1e-24) return {std::clamp(-c / a, 0.0, 1.0), 0};
+  const double b = d1.dot(d2), denom = a * e - b * b;
+  double s = denom > 1e-24 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  double t = (b * s + f) / e;
+  if (t < 0) {
+    t = 0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1) {
+    t = 1;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+  return {s, t};
+}
+
+// A point on a polyline: segment index and parameter, and the point itself.
+struct LinePoint {
+  std::size_t segment = 0;
+  double t = 0;
+  Vec3 point = Vec3::Zero();
+};
+
+// The closest pair of points between the sub-polylines a[a_first..a_last] and
+// b[b_first..b_last] (vertex index ranges).
+std::pair<LinePoint, LinePoint> closest_between(const Polyline& a, std::size_t a_first,
+                                                std::size_t a_last, const Polyline& b,
+                                                std::size_t b_first, std::size_t b_last) {
+  std::pair<LinePoint, LinePoint> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = a_first; i < a_last; ++i)
+    for (std::size_t j = b_first; j < b_last; ++j) {
+      const auto [s, t] = closest_segment_parameters(a[i], a[i + 1], b[j], b[j + 1]);
+      const Vec3 pa = a[i] + s * (a[i + 1] - a[i]), pb = b[j] + t * (b[j + 1] - b[j]);
+      const double d = (pa - pb).norm();
+      if (d < best_d - 1e-15) {
+        best_d = d;
+        best = {{i, s, pa}, {j, t, pb}};
+      }
+    }
+  return best;
+}
+
+// The part of `line` from `from` to `to` (from before to in the line's order).
+Polyline sub_line(const Polyline& line, const LinePoint& from, const LinePoint& to) {
+  Polyline out{from.point};
+  for (std::size_t k = from.segment + 1; k <= to.segment; ++k)
+    if ((line[k] - out.back()).norm() > 1e-12) out.push_back(line[k]);
+  if ((to.point - out.back()).norm() > 1e-12 || out.size() == 1) out.push_back(to.point);
+  return out;
+}
+
+}  // namespace
+
 Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const GripperPose& b) {
-  Polyline ta = caging_loop(model, a).tools.front();
-  Polyline tb = caging_loop(model, b).tools.front();
-  const double straight = (ta.back() - tb.front()).norm() + (tb.back() - ta.front()).norm();
-  const double crossed = (ta.back() - tb.back()).norm() + (tb.front() - ta.front()).norm();
-  if (crossed < straight) std::reverse(tb.begin(), tb.end());
-  return Loop{{ta, tb}};
+  Polyline ta = hand_outline(model, a), tb = hand_outline(model, b);
+  const std::size_t ma = split_at_middle(ta), mb = split_at_middle(tb);
+  const std::size_t na = ta.size() - 1, nb = tb.size() - 1;
+  // Arm 0 of a hand runs from its first point to its middle, arm 1 from the middle to its end.
+  // Pair A's arms with B's arms both ways; keep the pairing whose longer gap is shorter.
+  const auto a0b0 = closest_between(ta, 0, ma, tb, 0, mb);
+  const auto a1b1 = closest_between(ta, ma, na, tb, mb, nb);
+  const auto a0b1 = closest_between(ta, 0, ma, tb, mb, nb);
+  const auto a1b0 = closest_between(ta, ma, na, tb, 0, mb);
+  auto length = [](const std::pair<LinePoint, LinePoint>& p) {
+    return (p.first.point - p.second.point).norm();
+  };
+  const bool straight =
+      std::max(length(a0b0), length(a1b1)) <= std::max(length(a0b1), length(a1b0));
+  const auto& first = straight ? a0b0 : a0b1;   // joins A's arm 0 to B
+  const auto& second = straight ? a1b1 : a1b0;  // joins A's arm 1 to B
+  Polyline tool_a = sub_line(ta, first.first, second.first);
+  // Tool B runs from the point joined to A's arm 1 to the point joined to A's arm 0.
+  Polyline tool_b = straight ? sub_line(tb, first.second, second.second)
+                             : sub_line(tb, second.second, first.second);
+  if (straight) std::reverse(tool_b.begin(), tool_b.end());
+  return Loop{{tool_a, tool_b}};
 }
 
 }  // namespace cage

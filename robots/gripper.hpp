@@ -144,8 +144,11 @@ nlohmann::json pose_to_json(const GripperModel& model, const GripperPose& pose);
 // z; normalised), and "phi". Throws InputError naming `what` and the field.
 GripperPose pose_from_json(const nlohmann::json& j, const std::string& what);
 
-// One augmented loop through two grippers: tool A, gap to tool B, tool B, gap back to A. B's
-// curve is reversed when that makes the two gaps shorter in sum.
+// One augmented loop through two grippers: tool A, gap to tool B, tool B, gap back to A. Each
+// hand's curve is its caging_loop curve extended along the pads' inner faces to their front
+// corners and split at its arc-length middle into two arms; each arm of A is joined to an arm of
+// B at their closest points (the pairing whose longer gap is shorter), and each curve is trimmed
+// to the part between its two joins, which holds its middle (the palm).
 Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const GripperPose& b);
 
 }  // namespace cage

@@ -1,12 +1,13 @@
 #pragma once
-// Cage synthesis with the real certificate: the object's caging feature (a neck, else a double
-// fork, the paper's order), approach-and-close synthesis (sim/synthesis.hpp) whose verifier is
-// verify_neck / verify_fork, and the certificate of every verified attempt, so that a refusal
-// can say which condition failed.
+// Cage synthesis with the real certificate: the object's caging features (its necks, else its
+// double forks, the paper's order), approach-and-close synthesis (sim/synthesis.hpp) whose
+// verifier is verify_neck / verify_fork, and the certificate of every verified attempt, so that
+// a refusal can say which condition failed.
 
 #include "caging/certificate.hpp"
 #include "caging/surface_queries.hpp"
 #include "caging/types.hpp"
+#include "robots/gripper.hpp"
 #include "sim/synthesis.hpp"
 #include "sim/world.hpp"
 
@@ -27,13 +28,27 @@ struct FeatureSearch {
   bool necks = true;  // look for necks first
   bool forks = true;  // then, when no neck was found, for double forks
   double min_d = -1;  // necks: NeckOptions::min_d (negative: the detector's default)
+  // Double forks: every fork with d above this, one per central set, widest first, at most
+  // max_forks of them (negative: only the fork with the largest d).
+  double fork_min_d = -1;
+  std::size_t max_forks = 16;
 };
 
-// The most cageable neck of `object` (find_necks, first in its order); when none is found (or
-// necks are not searched), the first double fork of analyze_double_forks; nullopt when neither
-// exists. `object` must be a closed surface (InputError otherwise).
+// The candidate features of `object`: every neck find_necks reports, in its order; when there is
+// none (or necks are not searched), the double forks of analyze_double_forks (see
+// FeatureSearch::fork_min_d). Empty when neither exists. `object` must be a closed surface
+// (InputError otherwise).
+std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
+                                                  const FeatureSearch& search = {});
+
+// The first of detect_caging_features, or nullopt.
 std::optional<CagingFeature> detect_caging_feature(const SurfaceMesh& object,
                                                    const FeatureSearch& search = {});
+
+// The diameter of the gripper's caging loop when fully closed. Every loop of the gripper is at
+// least this wide, so a double fork with d not above it cannot satisfy Theorem 1's
+// diam(S(l)) < d: a natural FeatureSearch::fork_min_d.
+double closed_loop_diameter(const GripperModel& model);
 
 // The certificate of `loop` for `feature`: verify_neck or verify_fork.
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
@@ -46,11 +61,21 @@ struct CertifiedSynthesis {
   std::vector<Certificate> certificates;  // certificates[k]: the k-th verified attempt's
   std::vector<int> certificate_of;        // per attempt: index into certificates, or -1
   Certificate certificate;                // of the returned loop (empty when not caged)
+  std::vector<std::size_t> site_feature;  // per site (Attempt::site): index of its feature
+  std::size_t feature = 0;                // the caged feature's index (when caged)
 };
 
-// Region-based synthesis (Algorithms 5 and 6) around the feature's path(s) with the certificate
-// as the verifier: the edges of the neck's path, or the fork's cageable edges. Deterministic
-// for a given options.seed.
+// Region-based synthesis (Algorithms 5 and 6) around the features' paths with each feature's
+// certificate as the verifier: the edges of every neck path and the cageable edges of every
+// fork, pooled and tried narrowest cross_section_width first (a gripper closing around the
+// thinnest cross-section is the likeliest to leave a pad gap below epsilon; sites index that
+// order), one random
+// stream seeded by options.seed. Deterministic for a given seed.
+CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const SurfaceQueries& object,
+                                              const std::vector<CagingFeature>& features,
+                                              const SynthesisOptions& options);
+
+// The same for one feature.
 CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const SurfaceQueries& object,
                                               const CagingFeature& feature,
                                               const SynthesisOptions& options);
@@ -60,6 +85,16 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
 CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceQueries& object,
                                             const CagingFeature& feature,
                                             const Polyline& approximate,
+                                            const SynthesisOptions& options);
+
+// Loop-based synthesis over the features in order: for each, its surface caging loop
+// (neck_caging_loop / fork_caging_loop, Algorithm 3, on `object_mesh`, grown around the middle
+// of the feature's narrowest cageable edge by cross_section_width) is the approximate loop of
+// Algorithm 4; the first feature that gives a certified cage ends the search. Sites are loop
+// vertices; site_feature gives each site's feature.
+CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMesh& object_mesh,
+                                            const SurfaceQueries& object,
+                                            const std::vector<CagingFeature>& features,
                                             const SynthesisOptions& options);
 
 }  // namespace cage

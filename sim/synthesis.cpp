@@ -2,9 +2,12 @@
 
 #include "caging/feature_json.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -59,12 +62,18 @@ bool attempt(GripperWorld& world, const std::vector<Vec3>& v1, const std::vector
   a.v1 = v1;
   a.v2 = v2;
   AttemptOutcome why = AttemptOutcome::kCaged;
+  // A later hand moves in a world holding the earlier hands' final boxes as obstacles.
+  std::vector<LinkBox> placed_hands;
   for (std::size_t h = 0; h < v1.size(); ++h) {
+    world.set_obstacles(placed_hands);
     const auto pose = approach_and_close(world, v1[h], v2[h], targets[h], options, why);
     if (!pose) break;
     a.poses.push_back(*pose);
     a.penetration = std::max(a.penetration, penetration_depth(world, *pose));
+    const auto boxes = link_boxes(world.model(), *pose);
+    placed_hands.insert(placed_hands.end(), boxes.begin(), boxes.end());
   }
+  world.set_obstacles({});
   if (a.poses.size() == v1.size()) {
     if (a.penetration > options.max_penetration) {
       why = AttemptOutcome::kPenetration;
@@ -96,17 +105,20 @@ bool contains_point(const Polyline& pts, const Vec3& p) {
   return false;
 }
 
-// Approach of Algorithm 4 at vertex i of a closed loop: V1, V2 and the target, or nothing when
-// the vertex and its neighbours are collinear.
+// The unit normal of the least-squares plane through the points (smallest principal axis).
+Vec3 mean_plane_normal(const Polyline& points, const Vec3& centre) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) scatter += (p - centre) * (p - centre).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+  return solver.eigenvectors().col(0).normalized();
+}
+
+// Approach of Algorithm 4 at vertex i of a closed loop: V1 from v towards the loop's centre
+// projected into the plane through v with the given normal, V2 orthogonal to V1 in that plane,
+// and the projected centre as the target; nothing when v is at the centre.
 std::optional<std::array<Vec3, 3>> loop_vertex_approach(const Polyline& loop, const Vec3& centre,
-                                                        std::size_t i) {
-  const std::size_t n = loop.size();
+                                                        const Vec3& normal, std::size_t i) {
   const Vec3& v = loop[i];
-  const Vec3& prev = loop[(i + n - 1) % n];
-  const Vec3& next = loop[(i + 1) % n];
-  const Vec3 normal_raw = (v - prev).cross(next - v);
-  if (normal_raw.norm() <= 1e-12 * (v - prev).norm() * (next - v).norm()) return std::nullopt;
-  const Vec3 normal = normal_raw.normalized();
   const Vec3 projected = centre - (centre - v).dot(normal) * normal;
   const Vec3 v1 = projected - v;
   if (v1.norm() < 1e-9) return std::nullopt;
@@ -186,21 +198,41 @@ bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::si
     }
     for (const Vec3& d : v1) {
       v2.push_back(e.cross(d));
-      targets.push_back(middle);
+      targets.push_back(chord_middle(world, middle, v2.back()));
     }
     if (attempt(world, v1, v2, targets, site, trial, verify, options, result)) return true;
   }
   return false;
 }
 
+double cross_section_width(GripperWorld& world, const Vec3& a, const Vec3& b) {
+  if ((b - a).norm() < 1e-12) return std::numeric_limits<double>::infinity();
+  const auto [u, w] = orthogonal_basis((b - a).normalized());
+  const Vec3 middle = 0.5 * (a + b);
+  double widest = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double angle = kPi * k / 8;
+    const double chord = chord_length(world, middle, std::cos(angle) * u + std::sin(angle) * w);
+    if (!std::isfinite(chord)) return std::numeric_limits<double>::infinity();
+    widest = std::max(widest, chord);
+  }
+  return widest;
+}
+
 SynthesisResult region_based_synthesis(GripperWorld& world, const Polyline& p,
                                        const Polyline& p_prime, const LoopVerifier& verify,
+                                       const SynthesisOptions& options) {
+  return region_based_synthesis(world, cageable_edges(p, p_prime), verify, options);
+}
+
+SynthesisResult region_based_synthesis(GripperWorld& world,
+                                       const std::vector<std::pair<Vec3, Vec3>>& edges,
+                                       const LoopVerifier& verify,
                                        const SynthesisOptions& options) {
   if (options.hands != 1 && options.hands != 2)
     throw std::invalid_argument("synthesis: hands must be 1 or 2");
   SynthesisResult result;
   std::mt19937_64 rng(options.seed);
-  const auto edges = cageable_edges(p, p_prime);
   for (std::size_t i = 0; i < edges.size(); ++i)
     if (cage_around_edge(world, edges[i].first, edges[i].second, i, verify, options, rng, result))
       break;
@@ -217,12 +249,13 @@ SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approx
   Vec3 centre = Vec3::Zero();
   for (const Vec3& v : approximate) centre += v;
   centre /= static_cast<double>(n);
+  const Vec3 normal = mean_plane_normal(approximate, centre);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto first = loop_vertex_approach(approximate, centre, i);
+    const auto first = loop_vertex_approach(approximate, centre, normal, i);
     if (!first) continue;
     std::vector<Vec3> v1 = {(*first)[0]}, v2 = {(*first)[1]}, targets = {(*first)[2]};
     if (options.hands == 2) {
-      const auto second = loop_vertex_approach(approximate, centre, (i + n / 2) % n);
+      const auto second = loop_vertex_approach(approximate, centre, normal, (i + n / 2) % n);
       if (!second) continue;
       v1.push_back((*second)[0]);
       v2.push_back((*second)[1]);

@@ -3,8 +3,9 @@
 // the loop-based (Algorithm 4) and region-based (Algorithms 5 and 6) methods of the paper. Each
 // attempt approaches along V1 until the first contact, closes the fingers until the first
 // contact, reads the caging loop off the gripper(s) and hands it to a verifier; the first
-// verified configuration is returned. With two hands each hand moves alone in the world and
-// the two final grippers must not overlap. Deterministic for a given seed.
+// verified configuration is returned. With two hands the second hand moves in a world that also
+// holds the first hand's final boxes, so the hands may touch but never overlap. Deterministic for a
+// given seed.
 
 #include "caging/types.hpp"
 #include "robots/gripper.hpp"
@@ -71,24 +72,39 @@ struct SynthesisResult {
 std::vector<std::pair<Vec3, Vec3>> cageable_edges(const Polyline& p, const Polyline& p_prime);
 
 // Algorithm 6 for one edge (a, b): up to tries_per_edge random approach directions V1 orthogonal
-// to the edge at its midpoint, V2 = e x V1; with two hands the second V1 is at an angle in
-// [min_hand_angle, pi] from the first. Attempts are appended to `result`; returns true when a
-// verified configuration was stored in it. Angles are drawn from `rng` as raw 53-bit fractions
-// (no library distribution), so a seed gives the same directions everywhere.
+// to the edge at its midpoint M, V2 = e x V1; with two hands the second V1 is at an angle in
+// [min_hand_angle, pi] from the first. Each hand aims at the middle of the object's chord
+// through M along its V2 (chord_middle), so the object sits centred between the open fingers.
+// Attempts are appended to `result`; returns true when a verified configuration was stored in it.
+// Angles are drawn from `rng` as raw 53-bit fractions (no library distribution), so a seed gives
+// the same directions everywhere.
 bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::size_t site,
                       const LoopVerifier& verify, const SynthesisOptions& options,
                       std::mt19937_64& rng, SynthesisResult& result);
 
-// Algorithm 5: cage_around_edge over cageable_edges(p, p_prime) until one edge succeeds, with
-// one std::mt19937_64 seeded by options.seed.
+// The width of the object's cross-section through the midpoint M of edge (a, b) orthogonal to
+// the edge: the longest of 8 chords through M in directions evenly spaced in that plane
+// (chord_middle's ray tests); infinity when M is not inside the object.
+double cross_section_width(GripperWorld& world, const Vec3& a, const Vec3& b);
+
+// Algorithm 5: cage_around_edge over `edges` in the given order until one edge succeeds, with
+// one std::mt19937_64 seeded by options.seed. Attempt sites are indices into `edges`.
+SynthesisResult region_based_synthesis(GripperWorld& world,
+                                       const std::vector<std::pair<Vec3, Vec3>>& edges,
+                                       const LoopVerifier& verify, const SynthesisOptions& options);
+
+// Algorithm 5 over cageable_edges(p, p_prime), in path order.
 SynthesisResult region_based_synthesis(GripperWorld& world, const Polyline& p,
                                        const Polyline& p_prime, const LoopVerifier& verify,
                                        const SynthesisOptions& options);
 
 // Algorithm 4: for each vertex v of the approximate closed loop `approximate` (first point not
-// repeated at the end), V1 = projection of the loop's centre of mass onto the plane of v and its
-// neighbours, minus v; V2 orthogonal to V1 in that plane; the gripper approaches the projected
-// centre along V1. With two hands the second hand approaches from the opposite vertex.
+// repeated at the end), V1 = projection of the loop's centre of mass onto the plane of v, minus
+// v; V2 orthogonal to V1 in that plane; the gripper approaches the projected centre along V1.
+// The plane through v is parallel to the loop's least-squares plane: the plane of v and its two
+// neighbours, as the paper has it, is ill-conditioned where they are nearly collinear, which a
+// finely sampled surface loop mostly is. With two hands the second hand approaches from the
+// opposite vertex.
 SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approximate,
                                      const LoopVerifier& verify, const SynthesisOptions& options);
 

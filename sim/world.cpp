@@ -52,6 +52,7 @@ struct GripperWorld::Impl {
   std::vector<std::unique_ptr<btBoxShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> boxes;
   std::vector<LinkBox> placed;  // the boxes at the last placement (world coordinates)
+  std::vector<LinkBox> obstacles;
 
   Impl(const SurfaceMesh& surface, const GripperModel& m) : model(m) {
     if (surface.vertices.empty() || surface.faces.empty())
@@ -163,6 +164,24 @@ struct GripperWorld::Impl {
     return crossings % 2 == 1;
   }
 
+  // Distance from p (world) along the unit direction to the first surface crossing, or a
+  // negative number when the ray meets nothing within ray_length.
+  double first_crossing(const Vec3& p, const Vec3& dir) {
+    const btVector3 from = to_bt(p - origin), to = to_bt(p - origin + ray_length * dir);
+    btCollisionWorld::ClosestRayResultCallback hit(from, to);
+    hit.m_collisionFilterGroup = kRayGroup;
+    hit.m_collisionFilterMask = kObjectGroup;
+    world.rayTest(from, to, hit);
+    return hit.hasHit() ? hit.m_closestHitFraction * ray_length : -1;
+  }
+
+  bool overlaps_obstacle() const {
+    for (const LinkBox& b : placed)
+      for (const LinkBox& o : obstacles)
+        if (boxes_overlap(b, o)) return true;
+    return false;
+  }
+
   // Box i wholly inside the object, or the object wholly inside box i (no surface contact).
   bool enclosed(std::size_t i) {
     const LinkBox& b = placed[i];
@@ -181,6 +200,28 @@ const GripperModel& GripperWorld::model() const {
   return impl_->model;
 }
 
+void GripperWorld::set_obstacles(std::vector<LinkBox> obstacles) {
+  impl_->obstacles = std::move(obstacles);
+}
+
+double chord_length(GripperWorld& world, const Vec3& point, const Vec3& direction) {
+  GripperWorld::Impl& w = *world.impl_;
+  const double none = std::numeric_limits<double>::infinity();
+  if (direction.norm() < 1e-12 || !w.inside_object(point)) return none;
+  const Vec3 dir = direction.normalized();
+  const double ahead = w.first_crossing(point, dir), behind = w.first_crossing(point, -dir);
+  return ahead < 0 || behind < 0 ? none : ahead + behind;
+}
+
+Vec3 chord_middle(GripperWorld& world, const Vec3& point, const Vec3& direction) {
+  GripperWorld::Impl& w = *world.impl_;
+  if (direction.norm() < 1e-12 || !w.inside_object(point)) return point;
+  const Vec3 dir = direction.normalized();
+  const double ahead = w.first_crossing(point, dir), behind = w.first_crossing(point, -dir);
+  if (ahead < 0 || behind < 0) return point;
+  return point + 0.5 * (ahead - behind) * dir;
+}
+
 std::vector<Contact> contact_points(GripperWorld& world, const GripperPose& pose,
                                     double max_distance) {
   GripperWorld::Impl& w = *world.impl_;
@@ -193,6 +234,7 @@ std::vector<Contact> contact_points(GripperWorld& world, const GripperPose& pose
 bool in_collision(GripperWorld& world, const GripperPose& pose) {
   GripperWorld::Impl& w = *world.impl_;
   w.place(pose);
+  if (w.overlaps_obstacle()) return true;
   std::vector<Contact> contacts;
   for (std::size_t i = 0; i < w.boxes.size(); ++i) {
     w.box_contacts(i, 0, contacts);

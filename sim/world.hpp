@@ -44,12 +44,19 @@ class GripperWorld {
 
   const GripperModel& model() const;
 
+  // Fixed boxes (another gripper's links, for instance) that the moving gripper must not
+  // overlap: in_collision, and so every motion, counts an overlap with them as a collision.
+  // Replaces the previous obstacles; an empty list removes them.
+  void set_obstacles(std::vector<LinkBox> obstacles);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   friend std::vector<Contact> contact_points(GripperWorld&, const GripperPose&, double);
   friend bool in_collision(GripperWorld&, const GripperPose&);
   friend double penetration_depth(GripperWorld&, const GripperPose&);
+  friend Vec3 chord_middle(GripperWorld&, const Vec3&, const Vec3&);
+  friend double chord_length(GripperWorld&, const Vec3&, const Vec3&);
 };
 
 // Gripper-object contacts at `pose` whose distance is at most `max_distance` (0: touching or
@@ -57,7 +64,8 @@ class GripperWorld {
 std::vector<Contact> contact_points(GripperWorld& world, const GripperPose& pose,
                                     double max_distance = 0);
 
-// True when some gripper box penetrates the object or lies wholly inside it.
+// True when some gripper box penetrates the object, lies wholly inside it, or overlaps an
+// obstacle box (set_obstacles).
 bool in_collision(GripperWorld& world, const GripperPose& pose);
 
 // The deepest penetration of any gripper box into the object (0 when none), from the manifolds.
@@ -77,6 +85,15 @@ MotionResult move_until_collision(GripperWorld& world, const GripperPose& start,
 // collision-free angle and the first colliding one. Without contact the gripper ends closed.
 MotionResult close_until_collision(GripperWorld& world, const GripperPose& pose,
                                    double resolution = 1e-4);
+
+// The middle of the object's chord through `point` along `direction`: the midpoint of the first
+// surface crossings from `point` along +direction and -direction (ray tests against the mesh).
+// `point` itself when it is not inside the object or a ray leaves the bounds without a crossing.
+Vec3 chord_middle(GripperWorld& world, const Vec3& point, const Vec3& direction);
+
+// The length of that chord (the two crossings' distance); infinity when `point` is not inside
+// the object or a ray meets nothing.
+double chord_length(GripperWorld& world, const Vec3& point, const Vec3& direction);
 
 // The palm frame with approach axis x along v1 and closing axis y along v2 (made orthogonal to
 // v1), z = x cross y: V_d collinear with V1 and V_h with V2 as in the paper.

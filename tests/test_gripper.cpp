@@ -3,6 +3,7 @@
 
 #include "caging/error.hpp"
 #include "caging/feature_json.hpp"
+#include "caging/loop.hpp"
 #include "robots/gripper.hpp"
 
 #include <gtest/gtest.h>
@@ -192,8 +193,8 @@ TEST(Gripper, PoseJsonRoundTrips) {
 TEST(Gripper, TwoHandLoopJoinsFacingPads) {
   GripperPose a, b;
   a.phi = b.phi = 0.5;
-  // Hand B faces hand A along -x, 0.36 m away: their pads face each other.
-  b.palm = Eigen::Translation3d(0.36, 0, 0) * Eigen::AngleAxisd(M_PI, Vec3::UnitZ());
+  // Hand B faces hand A along -x, 0.40 m away: their pads face each other.
+  b.palm = Eigen::Translation3d(0.40, 0, 0) * Eigen::AngleAxisd(M_PI, Vec3::UnitZ());
   const cage::Loop loop = cage::two_hand_loop(pr2(), a, b);
   ASSERT_EQ(loop.tools.size(), 2u);
   const auto& ta = loop.tools[0];
@@ -201,10 +202,26 @@ TEST(Gripper, TwoHandLoopJoinsFacingPads) {
   const double gap1 = (tb.front() - ta.back()).norm();
   const double gap2 = (ta.front() - tb.back()).norm();
   EXPECT_EQ(cage::to_json(loop)["gaps"].size(), 2u);
-  // Each gap joins pads on the same side (y of one sign): length = 0.36 - 2 * pad x.
-  const double pad_x = ta.front().x();
-  EXPECT_NEAR(gap1, 0.36 - 2 * pad_x, 1e-9);
-  EXPECT_NEAR(gap2, 0.36 - 2 * pad_x, 1e-9);
+  // Each gap joins the pads' front corners on the same side (y of one sign): length = 0.40 - 2 *
+  // front x, and the front corner lies a pad length (0.033) ahead of the gap corner.
+  const double gap_corner_x = cage::caging_loop(pr2(), a).tools.front().front().x();
+  const double front_x = ta.front().x();
+  EXPECT_NEAR(front_x, gap_corner_x + 0.033, 1e-9);
+  EXPECT_NEAR(gap1, 0.40 - 2 * front_x, 1e-9);
+  EXPECT_NEAR(gap2, 0.40 - 2 * front_x, 1e-9);
+  EXPECT_GT(ta.front().y() * tb.back().y(), 0);
+}
+
+TEST(Gripper, TwoHandLoopJoinsCrossingPadsWithoutGap) {
+  GripperPose a, b;
+  a.phi = b.phi = 0.5;
+  // 0.36 m apart the pads' front corners (0.185 m ahead of each palm) pass each other: the
+  // closest points of the hands touch, so both gaps vanish.
+  b.palm = Eigen::Translation3d(0.36, 0, 0) * Eigen::AngleAxisd(M_PI, Vec3::UnitZ());
+  const cage::Loop loop = cage::two_hand_loop(pr2(), a, b);
+  EXPECT_LT(cage::longest_gap(loop), 1e-12);
+  EXPECT_GT(loop.tools[0].size(), 3u);
+  EXPECT_GT(loop.tools[1].size(), 3u);
 }
 
 class GripperJsonErrors : public ::testing::Test {

@@ -7,7 +7,7 @@
 #include "caging/certificate.hpp"
 #include "caging/scene.hpp"
 #include "robots/gripper.hpp"
-#include "sim/certified_synthesis.hpp"
+#include "sim/scene_synthesis.hpp"
 #include "sim/world.hpp"
 #include "tests/cli_runner.hpp"
 
@@ -27,33 +27,31 @@ const GripperModel& pr2() {
 struct Prepared {
   Scene scene;
   SurfaceMesh mesh;
-  CagingFeature feature;
+  std::vector<CagingFeature> features;
 };
 
 Prepared prepare(const std::string& scene_name) {
   Prepared p;
   p.scene = load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + scene_name + ".json");
   p.mesh = scene_object_mesh(p.scene);
-  FeatureSearch search;
-  search.necks = p.scene.features.necks;
-  search.forks = p.scene.features.forks;
-  const auto feature = detect_caging_feature(p.mesh, search);
-  EXPECT_TRUE(feature.has_value()) << scene_name;
-  if (feature) p.feature = *feature;
+  p.features = detect_caging_features(p.mesh, scene_feature_search(p.scene, pr2()));
+  EXPECT_FALSE(p.features.empty()) << scene_name;
   return p;
 }
 
-SynthesisOptions options_for(const Prepared& p, std::uint64_t seed) {
-  SynthesisOptions options;
-  options.seed = seed;
-  options.hands = p.scene.grippers.front().hands;
-  options.tries_per_edge = 5;
-  return options;
+SceneSynthesis synthesize(const Prepared& p, std::uint64_t seed,
+                          const std::string& method = "region") {
+  SceneSynthesisOptions options;
+  options.seed = static_cast<std::int64_t>(seed);
+  options.method = method;
+  options.tries_per_edge = 10;
+  return synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
 }
 
 // Certifies the configuration from scratch: the loop read off the final gripper(s), the
 // certificate computed on the mesh (not the shared queries), and the penetration of each hand.
-void expect_certified_cage(const Prepared& p, const CertifiedSynthesis& s) {
+void expect_certified_cage(const Prepared& p, const SceneSynthesis& synthesis) {
+  const CertifiedSynthesis& s = synthesis.synthesis;
   ASSERT_TRUE(s.result.caged);
   ASSERT_EQ(s.result.poses.size(), static_cast<std::size_t>(p.scene.grippers.front().hands));
   const Loop loop = s.result.poses.size() == 1
@@ -62,47 +60,65 @@ void expect_certified_cage(const Prepared& p, const CertifiedSynthesis& s) {
   ASSERT_EQ(loop.tools.size(), s.result.loop.tools.size());
   for (std::size_t t = 0; t < loop.tools.size(); ++t)
     ASSERT_EQ(loop.tools[t], s.result.loop.tools[t]);
+  const CagingFeature& feature = *synthesis.feature();
   CertificateOptions options;
-  options.reach_tolerance = 0.05 * (p.feature.kind == "neck" ? p.feature.neck.d : 0.0);
-  const Certificate c = p.feature.kind == "neck"
-                            ? verify_neck(p.mesh, loop, p.feature.neck, options)
-                            : verify_fork(p.mesh, loop, p.feature.fork, options);
+  options.reach_tolerance = 0.05 * (feature.kind == "neck" ? feature.neck.d : 0.0);
+  const Certificate c = feature.kind == "neck" ? verify_neck(p.mesh, loop, feature.neck, options)
+                                               : verify_fork(p.mesh, loop, feature.fork, options);
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_FALSE(c.penetrates);
   EXPECT_LT(c.gap, c.epsilon);
   EXPECT_EQ(s.certificate.verdict, "caged");
   GripperWorld world(p.mesh, pr2());
   for (const GripperPose& pose : s.result.poses) EXPECT_LE(penetration_depth(world, pose), 1e-3);
-}
-
-CertifiedSynthesis synthesize(const Prepared& p, std::uint64_t seed) {
-  GripperWorld world(p.mesh, pr2());
-  const SurfaceQueries queries(p.mesh);
-  return region_certified_synthesis(world, queries, p.feature, options_for(p, seed));
+  if (s.result.poses.size() == 2) {
+    EXPECT_FALSE(grippers_overlap(pr2(), s.result.poses[0], s.result.poses[1]));
+  }
 }
 
 TEST(Synth, DumbbellNeckIsCagedAndTheSameSeedGivesTheSameConfiguration) {
   const Prepared p = prepare("dumbbell");
-  ASSERT_EQ(p.feature.kind, "neck");
-  const CertifiedSynthesis a = synthesize(p, 1), b = synthesize(p, 1);
+  ASSERT_EQ(p.features.front().kind, "neck");
+  const SceneSynthesis a = synthesize(p, 1), b = synthesize(p, 1);
   expect_certified_cage(p, a);
-  ASSERT_TRUE(b.result.caged);
-  ASSERT_EQ(a.result.attempts.size(), b.result.attempts.size());
-  EXPECT_EQ(a.result.poses[0].phi, b.result.poses[0].phi);
-  EXPECT_TRUE(
-      (a.result.poses[0].palm.matrix().array() == b.result.poses[0].palm.matrix().array()).all());
+  const SynthesisResult& ra = a.synthesis.result;
+  const SynthesisResult& rb = b.synthesis.result;
+  ASSERT_TRUE(rb.caged);
+  ASSERT_EQ(ra.attempts.size(), rb.attempts.size());
+  EXPECT_EQ(ra.poses[0].phi, rb.poses[0].phi);
+  EXPECT_TRUE((ra.poses[0].palm.matrix().array() == rb.poses[0].palm.matrix().array()).all());
   // Every refused attempt that reached the verifier says why.
-  for (std::size_t i = 0; i + 1 < a.result.attempts.size(); ++i) {
-    if (a.certificate_of[i] >= 0) {
-      EXPECT_FALSE(a.certificates[a.certificate_of[i]].reasons.empty());
+  for (std::size_t i = 0; i + 1 < ra.attempts.size(); ++i) {
+    if (a.synthesis.certificate_of[i] >= 0) {
+      EXPECT_FALSE(a.synthesis.certificates[a.synthesis.certificate_of[i]].reasons.empty());
     }
   }
 }
 
 TEST(Synth, QueenWaistIsCaged) {
   const Prepared p = prepare("queen");
-  ASSERT_EQ(p.feature.kind, "neck");
+  ASSERT_EQ(p.features.front().kind, "neck");
   expect_certified_cage(p, synthesize(p, 1));
+}
+
+TEST(Synth, MonitorColumnIsCagedByTwoHands) {
+  const Prepared p = prepare("monitor_two_hands");
+  ASSERT_EQ(p.scene.grippers.front().hands, 2);
+  const SceneSynthesis a = synthesize(p, 1), b = synthesize(p, 1);
+  expect_certified_cage(p, a);
+  EXPECT_EQ(a.feature()->kind, "double fork");
+  ASSERT_TRUE(b.synthesis.result.caged);
+  for (int h = 0; h < 2; ++h)
+    EXPECT_TRUE((a.synthesis.result.poses[h].palm.matrix().array() ==
+                 b.synthesis.result.poses[h].palm.matrix().array())
+                    .all());
+}
+
+TEST(Synth, DumbbellIsCagedByTheLoopMethod) {
+  const Prepared p = prepare("dumbbell");
+  const SceneSynthesis s = synthesize(p, 1, "loop");
+  expect_certified_cage(p, s);
+  EXPECT_EQ(s.method, "loop");
 }
 
 TEST(SynthCommand, BadInputExitsTwo) {
