@@ -3,11 +3,16 @@
 #include "caging/error.hpp"
 #include "caging/feature_json.hpp"
 #include "caging/mesh_check.hpp"
+#include "caging/tet_mesh.hpp"
+#include "sim/escape.hpp"
+#include "sim/escape_scene.hpp"
 #include "sim/render.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
+#include <set>
 
 namespace cage::cli {
 namespace {
@@ -107,16 +112,185 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
   result["loops"] = {{"loops", loops}};
 }
 
+const Suite& suite_of(const PipelineState& state) {
+  static const Suite defaults;
+  return state.suite ? *state.suite : defaults;
+}
+
+bool listed(const std::vector<std::string>& stages, const std::string& stage) {
+  return std::find(stages.begin(), stages.end(), stage) != stages.end();
+}
+
+// One synthesis method over the suite's seeds: success rate, attempts, time per cage (medians),
+// and the certificate of the first caged seed. `primary` receives that run (else the first).
+json synthesis_method(const PipelineState& state, const std::vector<CagingFeature>& candidates,
+                      const std::string& method, int repeat, SceneSynthesis& primary) {
+  const SuiteSynthesisOptions& o = suite_of(state).synthesis;
+  std::vector<double> cage_ms, attempts;
+  json seeds = json::array();
+  int caged = 0;
+  bool have_primary = false;
+  for (int k = 0; k < o.seeds; ++k) {
+    SceneSynthesisOptions options;
+    options.method = method;
+    options.seed = static_cast<std::int64_t>(state.scene.seed) + k;
+    options.tries_per_edge = o.tries_per_edge;
+    std::vector<double> ms;
+    SceneSynthesis run;
+    for (int r = 0; r < std::max(1, repeat); ++r) {
+      SceneSynthesis s =
+          synthesize_features(state.scene, state.mesh, *state.gripper, candidates, options);
+      ms.push_back(s.synthesis_ms);
+      if (r == 0) run = std::move(s);
+    }
+    const SynthesisResult& result = run.synthesis.result;
+    json j = {{"seed", run.seed},
+              {"caged", result.caged},
+              {"attempts", result.attempts.size()},
+              {"timing_ms", median(ms)}};
+    if (result.caged) {
+      ++caged;
+      cage_ms.push_back(median(ms));
+      j["theorem"] = run.synthesis.certificate.theorem;
+    }
+    attempts.push_back(static_cast<double>(result.attempts.size()));
+    seeds.push_back(j);
+    if (!have_primary && (result.caged || k == 0)) {
+      have_primary = result.caged;
+      primary = std::move(run);
+    }
+  }
+  const SynthesisResult& result = primary.synthesis.result;
+  json j = {{"method", method},
+            {"hands", primary.hands},
+            {"candidates", candidates.size()},
+            {"seeds", seeds},
+            {"caged_seeds", caged},
+            {"success_rate", static_cast<double>(caged) / o.seeds},
+            {"attempts", static_cast<std::int64_t>(median(attempts))},
+            {"time_per_cage_ms", cage_ms.empty() ? json() : json(median(cage_ms))}};
+  const json full = to_json(*state.gripper, primary);
+  j["feature"] = full["feature"];
+  j["seed"] = primary.seed;
+  j["caged"] = result.caged;
+  j["poses"] = full["poses"];
+  if (result.caged) {
+    j["loop"] = full["loop"];
+    j["certificate"] = full["certificate"];
+    j["penetration_mm"] = 1000 * result.attempts.back().penetration;
+  }
+  return j;
+}
+
+void synthesis_stage(PipelineState& state, int repeat, json& result) {
+  const SuiteSynthesisOptions& o = suite_of(state).synthesis;
+  if (!stage_runs_on(o.scenes, state.scene.name)) return;
+  for (const SceneGripper& g : state.scene.grippers)
+    if (g.kind != "pr2")
+      throw InputError(state.scene.name + ": synthesis knows the pr2 gripper only");
+  state.gripper = load_gripper(default_gripper_path());
+  const FeatureSearch search = scene_feature_search(state.scene, *state.gripper);
+  // The candidates come from the features stage when it ran (its time is the features stage's);
+  // the synthesis time below never includes feature detection.
+  const auto t0 = Clock::now();
+  const std::vector<CagingFeature> candidates = state.features
+                                                    ? caging_candidates(*state.features, search)
+                                                    : detect_caging_features(state.mesh, search);
+  const double candidates_ms = ms_since(t0);
+  json methods = json::array();
+  for (const std::string& method : o.methods) {
+    SceneSynthesis primary;
+    methods.push_back(synthesis_method(state, candidates, method, repeat, primary));
+    const bool better = !state.synthesis || (!state.synthesis->synthesis.result.caged &&
+                                             primary.synthesis.result.caged);
+    if (better) state.synthesis = std::move(primary);
+  }
+  result["synthesis"] = {{"methods", methods},
+                         {"candidates_from", state.features ? "features stage" : "detected"},
+                         {"timing_ms", {{"candidates", candidates_ms}}}};
+}
+
+json escape_json(const EscapeReport& r) {
+  json j = {{"trials", r.trials},
+            {"escapes", r.escapes},
+            {"unstable", r.unstable},
+            {"max_distance", r.max_distance},
+            {"threshold", r.threshold},
+            {"initial_overlap", r.initial_overlap},
+            {"sim_time", r.sim_time},
+            {"escape_seeds", r.escape_seeds},
+            {"trial_ms", r.trials > 0 ? 1000 * r.wall_time / r.trials : 0.0}};
+  if (r.deformable) {
+    j["deformed_trials"] = r.deformed_trials;
+    j["escapes_keeping_feature"] = r.escapes_keeping_feature;
+    j["max_strain"] = r.max_strain;
+  } else {
+    j["rigid_pieces"] = r.rigid_pieces;
+  }
+  return j;
+}
+
+void escape_stage(PipelineState& state, int, json& result) {
+  const Suite& suite = suite_of(state);
+  const SuiteEscapeOptions& o = suite.escape;
+  if (!stage_runs_on(o.scenes, state.scene.name)) return;
+  if (!state.synthesis) {
+    if (state.suite && listed(suite.stages, "synthesis")) return;  // not a synthesis scene
+    throw InputError(state.scene.name + ": stage escape needs stage synthesis");
+  }
+  TetOptions tet_options;
+  tet_options.cell_size = o.cell_size > 0 ? o.cell_size : 2 * default_cell_size(state.mesh);
+  const auto t0 = Clock::now();
+  const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
+  const double tet_ms = ms_since(t0);
+  const TetData tets{tet_mesh.vertices, tet_mesh.tets};
+  const SceneSynthesis& s = *state.synthesis;
+  json e = {
+      {"method", s.method},
+      {"seed", state.scene.seed},
+      {"configuration", s.synthesis.result.caged ? "certified cage" : "last verified attempt"},
+      {"tet_vertices", tets.vertices.size()},
+      {"cell_size", tet_options.cell_size},
+      {"timing_ms", {{"tetrahedralisation", tet_ms}}}};
+  const EscapeSetup setup = synthesis_escape_setup(state.mesh, tets, *state.gripper, s, false);
+  if (setup.obstacles.empty()) {
+    e["configuration"] = "none";
+    result["escape"] = e;
+    return;
+  }
+  EscapeOptions options;
+  options.trials = o.trials;
+  options.seed = state.scene.seed;
+  options.sim_time = o.sim_time;
+  auto run = [&](const EscapeSetup& set_up, bool deformable) {
+    EscapeOptions opt = options;
+    opt.deformable = deformable;
+    if (deformable) opt.trials = o.deformable_trials;
+    return escape_json(run_escape_trials(set_up, opt));
+  };
+  e["rigid"] = run(setup, false);
+  if (o.deformable_trials > 0) e["deformable"] = run(setup, true);
+  if (o.control) {
+    const EscapeSetup open = synthesis_escape_setup(state.mesh, tets, *state.gripper, s, true);
+    e["control_rigid"] = run(open, false);
+    if (o.deformable_trials > 0) e["control_deformable"] = run(open, true);
+  }
+  result["escape"] = e;
+}
+
 void images_stage(PipelineState& state, int, json& result) {
   using namespace cage::render;
   RenderScene scene;
   scene.object = state.mesh;
   ResultCaption caption;
   caption.object = state.scene.name;
+  const bool synthesis_drawn =
+      state.synthesis && draw_synthesis(scene, caption, *state.gripper, *state.synthesis);
+  const CagingFeature* caged = synthesis_drawn ? state.synthesis->feature() : nullptr;
   if (state.features) {
-    if (state.features->necks)
+    if (state.features->necks && !(caged && caged->kind == "neck"))
       for (const Neck& n : state.features->necks->necks) add_neck(scene, n);
-    if (state.features->forks && !state.features->forks->forks.empty()) {
+    if (state.features->forks && !state.features->forks->forks.empty() && !caged) {
       // The fork whose loop verified, else the widest.
       std::size_t shown = 0;
       for (std::size_t i = 0; i < state.loops.size(); ++i)
@@ -129,16 +303,18 @@ void images_stage(PipelineState& state, int, json& result) {
   }
   for (const FeatureLoop& l : state.loops)
     if (!l.loop.tools.empty() && l.found) add_loop(scene, l.loop, LoopKind::surface);
-  for (const FeatureLoop& l : state.loops)
-    if (l.found) {
-      caption.verdict = l.certificate.verdict;
-      caption.theorem = l.certificate.theorem;
-      caption.d = l.certificate.d;
-      caption.epsilon = l.certificate.epsilon;
-      caption.diam_s = l.certificate.diam_S;
-      break;
-    }
-  if (caption.verdict.empty() && !state.loops.empty()) caption.verdict = "undecided";
+  if (!synthesis_drawn) {
+    for (const FeatureLoop& l : state.loops)
+      if (l.found) {
+        caption.verdict = l.certificate.verdict;
+        caption.theorem = l.certificate.theorem;
+        caption.d = l.certificate.d;
+        caption.epsilon = l.certificate.epsilon;
+        caption.diam_s = l.certificate.diam_S;
+        break;
+      }
+    if (caption.verdict.empty() && !state.loops.empty()) caption.verdict = "undecided";
+  }
   scene.caption = caption_lines(caption);
   RenderOptions options;
   options.width = 1024;
@@ -146,10 +322,51 @@ void images_stage(PipelineState& state, int, json& result) {
   options.views = 2;
   const std::string relative = "images/" + state.scene.name + ".png";
   write_png(state.out_dir + "/" + relative, render_scene(scene, options));
-  result["images"] = {{"file", relative}};
+  result["images"] = {{"file", relative}, {"grippers", synthesis_drawn}};
 }
 
 }  // namespace
+
+bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
+                    const GripperModel& model, const SceneSynthesis& synthesis) {
+  const CertifiedSynthesis& s = synthesis.synthesis;
+  std::vector<GripperPose> poses = s.result.poses;
+  const Certificate* certificate = &s.certificate;
+  const CagingFeature* feature = synthesis.feature();
+  if (!s.result.caged) {
+    poses.clear();
+    for (std::size_t i = s.result.attempts.size(); i-- > 0;)
+      if (i < s.certificate_of.size() && s.certificate_of[i] >= 0) {
+        poses = s.result.attempts[i].poses;
+        certificate = &s.certificates[s.certificate_of[i]];
+        const std::size_t site = s.result.attempts[i].site;
+        if (site < s.site_feature.size()) feature = &synthesis.features[s.site_feature[site]];
+        break;
+      }
+  }
+  if (poses.empty()) return false;
+  for (const GripperPose& pose : poses) render::add_gripper(scene, model, pose);
+  const Loop loop = s.result.caged      ? s.result.loop
+                    : poses.size() == 1 ? caging_loop(model, poses[0])
+                                        : two_hand_loop(model, poses[0], poses[1]);
+  render::add_loop(scene, loop, render::LoopKind::caging);
+  if (feature) {
+    if (feature->kind == "neck")
+      render::add_neck(scene, feature->neck);
+    else
+      render::add_fork(scene, feature->fork);
+  }
+  caption.verdict = s.result.caged ? certificate->verdict : "not caged";
+  caption.theorem = certificate->theorem;
+  caption.d = certificate->d;
+  caption.epsilon = certificate->epsilon;
+  caption.diam_s = certificate->diam_S;
+  caption.gap = certificate->gap;
+  caption.object += " (" + synthesis.method + " synthesis, " + std::to_string(poses.size()) +
+                    (poses.size() == 1 ? " hand" : " hands") + ", seed " +
+                    std::to_string(synthesis.seed) + ")";
+  return true;
+}
 
 double median(std::vector<double> values) {
   if (values.empty()) return 0;
@@ -157,8 +374,35 @@ double median(std::vector<double> values) {
   return values[(values.size() - 1) / 2];
 }
 
-PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir) {
+std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
+                                             const FeatureSearch& search) {
+  std::vector<CagingFeature> features;
+  if (search.necks && analysis.necks)
+    for (const Neck& neck : analysis.necks->necks) features.push_back({"neck", neck, {}});
+  if (!features.empty() || !search.forks || !analysis.forks) return features;
+  const DoubleForkAnalysis& forks = *analysis.forks;
+  if (search.fork_min_d < 0) {
+    for (const DoubleFork& fork : forks.forks) features.push_back({"double fork", {}, fork});
+    return features;
+  }
+  ForkSearchOptions options;
+  options.min_d = search.fork_min_d;
+  options.max_forks = std::numeric_limits<std::size_t>::max();
+  std::set<std::vector<int>> centres;
+  for (const SkeletonFork& f : find_double_forks(forks.skeleton, options)) {
+    std::vector<int> central = f.central;
+    std::sort(central.begin(), central.end());
+    if (!centres.insert(central).second) continue;
+    features.push_back({"double fork", {}, to_double_fork(forks.skeleton, f)});
+    if (features.size() >= search.max_forks) break;
+  }
+  return features;
+}
+
+PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir,
+                                  const Suite* suite) {
   PipelineState state;
+  state.suite = suite;
   state.scene = scene;
   state.mesh = scene_object_mesh(scene);
   require_solid_surface(analyze_mesh(state.mesh), scene.file.empty() ? scene.name : scene.file);
@@ -167,7 +411,11 @@ PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir
 }
 
 std::map<std::string, StageFunction> pipeline_stages() {
-  return {{"features", features_stage}, {"loops", loops_stage}, {"images", images_stage}};
+  return {{"features", features_stage},
+          {"loops", loops_stage},
+          {"synthesis", synthesis_stage},
+          {"escape", escape_stage},
+          {"images", images_stage}};
 }
 
 }  // namespace cage::cli

@@ -5,6 +5,9 @@
 #include "caging/caging_loops.hpp"
 #include "caging/features.hpp"
 #include "caging/scene.hpp"
+#include "robots/gripper.hpp"
+#include "sim/render.hpp"
+#include "sim/scene_synthesis.hpp"
 
 #include <optional>
 #include <string>
@@ -20,13 +23,33 @@ struct PipelineState {
   std::optional<FeatureAnalysis> features;   // "features"
   std::vector<FeatureLoop> loops;            // "loops": necks first, then forks
   std::vector<std::string> feature_of_loop;  // "neck 0", "fork 0", ... for each loop
+  const Suite* suite = nullptr;              // the suite's stage options (defaults when null)
+  std::optional<GripperModel> gripper;       // "synthesis": the scene's gripper model
+  // "synthesis": the run the escape trials and the image use (the first method's first seed
+  // that caged, else its first seed).
+  std::optional<SceneSynthesis> synthesis;
 };
 
-// Reads the scene's object (scene_object_mesh).
-PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir);
+// Reads the scene's object (scene_object_mesh). `suite` (may be null) gives the stage options.
+PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir,
+                                  const Suite* suite = nullptr);
+
+// The caging-feature candidates of a feature analysis, as detect_caging_features would give
+// them for `search` (scene_feature_search): every neck; without necks, the double forks wider
+// than search.fork_min_d, the widest of each central set, at most search.max_forks.
+std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
+                                             const FeatureSearch& search);
 
 // The stages by name: features, loops, images (and those other modules register).
 std::map<std::string, StageFunction> pipeline_stages();
+
+// Draws a synthesis into `scene`: the grippers in their final configuration (the certified
+// cage, else the last attempt that reached the verifier), the caging loop read off them (gaps
+// dashed), the feature caged; fills the caption's verdict, theorem, d, epsilon, diam_S and gap
+// from that configuration's certificate. Returns false (drawing nothing) when no attempt
+// reached the verifier.
+bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
+                    const GripperModel& model, const SceneSynthesis& synthesis);
 
 // Median of the values (the lower middle for an even count); 0 for none.
 double median(std::vector<double> values);

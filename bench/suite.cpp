@@ -109,12 +109,13 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
                "skeleton ms", "loop construction ms", "loop verdict"},
               {}};
   Table synthesis{"Cage synthesis (PR2)",
-                  {"model", "method", "hands", "success rate", "attempts", "time per cage ms",
-                   "verdict", "theorem", "gap", "penetration mm"},
+                  {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
+                   "time per cage ms", "verdict", "theorem", "gap", "epsilon", "penetration mm"},
                   {}};
   Table escape{"Escape trials",
-               {"model", "rigid escapes", "deformable escapes", "max strain", "control rigid",
-                "control deformable", "rigid sim/wall"},
+               {"model", "configuration", "rigid escapes", "deformable escapes", "deformed trials",
+                "max strain", "control rigid escapes", "control deformable escapes",
+                "rigid trial ms", "deformable trial ms"},
                {}};
   auto ratio = [](const json& part) {
     if (!part.is_object()) return std::string("-");
@@ -142,19 +143,24 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
                             cell(at(f, {"timing_ms", "skeleton"})), cell(at(loop, {"timing_ms"})),
                             cell(at(loop, {"certificate", "verdict"}))});
     }
-    const json& y = at(s, {"synthesis"});
-    if (y.is_object())
-      synthesis.rows.push_back(
-          {model, cell(at(y, {"method"})), cell(at(y, {"hands"})), cell(at(y, {"success_rate"})),
-           cell(at(y, {"attempts"})), cell(at(y, {"time_per_cage_ms"})),
-           cell(at(y, {"certificate", "verdict"})), cell(at(y, {"certificate", "theorem"})),
-           cell(at(y, {"certificate", "gap"})), cell(at(y, {"penetration_mm"}))});
+    const json& methods = at(s, {"synthesis", "methods"});
+    if (methods.is_array())
+      for (const json& y : methods)
+        synthesis.rows.push_back(
+            {model, cell(at(y, {"method"})), cell(at(y, {"hands"})), cell(at(y, {"feature"})),
+             cell(json(list_size(at(y, {"seeds"})))), cell(at(y, {"success_rate"})),
+             cell(at(y, {"attempts"})), cell(at(y, {"time_per_cage_ms"})),
+             cell(y.value("caged", false) ? at(y, {"certificate", "verdict"}) : json("not caged")),
+             cell(at(y, {"certificate", "theorem"})), cell(at(y, {"certificate", "gap"})),
+             cell(at(y, {"certificate", "epsilon"})), cell(at(y, {"penetration_mm"}))});
     const json& e = at(s, {"escape"});
     if (e.is_object())
-      escape.rows.push_back({model, ratio(at(e, {"rigid"})), ratio(at(e, {"deformable"})),
-                             cell(at(e, {"deformable", "max_strain"})),
-                             ratio(at(e, {"control_rigid"})), ratio(at(e, {"control_deformable"})),
-                             cell(at(e, {"rigid", "sim_to_wall"}))});
+      escape.rows.push_back(
+          {model, cell(at(e, {"configuration"})), ratio(at(e, {"rigid"})),
+           ratio(at(e, {"deformable"})), cell(at(e, {"deformable", "deformed_trials"})),
+           cell(at(e, {"deformable", "max_strain"})), ratio(at(e, {"control_rigid"})),
+           ratio(at(e, {"control_deformable"})), cell(at(e, {"rigid", "trial_ms"})),
+           cell(at(e, {"deformable", "trial_ms"}))});
   }
   std::vector<Table> tables;
   for (Table* t : {&necks, &forks, &synthesis, &escape})
@@ -207,7 +213,7 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
                      {"suite", suite.name}, {"seed", scene.seed}, {"run_key", key},
                      {"complete", false}};
       try {
-        PipelineState state = make_pipeline_state(scene, options.out_dir);
+        PipelineState state = make_pipeline_state(scene, options.out_dir, &suite);
         for (const auto& stage : suite.stages) stages.at(stage)(state, options.repeat, result);
       } catch (const std::exception& e) {
         result["error"] = e.what();

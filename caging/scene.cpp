@@ -290,7 +290,7 @@ Scene load_scene(const std::string& path) {
 Suite load_suite(const std::string& path) {
   const json document = parse_file(path);
   const Field f(document, path, "");
-  f.require_object({"name", "description", "scenes", "stages"});
+  f.require_object({"name", "description", "scenes", "stages", "synthesis", "escape"});
   Suite suite;
   suite.file = path;
   std::string stem = fs::path(path).stem().string();  // "x.suite.json" is suite "x"
@@ -331,7 +331,66 @@ Suite load_suite(const std::string& path) {
   } else {
     suite.stages = suite_stages();
   }
+  auto scene_names = [&](const Field& list) {
+    list.require_array(false);
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < list.value().size(); ++i) {
+      const Field item = list.element(i);
+      const std::string name = item.non_empty_string();
+      if (std::none_of(suite.scenes.begin(), suite.scenes.end(),
+                       [&](const Scene& s) { return s.name == name; }))
+        item.fail("no scene named \"" + name + "\" in the suite");
+      names.push_back(name);
+    }
+    return names;
+  };
+  auto count = [](const Field& field) {
+    const std::int64_t n = field.integer();
+    if (n < 1 || n > 100000) field.fail("expected an integer from 1 to 100000");
+    return static_cast<int>(n);
+  };
+  auto boolean = [](const Field& field) {
+    if (!field.value().is_boolean()) field.fail("expected true or false");
+    return field.value().get<bool>();
+  };
+  if (f.has("synthesis")) {
+    const Field s = f.member("synthesis");
+    s.require_object({"methods", "seeds", "tries", "scenes"});
+    if (s.has("methods")) {
+      const Field methods = s.member("methods");
+      methods.require_array(true);
+      suite.synthesis.methods.clear();
+      for (std::size_t i = 0; i < methods.value().size(); ++i) {
+        const Field item = methods.element(i);
+        const std::string method = item.one_of({"region", "loop"});
+        if (std::find(suite.synthesis.methods.begin(), suite.synthesis.methods.end(), method) !=
+            suite.synthesis.methods.end())
+          item.fail("\"" + method + "\" listed twice");
+        suite.synthesis.methods.push_back(method);
+      }
+    }
+    if (s.has("seeds")) suite.synthesis.seeds = count(s.member("seeds"));
+    if (s.has("tries")) suite.synthesis.tries_per_edge = count(s.member("tries"));
+    if (s.has("scenes")) suite.synthesis.scenes = scene_names(s.member("scenes"));
+  }
+  if (f.has("escape")) {
+    const Field e = f.member("escape");
+    e.require_object({"trials", "deformable_trials", "control", "sim_time", "cell_size", "scenes"});
+    if (e.has("trials")) suite.escape.trials = count(e.member("trials"));
+    if (e.has("deformable_trials")) {
+      const Field n = e.member("deformable_trials");
+      suite.escape.deformable_trials = n.integer() == 0 ? 0 : count(n);
+    }
+    if (e.has("cell_size")) suite.escape.cell_size = e.member("cell_size").positive();
+    if (e.has("control")) suite.escape.control = boolean(e.member("control"));
+    if (e.has("sim_time")) suite.escape.sim_time = e.member("sim_time").positive();
+    if (e.has("scenes")) suite.escape.scenes = scene_names(e.member("scenes"));
+  }
   return suite;
+}
+
+bool stage_runs_on(const std::vector<std::string>& scenes, const std::string& name) {
+  return scenes.empty() || std::find(scenes.begin(), scenes.end(), name) != scenes.end();
 }
 
 SurfaceMesh scene_object_mesh(const Scene& scene) {

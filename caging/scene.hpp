@@ -59,12 +59,37 @@ struct Scene {
 // The stages a suite may run, in their fixed order.
 const std::vector<std::string>& suite_stages();
 
+// Options of a suite's "synthesis" stage (suite key "synthesis").
+struct SuiteSynthesisOptions {
+  std::vector<std::string> methods{"region"};  // "region" and/or "loop"; one table row each
+  int seeds = 1;            // runs with seeds scene.seed, scene.seed + 1, ...: the success rate
+  int tries_per_edge = 50;  // Algorithm 6
+  std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
+};
+
+// Options of a suite's "escape" stage (suite key "escape").
+struct SuiteEscapeOptions {
+  int trials = 8;             // rigid trials per run
+  int deformable_trials = 2;  // deformable trials per run; 0: none
+  bool control = true;        // also run them with the grippers opened (phi max)
+  double sim_time = 1.0;      // simulated seconds per trial
+  // Cell size of the object's tetrahedral mesh (metres); 0: twice default_cell_size, since a
+  // soft body's cost grows fast with its node count.
+  double cell_size = 0;
+  std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
+};
+
 struct Suite {
   std::string name;  // "name" in the file, else the file name without ".suite.json"
   std::string file;
   std::vector<Scene> scenes;        // scene files and inline scenes, in the file's order
   std::vector<std::string> stages;  // a subset of suite_stages(), in the file's order
+  SuiteSynthesisOptions synthesis;
+  SuiteEscapeOptions escape;
 };
+
+// True when the stage whose scene list is `scenes` (empty: every scene) runs on scene `name`.
+bool stage_runs_on(const std::vector<std::string>& scenes, const std::string& name);
 
 // Reads and validates a scene file. Throws InputError "<file>: <field path>: <problem>" for a
 // missing or malformed file, a wrong type or value, a missing required key or an unknown key,

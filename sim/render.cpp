@@ -223,7 +223,7 @@ void draw_box(const OrientedBox& box) {
     const Vec3 l((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
     corner[c] = box.centre + box.rotation * l.cwiseProduct(box.half_extents);
   }
-  set_colour(box.colour, 1);
+  set_colour(box.colour, box.colour.a);
   glBegin(GL_QUADS);
   for (int q = 0; q < 6; ++q) {
     const Vec3 n = box.rotation * Vec3(normals[q][0], normals[q][1], normals[q][2]);
@@ -378,6 +378,11 @@ void add_neck(RenderScene& scene, const Neck& neck) {
 void add_fork(RenderScene& scene, const DoubleFork& fork) {
   scene.paths.push_back({fork.p, palette::fork_p, 3, true});
   scene.paths.push_back({fork.p_prime, palette::fork_p_prime, 3, true});
+}
+
+void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose) {
+  for (const LinkBox& b : link_boxes(model, pose))
+    scene.boxes.push_back({b.center, b.rotation, b.half_extents, palette::gripper_translucent});
 }
 
 void add_loop(RenderScene& scene, const Loop& loop, LoopKind kind) {
@@ -551,9 +556,19 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
 
       // Opaque things first: gripper links (lit), then paths and loops (unlit).
       glEnable(GL_LIGHTING);
-      for (const OrientedBox& b : scene.boxes) draw_box(b);
+      for (const OrientedBox& b : scene.boxes)
+        if (b.colour.a >= 1) draw_box(b);
       glDisable(GL_LIGHTING);
       draw_lines(1);
+      // Translucent boxes blended over the lines inside and behind them, not writing depth.
+      glEnable(GL_LIGHTING);
+      glEnable(GL_BLEND);
+      glDepthMask(GL_FALSE);
+      for (const OrientedBox& b : scene.boxes)
+        if (b.colour.a < 1) draw_box(b);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+      glDisable(GL_LIGHTING);
 
       // The object's surface: blended over what is behind and inside it, back to front, not
       // writing depth, pushed slightly back so that lines lying on it stay in front.

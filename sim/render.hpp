@@ -4,6 +4,7 @@
 // with a software rasteriser, needs no display, and gives the same bytes for the same scene.
 
 #include "caging/types.hpp"
+#include "robots/gripper.hpp"
 
 #include <Eigen/Core>
 
@@ -15,7 +16,8 @@
 
 namespace cage::render {
 
-// A colour with channels in [0, 1]; alpha is used for the object's surface only.
+// A colour with channels in [0, 1]; alpha is used for the object's surface and for boxes (a box
+// with alpha < 1 is drawn translucent over the lines inside it).
 struct Colour {
   float r = 0, g = 0, b = 0, a = 1;
 };
@@ -58,13 +60,14 @@ struct RenderScene {
 
 // The colours every result image uses, so that images read alike.
 namespace palette {
-inline constexpr Colour neck{0.85f, 0.10f, 0.10f, 1};          // red
-inline constexpr Colour fork_p{0.75f, 0.05f, 0.55f, 1};        // magenta
-inline constexpr Colour fork_p_prime{0.00f, 0.55f, 0.55f, 1};  // teal
-inline constexpr Colour surface_loop{0.10f, 0.30f, 0.90f, 1};  // blue
-inline constexpr Colour caging_loop{0.45f, 0.20f, 0.75f, 1};   // violet
-inline constexpr Colour gap{0.10f, 0.70f, 0.15f, 1};           // green, dashed
-inline constexpr Colour gripper{0.55f, 0.60f, 0.66f, 1};       // steel grey
+inline constexpr Colour neck{0.85f, 0.10f, 0.10f, 1};                     // red
+inline constexpr Colour fork_p{0.75f, 0.05f, 0.55f, 1};                   // magenta
+inline constexpr Colour fork_p_prime{0.00f, 0.55f, 0.55f, 1};             // teal
+inline constexpr Colour surface_loop{0.10f, 0.30f, 0.90f, 1};             // blue
+inline constexpr Colour caging_loop{0.45f, 0.20f, 0.75f, 1};              // violet
+inline constexpr Colour gap{0.10f, 0.70f, 0.15f, 1};                      // green, dashed
+inline constexpr Colour gripper{0.55f, 0.60f, 0.66f, 1};                  // steel grey
+inline constexpr Colour gripper_translucent{0.55f, 0.60f, 0.66f, 0.45f};  // links in results
 }  // namespace palette
 
 // Adds a neck's path (red, end points marked).
@@ -72,6 +75,10 @@ void add_neck(RenderScene& scene, const Neck& neck);
 
 // Adds a double fork's paths p (magenta) and p' (teal), end points u, v, u', v' marked.
 void add_fork(RenderScene& scene, const DoubleFork& fork);
+
+// Adds a gripper at `pose`: every link box (link_boxes) in translucent steel grey, so that the
+// caging loop inside the fingers shows.
+void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose);
 
 enum class LoopKind { surface, caging };
 
