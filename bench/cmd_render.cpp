@@ -1,8 +1,9 @@
 // `cagebench render MESH|SCENE --out FILE.png`: an off-screen image of an object with the
-// necks, double forks and loops read from files.
+// necks, double forks and loops read from files, or (--grippers) with a synthesised cage.
 
 #include "bench/command.hpp"
 #include "bench/object_input.hpp"
+#include "bench/pipeline.hpp"
 #include "caging/atomic_file.hpp"
 #include "caging/error.hpp"
 #include "caging/feature_json.hpp"
@@ -56,6 +57,9 @@ const CommandRegistration registration{Command{
         std::vector<std::string> necks, forks, loops, caption;
         bool repair = false;
         bool json = false;
+        bool grippers = false;
+        std::string method = "region";
+        std::int64_t seed = -1;
       };
       auto o = std::make_shared<Options>();
       app.add_option("MESH_OR_SCENE", o->object, "Mesh file or scene file (*.json)")->required();
@@ -81,6 +85,14 @@ const CommandRegistration registration{Command{
                      "Loop JSON (a loop, or a report with a list 'loops'); repeatable");
       app.add_option("--caption", o->caption,
                      "Caption line (repeatable; default: the object and the features drawn)");
+      app.add_flag("--grippers", o->grippers,
+                   "SCENE only: synthesise a certified cage (as `synth`) and draw the gripper(s) "
+                   "in their final configuration, the caging loop (gaps dashed) and the feature");
+      app.add_option("--method", o->method, "With --grippers: region or loop")
+          ->check(CLI::IsMember({"region", "loop"}))
+          ->default_val("region");
+      app.add_option("--seed", o->seed, "With --grippers: synthesis seed (default: the scene's)")
+          ->check(CLI::NonNegativeNumber);
       app.add_flag("--repair", o->repair, "Repair the mesh before use (see info --repair)");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
@@ -134,6 +146,29 @@ const CommandRegistration registration{Command{
             drawn["loops"].push_back({{"file", file}, {"index", i}, {"gap", gap}});
           }
         }
+        nlohmann::json synthesis;
+        if (o->grippers) {
+          if (!object.scene)
+            throw InputError("--grippers: needs a scene file (the grippers are the scene's)");
+          const GripperModel model = load_gripper(default_gripper_path());
+          SceneSynthesisOptions options;
+          options.method = o->method;
+          options.seed = o->seed;
+          const SceneSynthesis s = synthesize_scene(*object.scene, object.mesh, model, options);
+          render::ResultCaption caption;
+          caption.object = object.name;
+          const bool drawn = draw_synthesis(scene, caption, model, s);
+          if (!drawn) caption.verdict = "no configuration reached the verifier";
+          lines = render::caption_lines(caption);
+          synthesis = {{"method", s.method},
+                       {"seed", s.seed},
+                       {"hands", s.hands},
+                       {"caged", s.synthesis.result.caged},
+                       {"attempts", s.synthesis.result.attempts.size()},
+                       {"drawn", drawn},
+                       {"verdict", caption.verdict},
+                       {"theorem", caption.theorem}};
+        }
         scene.caption = o->caption.empty() ? lines : o->caption;
         const render::Image image = render::render_scene(scene, o->render);
         const std::string png = render::encode_png(image);
@@ -144,12 +179,17 @@ const CommandRegistration registration{Command{
                               {"views", o->render.views}, {"bytes", png.size()},
                               {"caption", scene.caption}, {"drawn", drawn},
                               {"repairs", object.repairs}};
+          if (o->grippers) j["synthesis"] = synthesis;
           std::cout << j.dump(2) << '\n';
         } else {
           std::cout << "written " << o->out << " (" << image.width << "x" << image.height << ", "
                     << o->render.views << (o->render.views == 1 ? " view" : " views") << ", "
                     << drawn["necks"].size() << " necks, " << drawn["forks"].size()
                     << " double forks, " << drawn["loops"].size() << " loops)\n";
+          if (o->grippers)
+            std::cout << "synthesis: " << synthesis["method"].get<std::string>() << ", "
+                      << synthesis["attempts"] << " attempts, "
+                      << synthesis["verdict"].get<std::string>() << "\n";
         }
         return kExitOk;
       };
