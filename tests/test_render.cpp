@@ -3,7 +3,10 @@
 
 #include "caging/error.hpp"
 #include "caging/procedural.hpp"
+#include "caging/scene.hpp"
+#include "robots/gripper.hpp"
 #include "sim/render.hpp"
+#include "sim/scene_synthesis.hpp"
 
 #include <gtest/gtest.h>
 
@@ -394,6 +397,93 @@ TEST(Render, BadOptionsAndEmptyScenesAreInputErrors) {
   EXPECT_TRUE(found_near(im, q, 1, is_path));
 }
 
+// The steel grey of a translucent gripper link over white or the object: blue a little above red,
+// green between them, not white. The object (orange), loops (blue, violet), gaps (green) and
+// paths (red) are all outside this band.
+bool steel(const Pixel& p) {
+  const int r = p[0], g = p[1], b = p[2];
+  return b - r >= 8 && b - r <= 45 && g >= r - 2 && g <= b + 2 && r < 235;
+}
+
+bool green(const Pixel& p) {
+  return p[1] > p[0] + 40 && p[1] > p[2] + 30;
+}
+
+TEST(Render, SynthesisedGripperAndItsCagingLoopShowWhereTheyProject) {
+  const cage::Scene scene_file =
+      cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json");
+  const SurfaceMesh mesh = cage::scene_object_mesh(scene_file);
+  const cage::GripperModel model = cage::load_gripper(cage::default_gripper_path());
+  const cage::SceneSynthesis s = cage::synthesize_scene(scene_file, mesh, model, {});
+  ASSERT_TRUE(s.synthesis.result.caged);
+  ASSERT_EQ(s.synthesis.result.poses.size(), 1u);
+  const cage::GripperPose pose = s.synthesis.result.poses[0];
+
+  render::RenderScene scene;
+  scene.object = mesh;
+  render::add_gripper(scene, model, pose);
+  render::add_loop(scene, s.synthesis.result.loop, render::LoopKind::caging);
+  // The same gripper opened: its loop has a gap segment between the pads, drawn dashed green.
+  cage::GripperPose open = pose;
+  open.phi = model.phi_max;
+  const cage::Loop open_loop = cage::caging_loop(model, open);
+  ASSERT_EQ(open_loop.tools.size(), 1u);
+  const Vec3 gap_a = open_loop.tools[0].back(), gap_b = open_loop.tools[0].front();
+  ASSERT_GT((gap_a - gap_b).norm(), 0.02);
+  render::add_loop(scene, open_loop, render::LoopKind::caging);
+  ASSERT_EQ(scene.boxes.size(), cage::link_boxes(model, pose).size());
+
+  render::RenderOptions options;
+  options.width = 400;
+  options.height = 300;
+  const render::Image image = render::render_scene(scene, options);
+  const render::ViewCamera cam = render::scene_cameras(scene, options)[0];
+
+  // Gripper colour: inside the projected rectangle of the boxes' corners, and nowhere else.
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (const render::OrientedBox& b : scene.boxes)
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 l((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
+      const auto q = cam.project(b.centre + b.rotation * l.cwiseProduct(b.half_extents));
+      ASSERT_TRUE(q);
+      x0 = std::min(x0, q->x()), x1 = std::max(x1, q->x());
+      y0 = std::min(y0, q->y()), y1 = std::max(y1, q->y());
+    }
+  int inside = 0, outside = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      if (steel(image.pixel(x, y)))
+        (x >= x0 - 2 && x <= x1 + 2 && y >= y0 - 2 && y <= y1 + 2 ? inside : outside)++;
+  const double box_area = (x1 - x0) * (y1 - y0);
+  EXPECT_GT(inside, 0.2 * box_area)
+      << "box rectangle " << x0 << ".." << x1 << " x " << y0 << ".." << y1;
+  EXPECT_EQ(outside, 0);
+
+  // The palm's centre (the first box) is gripper coloured.
+  const auto palm = cam.project(scene.boxes[0].centre);
+  ASSERT_TRUE(palm);
+  EXPECT_TRUE(steel(image.pixel(int(palm->x()), int(palm->y()))));
+
+  // Gap colour along the open gripper's gap segment (dashed: on part of it), none elsewhere
+  // in the image far from it.
+  int on_gap = 0, samples = 0;
+  for (int i = 1; i < 40; ++i) {
+    const auto q = cam.project(gap_a + (gap_b - gap_a) * (i / 40.0));
+    ASSERT_TRUE(q);
+    ++samples;
+    bool hit = false;
+    for (int dy = -1; dy <= 1 && !hit; ++dy)
+      for (int dx = -1; dx <= 1 && !hit; ++dx)
+        hit = green(image.pixel(int(q->x()) + dx, int(q->y()) + dy));
+    on_gap += hit;
+  }
+  EXPECT_GT(on_gap, samples / 4);
+  EXPECT_LT(on_gap, samples);  // dashed, not solid
+
+  // Deterministic bytes.
+  EXPECT_EQ(render::encode_png(render::render_scene(scene, options)), render::encode_png(image));
+}
+
 // Runs the program with `args` (and the rasteriser's thread count when given); returns its exit
 // code.
 int run_cagebench(const std::string& args, const std::string& rasteriser_threads = "") {
@@ -462,6 +552,32 @@ TEST(RenderCommand, WritesTheImageWithFeaturesAndRefusesBadInputWithoutWriting) 
   EXPECT_EQ(run_cagebench("render " + cube + " --out " + (dir / "cube.jpg").string()), 2);
   EXPECT_FALSE(std::filesystem::exists(bad));
   EXPECT_FALSE(std::filesystem::exists(dir / "cube.jpg"));
+  // --grippers needs a scene (the grippers are the scene's).
+  EXPECT_EQ(run_cagebench("render " + cube + " --out " + bad + " --grippers"), 2);
+  EXPECT_FALSE(std::filesystem::exists(bad));
+}
+
+TEST(RenderCommand, GrippersFlagDrawsTheSynthesisedCage) {
+  const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_render_grippers";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
+  const std::string a = (dir / "a.png").string(), b = (dir / "b.png").string();
+  const std::string size = " --width 320 --height 240";
+  ASSERT_EQ(run_cagebench("render " + scene + " --grippers --out " + a + size), 0);
+  ASSERT_EQ(run_cagebench("render " + scene + " --grippers --out " + b + size), 0);
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(a.c_str(), &w, &h, &channels, 3);
+  ASSERT_NE(pixels, nullptr);
+  int gripper = 0;
+  for (int i = 0; i < w * h; ++i)
+    gripper += steel({pixels[3 * i], pixels[3 * i + 1], pixels[3 * i + 2]});
+  stbi_image_free(pixels);
+  EXPECT_GT(gripper, w * h / 100);
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(fa), {}),
+            std::string(std::istreambuf_iterator<char>(fb), {}));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
