@@ -81,6 +81,34 @@ TEST_F(Suite, WritesTablesImagesAndResults) {
   EXPECT_EQ(dumbbell["scene"], "dumbbell");
   EXPECT_EQ(dumbbell["loops"]["loops"][0]["certificate"]["verdict"], "caged");
   EXPECT_NE(reference_->find("dumbbell"), std::string::npos);
+  // Synthesis (both methods) and escape trials on the dumbbell only, as the suite asks.
+  EXPECT_TRUE(fs::exists(dir + "/cage_synthesis_pr2.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/escape_trials.csv"));
+  const auto& methods = dumbbell["synthesis"]["methods"];
+  ASSERT_EQ(methods.size(), 2u);
+  EXPECT_EQ(methods[0]["method"], "region");
+  EXPECT_EQ(methods[1]["method"], "loop");
+  for (const auto& m : methods) {
+    EXPECT_TRUE(m["caged"].get<bool>());
+    EXPECT_EQ(m["certificate"]["verdict"], "caged");
+    EXPECT_EQ(m["success_rate"], 1.0);
+    EXPECT_GE(m["attempts"].get<int>(), 1);
+  }
+  const auto& escape = dumbbell["escape"];
+  EXPECT_EQ(escape["configuration"], "certified cage");
+  EXPECT_EQ(escape["rigid"]["trials"], 2);
+  EXPECT_EQ(escape["rigid"]["escapes"], 0);  // the certified cage holds the rigid dumbbell
+  EXPECT_EQ(escape["deformable"]["trials"], 1);
+  EXPECT_EQ(escape["control_rigid"]["trials"], 2);
+  EXPECT_TRUE(dumbbell["images"]["grippers"].get<bool>());
+  const auto& queen = results["scenes"][1];
+  EXPECT_FALSE(queen.contains("synthesis"));
+  EXPECT_FALSE(queen.contains("escape"));
+  EXPECT_FALSE(queen["images"]["grippers"].get<bool>());
+  // The synthesis table has one row per method, the escape table one row.
+  const std::string synthesis = cage::read_file(dir + "/cage_synthesis_pr2.csv");
+  EXPECT_EQ(std::count(synthesis.begin(), synthesis.end(), '\n'), 3);
+  EXPECT_NE(synthesis.find("dumbbell,region,1,neck,1,1,"), std::string::npos) << synthesis;
 }
 
 TEST_F(Suite, SameSeedSameTables) {
@@ -116,6 +144,17 @@ TEST_F(Suite, CompareAndBadInput) {
   EXPECT_EQ(run_cagebench("suite " + kSuite + " --out " + *root_ + "/x --shard 3/2").exit_code, 2);
   EXPECT_EQ(run_cagebench("suite missing.suite.json --out " + *root_ + "/x").exit_code, 2);
   EXPECT_EQ(run_cagebench("table " + *root_ + "/nothing-here").exit_code, 2);
+  // Stage options are checked: a scene name the suite does not have, an unknown method.
+  const std::string scenes = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/";
+  const std::string bad = *root_ + "/bad.suite.json";
+  cage::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
+                                   "\"synthesis\": {\"scenes\": [\"queen\"]}}");
+  auto r2 = run_cagebench("suite " + bad + " --out " + *root_ + "/x");
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_NE(r2.err.find("synthesis.scenes[0]"), std::string::npos) << r2.err;
+  cage::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
+                                   "\"synthesis\": {\"methods\": [\"grasp\"]}}");
+  EXPECT_EQ(run_cagebench("suite " + bad + " --out " + *root_ + "/x").exit_code, 2);
 }
 
 }  // namespace
