@@ -96,6 +96,22 @@ TEST(SceneFiles, PackagedSuiteLoadsItsScenes) {
         << stage;
 }
 
+TEST(SceneFiles, SuiteStageOptionsAreRead) {
+  const Suite paper = load_suite((kScenes / "paper.suite.json").string());
+  EXPECT_EQ(paper.synthesis.methods, (std::vector<std::string>{"region", "loop"}));
+  EXPECT_EQ(paper.synthesis.seeds, 3);
+  EXPECT_EQ(paper.synthesis.scenes, (std::vector<std::string>{"queen", "monitor_two_hands"}));
+  EXPECT_EQ(paper.escape.trials, 8);
+  EXPECT_EQ(paper.escape.deformable_trials, 2);
+  EXPECT_TRUE(stage_runs_on(paper.escape.scenes, "queen"));
+  EXPECT_FALSE(stage_runs_on(paper.escape.scenes, "bear"));
+  EXPECT_TRUE(stage_runs_on({}, "bear"));
+  // Defaults without the keys.
+  const Suite quick_defaults = load_suite((kScenes / "default.suite.json").string());
+  EXPECT_EQ(quick_defaults.escape.sim_time, 1.0);
+  EXPECT_TRUE(quick_defaults.escape.control);
+}
+
 TEST(SceneFiles, BearIsFortyCentimetresTall) {
   const Scene scene = load_scene((kScenes / "bear.json").string());
   EXPECT_EQ(scene.object.mesh, "packaged:bear.off");
