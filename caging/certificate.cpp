@@ -144,8 +144,10 @@ double distance_to_polyline(const Vec3& p, const Polyline& path) {
 // feature's claim and a few fractions of it (cheap when the margin is clear); only when none is
 // proven is the distance computed from the triangles near each segment.
 double path_epsilon(const SurfaceQueries& object, const PathLinking& link, const Polyline& path,
-                    double claimed) {
-  return link.inside_object ? proven_path_epsilon(object, path, claimed) : 0;
+                    double claimed, const CertificateOptions& options, std::size_t index) {
+  if (!link.inside_object) return 0;
+  if (index < options.path_epsilons.size()) return options.path_epsilons[index];
+  return proven_path_epsilon(object, path, claimed);
 }
 
 // A proven lower bound on the distance from an end point inside the object to the surface: the
@@ -170,10 +172,15 @@ void finish(Certificate& c) {
 }  // namespace
 
 double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed) {
-  if (claimed > 0)
-    for (double fraction : {1.0, 0.75, 0.5, 0.25})
-      if (polyline_clear_of_surface(object, path, fraction * claimed, 1)) return fraction * claimed;
-  return polyline_surface_distance(object, path);
+  if (claimed > 0 && polyline_clear_of_surface(object, path, claimed, 6)) return claimed;
+  const double measured = polyline_surface_distance(object, path);
+  if (claimed > 0) {
+    for (double fraction : {0.98, 0.95, 0.9, 0.75, 0.5, 0.25}) {
+      if (fraction * claimed <= measured) break;
+      if (polyline_clear_of_surface(object, path, fraction * claimed, 6)) return fraction * claimed;
+    }
+  }
+  return measured;
 }
 
 Polyline close_with_augmentation(const Polyline& path, const Polyline& augmentation) {
@@ -191,7 +198,7 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
   const LoopFacts facts = check_loop(object, loop, c);
   c.paths.push_back(check_path(object, facts, "p", neck.path, options, c));
   PathLinking& p = c.paths.front();
-  p.epsilon = path_epsilon(object, p, neck.path, neck.epsilon);
+  p.epsilon = path_epsilon(object, p, neck.path, neck.epsilon, options, 0);
   c.ends_outside_S = p.u_outside_S && p.v_outside_S;
 
   const Vec3& u = neck.path.front();
@@ -214,7 +221,7 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
     theorem_2 = c.diam_S < c.d;
     const double tolerance =
         options.reach_tolerance > 0 ? options.reach_tolerance : 1e-3 * c.diam_S;
-    const ReachBound bound = facts.hull->reach_bound(facts.gamma, tolerance);
+    const ReachBound bound = facts.hull->reach_bound(facts.gamma, tolerance, c.d);
     c.reach_checked = true;
     c.rho = bound.upper;
     c.rho_lower = bound.lower;
@@ -251,8 +258,8 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   const LoopFacts facts = check_loop(object, loop, c);
   c.paths.push_back(check_path(object, facts, "p", fork.p, options, c));
   c.paths.push_back(check_path(object, facts, "p_prime", fork.p_prime, options, c));
-  c.paths[0].epsilon = path_epsilon(object, c.paths[0], fork.p, fork.epsilon);
-  c.paths[1].epsilon = path_epsilon(object, c.paths[1], fork.p_prime, fork.epsilon);
+  c.paths[0].epsilon = path_epsilon(object, c.paths[0], fork.p, fork.epsilon, options, 0);
+  c.paths[1].epsilon = path_epsilon(object, c.paths[1], fork.p_prime, fork.epsilon, options, 1);
   c.ends_outside_S = true;
   for (const PathLinking& link : c.paths)
     c.ends_outside_S = c.ends_outside_S && link.u_outside_S && link.v_outside_S;

@@ -21,8 +21,12 @@ enum class AugmentationMethod {
 
 struct CertificateOptions {
   AugmentationMethod augmentation = AugmentationMethod::ScaledHull;  // the other is the fallback
-  // rho(l) is bounded to within this (metres); 0 = 1e-3 * diam(S(l)).
+  // rho(l) is bounded to within this (metres); 0 = 1e-3 * diam(S(l)). Refinement also stops
+  // as soon as rho(l) < d or rho(l) >= d is settled.
   double reach_tolerance = 0;
+  // The paths' epsilon as proven_path_epsilon gave them for this feature (neck: {p}; fork:
+  // {p, p_prime}), to skip recomputing them for every loop; empty: computed.
+  std::vector<double> path_epsilons;
 };
 
 // One path of the feature (p, or p' of a double fork) and its linking with the loop.
@@ -82,9 +86,11 @@ struct Certificate {
   bool caged() const { return verdict == "caged"; }
 };
 
-// The epsilon a certificate uses for `path` when the path lies inside the object: `claimed`
-// (or 3/4, 1/2, 1/4 of it) when ball tests prove the path that clear of the surface, else the
-// path's measured distance to the surface. It depends on the path alone, not on the loop.
+// The epsilon a certificate uses for `path` when the path lies inside the object: `claimed` when
+// ball tests (pieces halved up to 6 times) prove the path that clear of the surface; otherwise
+// the larger of the path's measured distance to the surface and the largest of 0.98, 0.95, 0.9,
+// 3/4, 1/2, 1/4 times `claimed` that ball tests prove. It depends on the path alone, not on the
+// loop.
 double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed);
 
 // Certifies a neck caged by a loop (Theorem 2 for diam(S(l)) < d or the reach condition

@@ -338,7 +338,8 @@ double distance_to_segments(const Vec3& p, const std::vector<Segment>& segments)
   return std::sqrt(best);
 }
 
-ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double tolerance) const {
+ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double tolerance,
+                                 double decide) const {
   if (gamma.empty()) throw std::invalid_argument("reach_bound: no tool segments");
   const Impl& h = *impl_;
   const int dim = h.dimension;
@@ -391,10 +392,11 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
     }
   }
   const double tol = std::max(tolerance, 1e-12 * half);
-  constexpr std::size_t kMaxSamples = 4000000;  // the bound stays sound if refinement stops early
+  constexpr std::size_t kMaxSamples = 500000;  // the bound stays sound if refinement stops early
   while (!queue.empty() && result.samples < kMaxSamples) {
     const Cell cell = queue.top();
     if (cell.bound <= result.lower + tol) break;
+    if (decide > 0 && (cell.bound + slack < decide || result.lower >= decide)) break;
     queue.pop();
     const double child = 0.5 * cell.half;
     const int children = dim == 3 ? 8 : 4;

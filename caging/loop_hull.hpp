@@ -75,8 +75,11 @@ class LoopHull {
   // cubes (squares in the plane of a flat hull) covering S(l), using that dist(., gamma) is
   // 1-Lipschitz: every point of a cell with centre c and half-diagonal r is within r of c, so
   // dist <= dist(c) + r there. Cells that cannot meet S(l) are dropped; refinement stops when the
-  // bound is within `tolerance` of the best point found. `gamma` must not be empty.
-  ReachBound reach_bound(const std::vector<Segment>& gamma, double tolerance) const;
+  // bound is within `tolerance` of the best point found, or as soon as the question "is rho(l)
+  // below `decide`?" is settled: the upper bound falls below it or a point of S(l) reaches it
+  // (the bounds stay sound, only less tight). `gamma` must not be empty.
+  ReachBound reach_bound(const std::vector<Segment>& gamma, double tolerance,
+                         double decide = -1) const;
 
  private:
   struct Impl;

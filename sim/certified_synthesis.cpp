@@ -66,10 +66,11 @@ double closed_loop_diameter(const GripperModel& model) {
 }
 
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
-                         const CagingFeature& feature) {
+                         const CagingFeature& feature, const std::vector<double>& path_epsilons) {
   // rho(l) need only be told apart from d: a bound within 5 % of d decides rho(l) < d soundly
   // (the bound is an upper bound at any tolerance) and is far cheaper than the default.
   CertificateOptions options;
+  options.path_epsilons = path_epsilons;
   if (feature.kind == "neck") {
     options.reach_tolerance = 0.05 * feature.neck.d;
     return verify_neck(object, loop, feature.neck, options);
@@ -85,12 +86,16 @@ namespace {
 // is refused with that reason without the full certificate.
 LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeature& feature,
                                 std::vector<Certificate>& certificates) {
-  const double epsilon =
-      feature.kind == "neck"
-          ? proven_path_epsilon(object, feature.neck.path, feature.neck.epsilon)
-          : std::min(proven_path_epsilon(object, feature.fork.p, feature.fork.epsilon),
-                     proven_path_epsilon(object, feature.fork.p_prime, feature.fork.epsilon));
-  return [&object, &feature, &certificates, epsilon](const Loop& loop) {
+  std::vector<double> path_epsilons;
+  if (feature.kind == "neck") {
+    path_epsilons.push_back(proven_path_epsilon(object, feature.neck.path, feature.neck.epsilon));
+  } else {
+    path_epsilons.push_back(proven_path_epsilon(object, feature.fork.p, feature.fork.epsilon));
+    path_epsilons.push_back(
+        proven_path_epsilon(object, feature.fork.p_prime, feature.fork.epsilon));
+  }
+  const double epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
+  return [&object, &feature, &certificates, epsilon, path_epsilons](const Loop& loop) {
     const double gap = longest_gap(loop);
     if (gap >= epsilon) {
       Certificate refused;
@@ -105,7 +110,7 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
       certificates.push_back(refused);
       return false;
     }
-    certificates.push_back(certify_loop(object, loop, feature));
+    certificates.push_back(certify_loop(object, loop, feature, path_epsilons));
     return certificates.back().caged();
   };
 }

@@ -50,9 +50,11 @@ std::optional<CagingFeature> detect_caging_feature(const SurfaceMesh& object,
 // diam(S(l)) < d: a natural FeatureSearch::fork_min_d.
 double closed_loop_diameter(const GripperModel& model);
 
-// The certificate of `loop` for `feature`: verify_neck or verify_fork.
+// The certificate of `loop` for `feature`: verify_neck or verify_fork. `path_epsilons`, when
+// given, are the feature's paths' proven_path_epsilon values (CertificateOptions).
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
-                         const CagingFeature& feature);
+                         const CagingFeature& feature,
+                         const std::vector<double>& path_epsilons = {});
 
 enum class SynthesisMethod { kRegion, kLoop };
 

@@ -5,6 +5,7 @@
 #include <btBulletCollisionCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -29,6 +30,27 @@ Vec3 from_bt(const btVector3& p) {
   return Vec3(p.x(), p.y(), p.z());
 }
 
+// Separating-axis test of a triangle (given in the box's frame) against the box [-h, h]: true
+// when their interiors overlap (touching does not count). The 13 candidate axes are the box's
+// faces, the triangle's normal and the 9 edge-edge cross products.
+bool triangle_overlaps_box(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h) {
+  const std::array<Vec3, 3> edges{b - a, c - b, a - c};
+  std::array<Vec3, 13> axes;
+  std::size_t n = 0;
+  for (int k = 0; k < 3; ++k) axes[n++] = Vec3::Unit(k);
+  axes[n++] = edges[0].cross(edges[1]);
+  for (int k = 0; k < 3; ++k)
+    for (const Vec3& e : edges) axes[n++] = Vec3::Unit(k).cross(e);
+  for (const Vec3& axis : axes) {
+    if (axis.squaredNorm() < 1e-30) continue;
+    const double pa = axis.dot(a), pb = axis.dot(b), pc = axis.dot(c);
+    const double r =
+        h.x() * std::abs(axis.x()) + h.y() * std::abs(axis.y()) + h.z() * std::abs(axis.z());
+    if (std::min({pa, pb, pc}) >= r || std::max({pa, pb, pc}) <= -r) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 struct GripperWorld::Impl {
@@ -45,6 +67,8 @@ struct GripperWorld::Impl {
 
   std::vector<btScalar> vertices;
   std::vector<int> indices;
+  std::vector<Vec3> surface_vertices;  // world coordinates, double precision
+  std::vector<std::array<int, 3>> surface_faces;
   std::unique_ptr<btTriangleIndexVertexArray> mesh;
   std::unique_ptr<btBvhTriangleMeshShape> mesh_shape;
   btCollisionObject object;
@@ -66,6 +90,8 @@ struct GripperWorld::Impl {
     origin = box.center();
     ray_length = 2 * box.diagonal() + 1;
     first_object_vertex = surface.vertices.front();
+    surface_vertices = surface.vertices;
+    surface_faces = surface.faces;
     for (const Vec3& v : surface.vertices) {
       const Vec3 local = v - origin;
       vertices.insert(vertices.end(),
@@ -175,6 +201,34 @@ struct GripperWorld::Impl {
     return hit.hasHit() ? hit.m_closestHitFraction * ray_length : -1;
   }
 
+  // Does placed box i overlap a triangle of the object (exact separating-axis test in double
+  // precision on the triangles Bullet's tree finds near the box)?
+  bool box_meets_surface(std::size_t i) const {
+    struct Finder : btTriangleCallback {
+      const Impl* impl = nullptr;
+      const LinkBox* box = nullptr;
+      bool found = false;
+      void processTriangle(btVector3*, int, int triangle) override {
+        if (found) return;
+        const auto& f = impl->surface_faces[static_cast<std::size_t>(triangle)];
+        const Eigen::Matrix3d rt = box->rotation.transpose();
+        found = triangle_overlaps_box(rt * (impl->surface_vertices[f[0]] - box->center),
+                                      rt * (impl->surface_vertices[f[1]] - box->center),
+                                      rt * (impl->surface_vertices[f[2]] - box->center),
+                                      box->half_extents);
+      }
+    } finder;
+    finder.impl = this;
+    finder.box = &placed[i];
+    const Vec3 reach = placed[i].rotation.cwiseAbs() * placed[i].half_extents;
+    const Vec3 centre = placed[i].center - origin;
+    // Single-precision bounds, widened so that rounding never drops a triangle.
+    const Vec3 pad = Vec3::Constant(1e-5 * (1 + centre.cwiseAbs().maxCoeff()));
+    mesh_shape->processAllTriangles(&finder, to_bt(centre - reach - pad),
+                                    to_bt(centre + reach + pad));
+    return finder.found;
+  }
+
   bool overlaps_obstacle() const {
     for (const LinkBox& b : placed)
       for (const LinkBox& o : obstacles)
@@ -235,13 +289,8 @@ bool in_collision(GripperWorld& world, const GripperPose& pose) {
   GripperWorld::Impl& w = *world.impl_;
   w.place(pose);
   if (w.overlaps_obstacle()) return true;
-  std::vector<Contact> contacts;
-  for (std::size_t i = 0; i < w.boxes.size(); ++i) {
-    w.box_contacts(i, 0, contacts);
-    for (const Contact& c : contacts)
-      if (c.distance < 0) return true;
-    contacts.clear();
-  }
+  for (std::size_t i = 0; i < w.boxes.size(); ++i)
+    if (w.box_meets_surface(i)) return true;
   for (std::size_t i = 0; i < w.boxes.size(); ++i)
     if (w.enclosed(i)) return true;
   return false;

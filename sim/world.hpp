@@ -64,8 +64,8 @@ class GripperWorld {
 std::vector<Contact> contact_points(GripperWorld& world, const GripperPose& pose,
                                     double max_distance = 0);
 
-// True when some gripper box penetrates the object, lies wholly inside it, or overlaps an
-// obstacle box (set_obstacles).
+// True when some gripper box overlaps a triangle of the object (exact separating-axis test;
+// touching does not count), lies wholly inside it, or overlaps an obstacle box (set_obstacles).
 bool in_collision(GripperWorld& world, const GripperPose& pose);
 
 // The deepest penetration of any gripper box into the object (0 when none), from the manifolds.
