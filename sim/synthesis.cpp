@@ -270,6 +270,8 @@ SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approx
         continue;
       }
     }
+    for (std::size_t h = 0; h < targets.size(); ++h)
+      targets[h] = chord_middle(world, targets[h], v2[h]);
     if (attempt(world, v1, v2, targets, i, 0, verify, options, result)) break;
   }
   return result;

@@ -100,7 +100,8 @@ SynthesisResult region_based_synthesis(GripperWorld& world, const Polyline& p,
 
 // Algorithm 4: for each vertex v of the approximate closed loop `approximate` (first point not
 // repeated at the end), V1 = projection of the loop's centre of mass onto the plane of v, minus
-// v; V2 orthogonal to V1 in that plane; the gripper approaches the projected centre along V1.
+// v; V2 orthogonal to V1 in that plane; the gripper approaches along V1, aimed at the middle
+// of the object's chord along V2 through the projected centre (chord_middle).
 // The plane through v is parallel to the loop's least-squares plane: the plane of v and its two
 // neighbours, as the paper has it, is ill-conditioned where they are nearly collinear, which a
 // finely sampled surface loop mostly is. With two hands the second hand approaches from the

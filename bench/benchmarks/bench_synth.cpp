@@ -1,18 +1,20 @@
-// Certified cage synthesis per scene and method: the feature is detected once per scene, then
-// region-based synthesis (Algorithms 5, 6) with the neck / double-fork certificate as verifier
-// runs for seeds 1..20. Reported: the median wall time per certified cage (seconds, successful
-// seeds only), the success rate over the 20 seeds and the median number of attempts.
-// Loop-based synthesis (Algorithm 4) needs a surface loop and is not measured here.
+// Certified cage synthesis per scene and method: the candidate features are detected once per
+// scene (timed apart), then the region-based (Algorithms 5, 6) and loop-based (Algorithm 4)
+// methods run for seeds 1..20. Reported per scene and method: the median wall time per certified
+// cage (seconds, successful seeds only: approach, close and certify, every attempt), the success
+// rate over the 20 seeds and the median number of attempts. The bear is left out: no attempt
+// cages it with this gripper (docs/cli.md, synth), and every seed would exhaust its attempts.
 
 #include "caging/scene.hpp"
 #include "robots/gripper.hpp"
-#include "sim/certified_synthesis.hpp"
+#include "sim/scene_synthesis.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,37 +27,53 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void BM_RegionCertified(benchmark::State& state, const std::string& scene_name) {
-  const cage::Scene scene =
-      cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + scene_name + ".json");
-  const cage::SurfaceMesh mesh = cage::scene_object_mesh(scene);
-  cage::FeatureSearch search;
-  search.necks = scene.features.necks;
-  search.forks = scene.features.forks;
-  const auto feature = cage::detect_caging_feature(mesh, search);
-  if (!feature) {
+struct PreparedScene {
+  cage::Scene scene;
+  cage::SurfaceMesh mesh;
+  std::vector<cage::CagingFeature> features;
+  double features_ms = 0;
+};
+
+const cage::GripperModel& pr2() {
+  static const cage::GripperModel model = cage::load_gripper(cage::default_gripper_path());
+  return model;
+}
+
+const PreparedScene& prepared(const std::string& name) {
+  static std::map<std::string, PreparedScene> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  PreparedScene p;
+  p.scene = cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
+  p.mesh = cage::scene_object_mesh(p.scene);
+  const auto t0 = std::chrono::steady_clock::now();
+  p.features = cage::detect_caging_features(p.mesh, cage::scene_feature_search(p.scene, pr2()));
+  p.features_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return cache.emplace(name, std::move(p)).first->second;
+}
+
+void BM_Synthesis(benchmark::State& state, const std::string& scene_name,
+                  const std::string& method) {
+  const PreparedScene& p = prepared(scene_name);
+  if (p.features.empty()) {
     state.SkipWithError("no feature");
     return;
   }
-  const cage::GripperModel model = cage::load_gripper(cage::default_gripper_path());
-  cage::GripperWorld world(mesh, model);
-  const cage::SurfaceQueries queries(mesh);
   constexpr int kSeeds = 20;
   std::vector<double> seconds, attempts;
   for (auto _ : state) {
     seconds.clear();
     attempts.clear();
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      cage::SynthesisOptions options;
-      options.seed = static_cast<std::uint64_t>(seed);
-      options.hands = scene.grippers.front().hands;
-      const auto t0 = std::chrono::steady_clock::now();
-      const cage::CertifiedSynthesis s =
-          cage::region_certified_synthesis(world, queries, *feature, options);
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (s.result.caged) {
-        seconds.push_back(t);
-        attempts.push_back(static_cast<double>(s.result.attempts.size()));
+      cage::SceneSynthesisOptions options;
+      options.method = method;
+      options.seed = seed;
+      const cage::SceneSynthesis s =
+          cage::synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
+      if (s.synthesis.result.caged) {
+        seconds.push_back(s.synthesis_ms / 1000);
+        attempts.push_back(static_cast<double>(s.synthesis.result.attempts.size()));
       }
     }
   }
@@ -63,24 +81,25 @@ void BM_RegionCertified(benchmark::State& state, const std::string& scene_name) 
   state.counters["median_s_per_cage"] = median(seconds);
   state.counters["success_rate"] = rate;
   state.counters["median_attempts"] = median(attempts);
+  state.counters["features_ms"] = p.features_ms;
   std::printf(
-      "%s region: %zu/%d seeds caged (%.0f %%), median %.3f s per certified cage, median "
-      "%.0f attempts\n",
-      scene_name.c_str(), seconds.size(), kSeeds, 100 * rate, median(seconds), median(attempts));
+      "%s %s: %zu/%d seeds caged (%.0f %%), median %.3f s per certified cage, median %.0f "
+      "attempts (features %.0f ms, once)\n",
+      scene_name.c_str(), method.c_str(), seconds.size(), kSeeds, 100 * rate, median(seconds),
+      median(attempts), p.features_ms);
 }
 
-BENCHMARK_CAPTURE(BM_RegionCertified, dumbbell, std::string("dumbbell"))
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_RegionCertified, queen, std::string("queen"))
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_RegionCertified, bear_synth, std::string("bear_synth"))
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_RegionCertified, monitor_two_hands, std::string("monitor_two_hands"))
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
+#define SYNTH_BENCHMARK(scene, method)                                                         \
+  BENCHMARK_CAPTURE(BM_Synthesis, scene##_##method, std::string(#scene), std::string(#method)) \
+      ->Iterations(1)                                                                          \
+      ->Unit(benchmark::kSecond)
+
+SYNTH_BENCHMARK(dumbbell, region);
+SYNTH_BENCHMARK(dumbbell, loop);
+SYNTH_BENCHMARK(queen, region);
+SYNTH_BENCHMARK(queen, loop);
+SYNTH_BENCHMARK(monitor_two_hands, region);
+SYNTH_BENCHMARK(monitor_two_hands, loop);
 
 }  // namespace
 
