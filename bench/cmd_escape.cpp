@@ -1,5 +1,6 @@
-// `cagebench escape OBJECT --boxes BOXES.json --loop LOOP.json`: escape trials in Bullet with the
-// caging tools held fixed; optionally the same trials with the tools opened (a control).
+// `cagebench escape SCENE` (the scene's cage synthesised, certified or not) or `cagebench escape
+// OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
+// with the caging tools held fixed, and the same trials with the tools opened (a control).
 
 #include "bench/command.hpp"
 #include "bench/object_input.hpp"
@@ -8,6 +9,8 @@
 #include "caging/tet_mesh.hpp"
 #include "robots/gripper.hpp"
 #include "sim/escape.hpp"
+#include "sim/escape_scene.hpp"
+#include "sim/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -51,15 +54,6 @@ std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& j, const std::str
   return boxes;
 }
 
-std::vector<ObstacleBox> gripper_boxes(const GripperModel& model,
-                                       const std::vector<GripperPose>& poses) {
-  std::vector<ObstacleBox> boxes;
-  for (const GripperPose& pose : poses)
-    for (const LinkBox& b : link_boxes(model, pose))
-      boxes.push_back({b.center, b.rotation, b.half_extents});
-  return boxes;
-}
-
 // Gripper poses: a list, or {"grippers": [...]}; each {"palm": {"position": [x,y,z], "rotation":
 // [[row], [row], [row]]}, "phi": finger angle} (rotation optional, identity).
 std::vector<GripperPose> poses_from_json(const nlohmann::json& j, const GripperModel& model,
@@ -96,6 +90,10 @@ std::vector<GripperPose> poses_from_json(const nlohmann::json& j, const GripperM
   return poses;
 }
 
+double per_trial(double total, int trials) {
+  return trials > 0 ? total / trials : 0.0;
+}
+
 nlohmann::json report_json(const EscapeReport& r) {
   nlohmann::json trials = nlohmann::json::array();
   for (const TrialResult& t : r.results) {
@@ -111,6 +109,7 @@ nlohmann::json report_json(const EscapeReport& r) {
     }
     trials.push_back(jt);
   }
+  const int counted = r.trials - r.unstable;
   nlohmann::json j = {{"trials", r.trials},
                       {"escapes", r.escapes},
                       {"unstable", r.unstable},
@@ -123,6 +122,8 @@ nlohmann::json report_json(const EscapeReport& r) {
                       {"max_distance", r.max_distance},
                       {"sim_time", r.sim_time},
                       {"wall_time", r.wall_time},
+                      {"sim_time_per_trial", per_trial(r.sim_time, counted)},
+                      {"wall_time_per_trial", per_trial(r.wall_time, counted)},
                       {"escape_seeds", r.escape_seeds},
                       {"initial_overlap", r.initial_overlap},
                       {"results", trials}};
@@ -131,6 +132,7 @@ nlohmann::json report_json(const EscapeReport& r) {
     j["escapes_keeping_feature"] = r.escapes_keeping_feature;
     j["max_strain"] = r.max_strain;
     j["initial_wide_part"] = r.initial_wide_part;
+    j["min_wide_part"] = r.min_wide_part;
     j["soft_nodes"] = r.soft_nodes;
     j["soft_links"] = r.soft_links;
   } else {
@@ -146,14 +148,20 @@ void print_report(const std::string& title, const EscapeReport& r) {
     std::printf("\n  warning: %d surface vertices start inside the tools", r.initial_overlap);
   std::printf("\n  %s object, mass %.4g kg, size %.4g m, escape threshold %.4g m\n",
               r.deformable ? "deformable" : "rigid", r.mass, r.object_size, r.threshold);
-  std::printf("  largest distance from the loop %.4g m; simulated %.3g s in %.3g s wall (%.3g x)\n",
-              r.max_distance, r.sim_time, r.wall_time,
-              r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0);
+  const int counted = r.trials - r.unstable;
+  std::printf(
+      "  largest distance from the loop %.4g m; per trial simulated %.3g s in %.3g s wall "
+      "(%.3g x)\n",
+      r.max_distance, per_trial(r.sim_time, counted), per_trial(r.wall_time, counted),
+      r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0);
   if (r.deformable) {
-    std::printf(
-        "  %d of %d trials reached the minimum strain (largest strain %.3g); %d escapes "
-        "kept the feature; wide part at rest %.4g m\n",
-        r.deformed_trials, r.trials, r.max_strain, r.escapes_keeping_feature, r.initial_wide_part);
+    std::printf("  %d of %d trials reached the minimum strain (largest strain %.3g)",
+                r.deformed_trials, r.trials, r.max_strain);
+    if (r.escapes) std::printf("; %d escapes kept the feature", r.escapes_keeping_feature);
+    std::printf("\n");
+    if (r.initial_wide_part > 0)
+      std::printf("  smallest wide-part size %.4g m (%.4g m at rest)\n", r.min_wide_part,
+                  r.initial_wide_part);
     if (r.deformed_trials < r.trials)
       std::printf("  trials below the minimum strain do not count as deformable trials\n");
   }
@@ -162,21 +170,207 @@ void print_report(const std::string& title, const EscapeReport& r) {
       std::printf("  escape: seed %llu at %.3g s\n", (unsigned long long)t.seed, t.sim_time);
 }
 
+struct Options {
+  std::string object, boxes, open_boxes, loop, neck, fork, grippers, gripper;
+  bool open_gripper = false;
+  std::size_t loop_index = 0;
+  bool json = false, repair = false, no_control = false, open_in_place = false;
+  double cell_size = 0;
+  std::optional<std::uint64_t> replay, seed;
+  // Scene mode: the synthesis.
+  std::string method = "region";
+  int hands = 0;
+  std::int64_t synth_seed = -1;
+  int tries = 50;
+  EscapeOptions e;
+};
+
+// The deformable object's default cell size: three times the rigid default, so that the soft
+// body stays small enough to simulate (a few thousand tetrahedra).
+constexpr double kSoftCellFactor = 3;
+
+TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
+  TetOptions tet_options;
+  tet_options.cell_size =
+      cell_size > 0 ? cell_size : (deformable ? kSoftCellFactor : 1.0) * default_cell_size(mesh);
+  const TetMesh tets = tetrahedralize(mesh, tet_options);
+  return TetData{tets.vertices, tets.tets};
+}
+
+// One trial replayed, printed.
+int print_replay(const Options& o, const EscapeSetup& setup) {
+  const TrialResult t = run_escape_trial(setup, o.e, *o.replay);
+  EscapeReport r;
+  r.deformable = o.e.deformable;
+  r.results = {t};
+  const nlohmann::json jt = report_json(r)["results"][0];
+  if (o.json) {
+    std::cout << jt.dump(2) << '\n';
+  } else {
+    std::printf(
+        "replay of seed %llu: %s; largest distance from the loop %.4g m; "
+        "simulated %.3g s in %.3g s wall\n",
+        (unsigned long long)t.seed, t.escaped ? "escaped" : "no escape", t.max_distance, t.sim_time,
+        t.wall_time);
+    if (o.e.deformable)
+      std::printf("  largest strain %.3g, smallest wide part %.4g m, feature %s\n", t.max_strain,
+                  t.min_wide_part, t.kept_feature ? "kept" : "not kept");
+  }
+  return kExitOk;
+}
+
+// Exit code when the synthesis produced no configuration to test (no feature, or no attempt
+// reached the verifier): the input was fine, there is nothing to shake.
+constexpr int kExitNothingToTest = 3;
+
+std::string feature_text(const CagingFeature& f) {
+  char buffer[160];
+  const bool neck = f.kind == "neck";
+  std::snprintf(buffer, sizeof buffer, "%s (d %.4g m, epsilon %.4g m)", f.kind.c_str(),
+                neck ? f.neck.d : f.fork.d, neck ? f.neck.epsilon : f.fork.epsilon);
+  return buffer;
+}
+
+std::string reasons_text(const std::vector<std::string>& reasons) {
+  std::string text;
+  for (const std::string& why : reasons) text += (text.empty() ? "" : "; ") + why;
+  return text;
+}
+
+// `escape SCENE`: the scene's cage synthesised, then the trials on it and on it opened.
+int run_scene(const Options& o, const ObjectInput& object) {
+  const GripperModel model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
+  SceneSynthesisOptions so;
+  so.method = o.method;
+  so.hands = o.hands;
+  so.seed = o.synth_seed;
+  so.tries_per_edge = o.tries;
+  const SceneSynthesis synthesis = synthesize_scene(*object.scene, object.mesh, model, so);
+  const EscapeConfiguration config = escape_configuration(synthesis);
+  nlohmann::json j = {{"object", object.name}, {"synthesis", to_json(model, synthesis)}};
+  j["certified"] = config.certified;
+  j["configuration"] =
+      config.certified ? "certified cage" : (config.poses.empty() ? "none" : "uncertified");
+  if (config.certificate) {
+    j["verdict"] = config.certificate->verdict;
+    j["theorem"] = config.certificate->theorem;
+    j["reasons"] = config.certificate->reasons;
+    j["attempt"] = config.attempt;
+  }
+  if (!o.json) {
+    std::printf("%s: %s method, %d hand(s), synthesis seed %llu\n", object.name.c_str(),
+                synthesis.method.c_str(), synthesis.hands, (unsigned long long)synthesis.seed);
+    if (config.feature) std::printf("  feature: %s\n", feature_text(*config.feature).c_str());
+    if (config.certified)
+      std::printf("  certified cage: verdict %s by %s\n", config.certificate->verdict.c_str(),
+                  config.certificate->theorem.c_str());
+    else if (config.certificate)
+      std::printf(
+          "  NOT certified: no attempt certified; testing attempt %d, the last verified one "
+          "(verdict %s by %s: %s)\n",
+          config.attempt + 1, config.certificate->verdict.c_str(),
+          config.certificate->theorem.c_str(), reasons_text(config.certificate->reasons).c_str());
+  }
+  if (config.poses.empty()) {
+    if (o.json)
+      std::cout << j.dump(2) << '\n';
+    else
+      std::printf("  nothing to test: %s\n", synthesis.features.empty()
+                                                 ? "no neck and no double fork found"
+                                                 : "no attempt reached the verifier");
+    return kExitNothingToTest;
+  }
+  const TetData tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
+  EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);
+  if (o.replay) return print_replay(o, setup);
+  j["tets"] = tets.tets.size();
+  const EscapeReport caged = run_escape_trials(setup, o.e);
+  j["caged"] = report_json(caged);
+  std::optional<EscapeReport> control;
+  if (!o.no_control) {
+    setup.obstacles = gripper_obstacles(
+        model, o.open_in_place ? opened(model, config.poses) : released(model, config.poses));
+    control = run_escape_trials(setup, o.e);
+    j["opened"] = report_json(*control);
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::printf("  %zu tetrahedra, trial seed %llu\n", tets.tets.size(),
+                (unsigned long long)o.e.seed);
+    print_report(config.certified ? "certified cage" : "uncertified configuration", caged);
+    if (control)
+      print_report(o.open_in_place || config.poses.size() == 1
+                       ? "grippers opened (control)"
+                       : "first gripper opened, the others let go (control)",
+                   *control);
+  }
+  return kExitOk;
+}
+
+// `escape OBJECT --boxes/--grippers`: the tools as given.
+int run_files(const Options& o, const ObjectInput& object) {
+  EscapeSetup setup;
+  setup.object = object.mesh;
+  setup.tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
+  std::optional<GripperModel> model;
+  std::vector<GripperPose> poses;
+  if (!o.grippers.empty()) {
+    model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
+    poses = poses_from_json(read_json_file(o.grippers), *model, o.grippers);
+    setup.obstacles = gripper_obstacles(*model, poses);
+  } else {
+    setup.obstacles = boxes_from_json(read_json_file(o.boxes), o.boxes);
+  }
+  if (!o.loop.empty())
+    setup.loop = loop_from_json(read_json_file(o.loop), o.loop, o.loop_index);
+  else if (poses.size() == 1)
+    setup.loop = caging_loop(*model, poses[0]);
+  else
+    throw InputError("escape: give the caging loop with --loop");
+  if (!o.neck.empty()) {
+    const Neck neck = neck_from_json(read_json_file(o.neck), o.neck);
+    setup.features.push_back(KeptFeature{neck.path, neck.epsilon, neck.d});
+  }
+  if (!o.fork.empty()) {
+    const DoubleFork fork = fork_from_json(read_json_file(o.fork), o.fork);
+    setup.features.push_back(KeptFeature{fork.p, fork.epsilon, 0});
+    setup.features.push_back(KeptFeature{fork.p_prime, fork.epsilon, 0});
+  }
+  if (o.e.deformable && setup.features.empty())
+    std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
+  if (o.replay) return print_replay(o, setup);
+  const EscapeReport caged = run_escape_trials(setup, o.e);
+  nlohmann::json j = {
+      {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", report_json(caged)}};
+  std::optional<EscapeReport> control;
+  if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper)) {
+    EscapeSetup open_setup = setup;
+    open_setup.obstacles = o.open_gripper
+                               ? gripper_obstacles(*model, opened(*model, poses))
+                               : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
+    control = run_escape_trials(open_setup, o.e);
+    j["opened"] = report_json(*control);
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::printf("%s: %zu tetrahedra\n", object.name.c_str(), setup.tets.tets.size());
+    print_report("tools as given", caged);
+    if (control) print_report("tools opened (control)", *control);
+  }
+  return kExitOk;
+}
+
 const CommandRegistration registration{Command{
     "escape",
-    "Escape trials in Bullet: the tools fixed, the object pushed at random; rigid or deformable.",
+    "Escape trials in Bullet: the scene's synthesised cage (or given tools) fixed, the object "
+    "pushed at random; rigid or deformable; opened-gripper control.",
     60, [](CLI::App& app) {
-      struct Options {
-        std::string object, boxes, open_boxes, loop, neck, fork, grippers, gripper;
-        bool open_gripper = false;
-        std::size_t loop_index = 0;
-        bool json = false, repair = false;
-        double cell_size = 0;
-        std::optional<std::uint64_t> replay;
-        EscapeOptions e;
-      };
       auto o = std::make_shared<Options>();
-      app.add_option("OBJECT", o->object, "Mesh file or scene (*.json)")->required();
+      app.add_option("OBJECT", o->object,
+                     "Scene (*.json: its cage is synthesised) or mesh file with --boxes/--grippers")
+          ->required();
       auto* boxes = app.add_option("--boxes", o->boxes, "Caging tools: boxes JSON (docs/cli.md)");
       auto* grippers = app.add_option("--grippers", o->grippers,
                                       "Caging tools: gripper poses JSON (docs/cli.md)")
@@ -193,8 +387,25 @@ const CommandRegistration registration{Command{
       app.add_option("--fork", o->fork, "Double fork JSON: the feature a deformable object keeps");
       app.add_option("--open-boxes", o->open_boxes,
                      "Control: the tools opened (boxes JSON); the same trials are run with them");
+      app.add_flag("--no-control", o->no_control,
+                   "Skip the opened-gripper control (a scene runs it by default)");
+      app.add_flag("--open-in-place", o->open_in_place,
+                   "Scene control: open every gripper where it is (default: the first opened, "
+                   "the others let go)");
+      app.add_option("--method", o->method,
+                     "Scene synthesis: region (Algorithms 5, 6) or loop (Algorithm 4)")
+          ->check(CLI::IsMember({"region", "loop"}));
+      app.add_option("--hands", o->hands, "Scene synthesis: 1 or 2 grippers (default: the scene's)")
+          ->check(CLI::IsMember({1, 2}));
+      app.add_option("--synth-seed", o->synth_seed,
+                     "Scene synthesis: random seed (default: the scene's)")
+          ->check(CLI::NonNegativeNumber);
+      app.add_option("--tries", o->tries, "Scene synthesis: approach directions per edge")
+          ->check(CLI::PositiveNumber);
       app.add_option("--trials", o->e.trials, "Number of trials")->check(CLI::PositiveNumber);
-      app.add_option("--seed", o->e.seed, "Global seed (trial i uses a seed mixed from it and i)");
+      app.add_option("--seed", o->seed,
+                     "Global trial seed (trial i uses a seed mixed from it and i); default: the "
+                     "scene's seed, else 1");
       app.add_option("--replay", o->replay, "Run only the trial with this trial seed");
       app.add_flag("--deformable", o->e.deformable, "Soft body from the tetrahedral mesh");
       app.add_option("--sim-time", o->e.sim_time, "Simulated seconds per trial")
@@ -212,89 +423,19 @@ const CommandRegistration registration{Command{
       app.add_flag(
           "--soft-wide-parts", [o](std::int64_t) { o->e.keep_wide_parts = false; },
           "Control: do not keep the neck's wide parts (outside the deformation class)");
-      app.add_option("--cell-size", o->cell_size, "Tetrahedral mesh cell size (m; 0 = default)");
+      app.add_option(
+          "--cell-size", o->cell_size,
+          "Tetrahedral mesh cell size (m; 0 = default: 1/70 of the bounding-box diagonal, "
+          "rigid; 3/70 deformable)");
       app.add_flag("--repair", o->repair, "Repair the mesh first");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
         const ObjectInput object = load_object_argument(o->object, o->repair);
-        EscapeSetup setup;
-        setup.object = object.mesh;
-        TetOptions tet_options;
-        tet_options.cell_size = o->cell_size;
-        const TetMesh tets = tetrahedralize(object.mesh, tet_options);
-        setup.tets = TetData{tets.vertices, tets.tets};
-        std::optional<GripperModel> model;
-        std::vector<GripperPose> poses;
-        if (!o->grippers.empty()) {
-          model = load_gripper(o->gripper.empty() ? default_gripper_path() : o->gripper);
-          poses = poses_from_json(read_json_file(o->grippers), *model, o->grippers);
-          setup.obstacles = gripper_boxes(*model, poses);
-        } else if (!o->boxes.empty()) {
-          setup.obstacles = boxes_from_json(read_json_file(o->boxes), o->boxes);
-        } else {
-          throw InputError("escape: give the caging tools with --boxes or --grippers");
-        }
-        if (!o->loop.empty())
-          setup.loop = loop_from_json(read_json_file(o->loop), o->loop, o->loop_index);
-        else if (poses.size() == 1)
-          setup.loop = caging_loop(*model, poses[0]);
-        else
-          throw InputError("escape: give the caging loop with --loop");
-        if (!o->neck.empty()) {
-          const Neck neck = neck_from_json(read_json_file(o->neck), o->neck);
-          setup.features.push_back(KeptFeature{neck.path, neck.epsilon, neck.d});
-        }
-        if (!o->fork.empty()) {
-          const DoubleFork fork = fork_from_json(read_json_file(o->fork), o->fork);
-          setup.features.push_back(KeptFeature{fork.p, fork.epsilon, 0});
-          setup.features.push_back(KeptFeature{fork.p_prime, fork.epsilon, 0});
-        }
-        if (o->e.deformable && setup.features.empty())
-          std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
-        if (o->replay) {
-          const TrialResult t = run_escape_trial(setup, o->e, *o->replay);
-          EscapeReport r;
-          r.deformable = o->e.deformable;
-          r.results = {t};
-          const nlohmann::json jt = report_json(r)["results"][0];
-          if (o->json) {
-            std::cout << jt.dump(2) << '\n';
-          } else {
-            std::printf(
-                "replay of seed %llu: %s; largest distance from the loop %.4g m; "
-                "simulated %.3g s in %.3g s wall\n",
-                (unsigned long long)t.seed, t.escaped ? "escaped" : "no escape", t.max_distance,
-                t.sim_time, t.wall_time);
-            if (o->e.deformable)
-              std::printf("  largest strain %.3g, smallest wide part %.4g m, feature %s\n",
-                          t.max_strain, t.min_wide_part, t.kept_feature ? "kept" : "not kept");
-          }
-          return kExitOk;
-        }
-        const EscapeReport caged = run_escape_trials(setup, o->e);
-        nlohmann::json j = {
-            {"object", object.name}, {"tets", tets.tets.size()}, {"caged", report_json(caged)}};
-        std::optional<EscapeReport> opened;
-        if (!o->open_boxes.empty() || o->open_gripper) {
-          EscapeSetup open_setup = setup;
-          if (o->open_gripper) {
-            std::vector<GripperPose> open = poses;
-            for (GripperPose& pose : open) pose.phi = model->phi_max;
-            open_setup.obstacles = gripper_boxes(*model, open);
-          } else {
-            open_setup.obstacles = boxes_from_json(read_json_file(o->open_boxes), o->open_boxes);
-          }
-          opened = run_escape_trials(open_setup, o->e);
-          j["opened"] = report_json(*opened);
-        }
-        if (o->json) {
-          std::cout << j.dump(2) << '\n';
-        } else {
-          std::printf("%s: %zu tetrahedra\n", object.name.c_str(), tets.tets.size());
-          print_report("tools as given", caged);
-          if (opened) print_report("tools opened (control)", *opened);
-        }
-        return kExitOk;
+        const bool files = !o->boxes.empty() || !o->grippers.empty();
+        if (!files && !object.scene)
+          throw InputError("escape: give a scene, or the caging tools with --boxes or --grippers");
+        o->e.seed = o->seed ? *o->seed : (files || !object.scene ? 1 : object.scene->seed);
+        return files ? run_files(*o, object) : run_scene(*o, object);
       };
     }}};
 

@@ -184,12 +184,63 @@ MassProperties mass_properties(const std::vector<Vec3>& nodes,
   return m;
 }
 
+// Mass properties of point masses `mass[i]` at nodes[i] for i in `ids`, each spread over a ball
+// of radius `spread` (so that a row of nodes still has an invertible inertia).
+MassProperties point_mass_properties(const std::vector<Vec3>& nodes,
+                                     const std::vector<double>& mass, const std::vector<int>& ids,
+                                     double spread) {
+  MassProperties m;
+  for (int i : ids) {
+    m.mass += mass[i];
+    m.com += mass[i] * nodes[i];
+  }
+  m.com /= m.mass;
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  for (int i : ids) {
+    const Vec3 d = nodes[i] - m.com;
+    inertia += mass[i] * ((d.squaredNorm() + 0.4 * spread * spread) * Eigen::Matrix3d::Identity() -
+                          d * d.transpose());
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(inertia);
+  m.principal = eigen.eigenvectors();
+  if (m.principal.determinant() < 0) m.principal.col(2) = -m.principal.col(2);
+  m.moments = eigen.eigenvalues();
+  return m;
+}
+
+// How far from a kept feature's path the soft body's nodes are anchored to its core: its
+// thickness, grown by factors of 1.25 until every point of the path (sampled at `spacing`) has
+// a node that close, so that a mesh coarser than the tube still holds the path all along.
+double anchor_reach(const std::vector<Vec3>& nodes, const KeptFeature& f, double spacing) {
+  if (!(f.thickness > 0) || f.path.empty()) return f.thickness;
+  std::vector<Vec3> samples;
+  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+    const int n = std::max(1, int(std::ceil((f.path[k + 1] - f.path[k]).norm() / spacing)));
+    for (int j = 0; j < n; ++j) samples.push_back(f.path[k] + (f.path[k + 1] - f.path[k]) * j / n);
+  }
+  samples.push_back(f.path.back());
+  double needed = 0;  // the largest distance from a sample to its nearest node
+  for (const Vec3& x : samples) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Vec3& v : nodes) nearest = std::min(nearest, (v - x).norm());
+    needed = std::max(needed, nearest);
+  }
+  double reach = f.thickness;
+  while (reach < needed) reach *= 1.25;
+  return reach;
+}
+
 // Convex pieces of a rigid body: its tets clustered by centroid into cubic cells of edge `cell`
 // (an ordered map: deterministic); each piece is the convex hull of a cluster's vertices, given
 // in the body frame. Each hull covers its cluster; it exceeds the solid only where the surface
 // is concave inside a cell, by less than the cell size.
+struct Capsule {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // axis end points (equal: a sphere)
+  double radius = 0;
+};
 struct Pieces {
   std::vector<std::vector<Vec3>> hulls;
+  std::vector<Capsule> capsules;
   double min_extent = std::numeric_limits<double>::infinity();
 };
 
@@ -216,6 +267,26 @@ Pieces convex_pieces(const std::vector<Vec3>& nodes, const std::vector<std::arra
   return pieces;
 }
 
+// The kept feature itself as capsules in the body frame of `m`: the tube of radius `thickness`
+// around every segment of `path`, and balls of radius `end_radius` at its two ends (when > 0).
+Pieces feature_pieces(const KeptFeature& f, bool wide_parts, const MassProperties& m) {
+  Pieces pieces;
+  auto body = [&](const Vec3& x) -> Vec3 { return m.principal.transpose() * (x - m.com); };
+  if (f.thickness > 0) {
+    for (std::size_t k = 0; k + 1 < f.path.size(); ++k)
+      pieces.capsules.push_back({body(f.path[k]), body(f.path[k + 1]), f.thickness});
+    if (f.path.size() == 1)
+      pieces.capsules.push_back({body(f.path[0]), body(f.path[0]), f.thickness});
+    pieces.min_extent = 2 * f.thickness;
+  }
+  if (wide_parts && f.end_radius > 0 && !f.path.empty()) {
+    for (const Vec3& end : {f.path.front(), f.path.back()})
+      pieces.capsules.push_back({body(end), body(end), f.end_radius});
+    pieces.min_extent = std::min(pieces.min_extent, 2 * f.end_radius);
+  }
+  return pieces;
+}
+
 // Everything a trial needs that does not depend on the trial: computed once, shared read-only.
 struct Prepared {
   // Solid
@@ -238,8 +309,9 @@ struct Prepared {
   std::vector<double> rest_length;
   double median_edge = 0;
   std::vector<char> stiff_edge;
-  // A kept feature's core: a rigid body (its tets as convex pieces) to which the soft body's
-  // nodes inside the core are anchored.
+  // A kept feature's core: a rigid body shaped as the feature (the tube around its path, the
+  // balls of its wide parts) to which the soft body's nodes inside it are anchored; it carries
+  // those nodes' mass.
   struct Region {
     std::vector<int> nodes;
     MassProperties mass;
@@ -364,35 +436,39 @@ Prepared prepare(const EscapeSetup& s, const EscapeOptions& o) {
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j) edge_set.insert({std::min(t[i], t[j]), std::max(t[i], t[j])});
   p.edges.assign(edge_set.begin(), edge_set.end());
-  std::vector<char> in_region(p.nodes.size(), 0);
-  for (const KeptFeature& f : s.features) {
-    Prepared::Region region;
-    for (int i = 0; i < int(p.nodes.size()); ++i) {
-      const Vec3& x = p.nodes[i];
-      const bool core = f.thickness > 0 && distance_to_polyline(x, f.path) <= f.thickness;
-      const bool wide = o.keep_wide_parts && f.end_radius > 0 && !f.path.empty() &&
-                        ((x - f.path.front()).norm() <= f.end_radius ||
-                         (x - f.path.back()).norm() <= f.end_radius);
-      if (core || wide) region.nodes.push_back(i);
-    }
-    std::vector<char> member(p.nodes.size(), 0);
-    for (int i : region.nodes) member[i] = 1;
-    std::vector<std::array<int, 4>> core_tets;
-    for (const auto& t : p.tets)
-      if (member[t[0]] && member[t[1]] && member[t[2]] && member[t[3]]) core_tets.push_back(t);
-    for (int i : region.nodes) in_region[i] = 1;
-    if (core_tets.empty()) continue;  // too thin for a core body: stiff links only
-    region.mass = mass_properties(p.nodes, core_tets, o.density);
-    region.pieces = convex_pieces(p.nodes, core_tets, region.mass, cell);
-    p.regions.push_back(std::move(region));
-  }
-  for (const auto& e : p.edges) {
-    p.rest_length.push_back((p.nodes[e[0]] - p.nodes[e[1]]).norm());
-    p.stiff_edge.push_back(in_region[e[0]] && in_region[e[1]] ? 1 : 0);
-  }
+  for (const auto& e : p.edges) p.rest_length.push_back((p.nodes[e[0]] - p.nodes[e[1]]).norm());
   std::vector<double> sorted = p.rest_length;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   p.median_edge = sorted[sorted.size() / 2];
+  // The kept features together form one core (a double fork's two paths cross).
+  std::vector<char> in_region(p.nodes.size(), 0);
+  for (const KeptFeature& f : s.features) {
+    const double reach = anchor_reach(p.nodes, f, p.median_edge);
+    for (int i = 0; i < int(p.nodes.size()); ++i) {
+      const Vec3& x = p.nodes[i];
+      const bool core = f.thickness > 0 && distance_to_polyline(x, f.path) <= reach;
+      const bool wide = o.keep_wide_parts && f.end_radius > 0 && !f.path.empty() &&
+                        ((x - f.path.front()).norm() <= f.end_radius ||
+                         (x - f.path.back()).norm() <= f.end_radius);
+      if (core || wide) in_region[i] = 1;
+    }
+  }
+  Prepared::Region region;
+  for (int i = 0; i < int(p.nodes.size()); ++i)
+    if (in_region[i]) region.nodes.push_back(i);
+  if (!region.nodes.empty()) {  // else too thin to hold a node: nothing to anchor
+    std::vector<double> core_mass(p.nodes.size(), 0.0);
+    for (int i : region.nodes) core_mass[i] = (1 - kAnchoredMassFraction) * p.node_mass[i];
+    region.mass = point_mass_properties(p.nodes, core_mass, region.nodes, 0.5 * p.median_edge);
+    for (const KeptFeature& f : s.features) {
+      const Pieces pieces = feature_pieces(f, o.keep_wide_parts, region.mass);
+      region.pieces.capsules.insert(region.pieces.capsules.end(), pieces.capsules.begin(),
+                                    pieces.capsules.end());
+      region.pieces.min_extent = std::min(region.pieces.min_extent, pieces.min_extent);
+    }
+    if (!region.pieces.capsules.empty()) p.regions.push_back(std::move(region));
+  }
+  for (const auto& e : p.edges) p.stiff_edge.push_back(in_region[e[0]] && in_region[e[1]] ? 1 : 0);
   std::vector<char> on_boundary(p.nodes.size(), 0);
   for (const auto& f : p.boundary_faces)
     for (int v : f) on_boundary[v] = 1;
@@ -459,7 +535,7 @@ struct Obstacles {
 // A dynamic rigid body made of convex hulls; owns its shapes.
 struct RigidCompound {
   btCompoundShape compound{true};
-  std::vector<std::unique_ptr<btConvexHullShape>> hulls;
+  std::vector<std::unique_ptr<btConvexShape>> hulls;
   std::unique_ptr<btRigidBody> body;
   RigidCompound(const MassProperties& m, const Pieces& pieces, double margin, double friction) {
     btTransform identity;
@@ -471,6 +547,20 @@ struct RigidCompound {
       hull->setMargin(btScalar(margin));
       compound.addChildShape(identity, hull.get());
       hulls.push_back(std::move(hull));
+    }
+    for (const Capsule& c : pieces.capsules) {
+      const Vec3 axis = c.b - c.a;
+      std::unique_ptr<btConvexShape> shape;
+      if (axis.norm() > 1e-12)
+        shape = std::make_unique<btCapsuleShape>(btScalar(c.radius), btScalar(axis.norm()));
+      else
+        shape = std::make_unique<btSphereShape>(btScalar(c.radius));
+      const Eigen::Matrix3d rotation =
+          axis.norm() > 1e-12
+              ? Eigen::Quaterniond::FromTwoVectors(Vec3::UnitY(), axis).toRotationMatrix()
+              : Eigen::Matrix3d::Identity();
+      compound.addChildShape(btTransform(bt_basis(rotation), bt(0.5 * (c.a + c.b))), shape.get());
+      hulls.push_back(std::move(shape));
     }
     btRigidBody::btRigidBodyConstructionInfo info(btScalar(m.mass), nullptr, &compound,
                                                   bt(m.moments));
@@ -734,6 +824,7 @@ EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& op
   report.soft_links = int(p.edges.size());
   report.initial_wide_part = p.initial_wide_part;
   report.initial_overlap = p.initial_overlap;
+  report.min_wide_part = p.initial_wide_part;
   report.results.resize(options.trials);
   tbb::parallel_for(0, options.trials, [&](int i) {
     report.results[i] = run_prepared(p, setup, options, trial_seed(options.seed, i));
@@ -751,6 +842,8 @@ EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& op
     if (r.deformed) ++report.deformed_trials;
     report.max_distance = std::max(report.max_distance, r.max_distance);
     report.max_strain = std::max(report.max_strain, r.max_strain);
+    if (options.deformable && !p.wide_parts.empty())
+      report.min_wide_part = std::min(report.min_wide_part, r.min_wide_part);
     report.sim_time += r.sim_time;
     report.wall_time += r.wall_time;
   }

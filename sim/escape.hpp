@@ -116,6 +116,7 @@ struct EscapeReport {
   int rigid_pieces = 0;                // convex pieces of the rigid body
   int soft_nodes = 0, soft_links = 0;  // soft body size
   double initial_wide_part = 0;        // deformable: smallest wide-part size at rest
+  double min_wide_part = 0;            // deformable: smallest wide-part size in any trial
   int initial_overlap = 0;  // surface vertices inside a tool at the start (tools penetrate)
   double max_distance = 0;  // over all trials
   double max_strain = 0;    // over all trials

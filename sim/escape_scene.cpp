@@ -16,11 +16,39 @@ std::vector<GripperPose> opened(const GripperModel& model, std::vector<GripperPo
   return poses;
 }
 
+std::vector<GripperPose> released(const GripperModel& model, std::vector<GripperPose> poses) {
+  if (poses.size() > 1) poses.resize(1);
+  return opened(model, std::move(poses));
+}
+
 std::vector<KeptFeature> kept_features(const CagingFeature& feature) {
   if (feature.kind == "neck")
     return {KeptFeature{feature.neck.path, feature.neck.epsilon, feature.neck.d}};
   return {KeptFeature{feature.fork.p, feature.fork.epsilon, 0},
           KeptFeature{feature.fork.p_prime, feature.fork.epsilon, 0}};
+}
+
+EscapeConfiguration escape_configuration(const SceneSynthesis& synthesis) {
+  EscapeConfiguration c;
+  const CertifiedSynthesis& s = synthesis.synthesis;
+  if (s.result.caged) {
+    c.certified = true;
+    c.poses = s.result.poses;
+    c.feature = synthesis.feature();
+    c.certificate = &s.certificate;
+    return c;
+  }
+  for (std::size_t i = s.result.attempts.size(); i-- > 0;) {
+    if (i >= s.certificate_of.size() || s.certificate_of[i] < 0) continue;
+    c.attempt = int(i);
+    c.poses = s.result.attempts[i].poses;
+    c.certificate = &s.certificates[s.certificate_of[i]];
+    const std::size_t site = s.result.attempts[i].site;
+    c.feature = site < s.site_feature.size() ? &synthesis.features[s.site_feature[site]]
+                                             : synthesis.feature();
+    break;
+  }
+  return c;
 }
 
 EscapeSetup synthesis_escape_setup(const SurfaceMesh& object, const TetData& tets,
@@ -29,27 +57,12 @@ EscapeSetup synthesis_escape_setup(const SurfaceMesh& object, const TetData& tet
   EscapeSetup setup;
   setup.object = object;
   setup.tets = tets;
-  const CertifiedSynthesis& s = synthesis.synthesis;
-  std::vector<GripperPose> poses = s.result.poses;
-  const CagingFeature* feature = synthesis.feature();
-  if (!s.result.caged) {
-    // The last attempt that reached the verifier: a complete configuration that did not certify.
-    poses.clear();
-    for (std::size_t i = s.result.attempts.size(); i-- > 0;)
-      if (s.certificate_of.size() > i && s.certificate_of[i] >= 0) {
-        poses = s.result.attempts[i].poses;
-        const std::size_t site = s.result.attempts[i].site;
-        if (site < s.site_feature.size()) feature = &synthesis.features[s.site_feature[site]];
-        break;
-      }
-  }
-  if (poses.empty()) return setup;
-  setup.obstacles = gripper_obstacles(model, open_grippers ? opened(model, poses) : poses);
-  // The loop is that of the configuration as synthesised: an opened gripper is measured against
-  // the loop it was meant to hold.
-  setup.loop =
-      poses.size() == 1 ? caging_loop(model, poses[0]) : two_hand_loop(model, poses[0], poses[1]);
-  if (feature) setup.features = kept_features(*feature);
+  const EscapeConfiguration c = escape_configuration(synthesis);
+  if (c.poses.empty()) return setup;
+  setup.obstacles = gripper_obstacles(model, open_grippers ? released(model, c.poses) : c.poses);
+  setup.loop = c.poses.size() == 1 ? caging_loop(model, c.poses[0])
+                                   : two_hand_loop(model, c.poses[0], c.poses[1]);
+  if (c.feature) setup.features = kept_features(*c.feature);
   return setup;
 }
 
