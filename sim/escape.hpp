@@ -30,7 +30,7 @@ struct TetData {
 };
 
 // A feature that the deformable object keeps (Definitions 16, 17, 19): material within
-// `thickness` of `path` is stiffened (the thickness-preserving core), and material within
+// `thickness` of `path` moves rigidly (the thickness-preserving core), and material within
 // `end_radius` of the path's two end points too (the wide parts of a neck, whose size must stay at
 // least end_radius). A neck is {path, epsilon, d}; each path of a double fork is {p, epsilon, 0}.
 struct KeptFeature {
@@ -69,9 +69,12 @@ struct EscapeOptions {
   double piece_size = 0;
   // Deformable object (soft body from the tet mesh, links along tet edges).
   bool deformable = false;
-  // The material of a kept feature becomes a rigid core body (its tets as convex pieces) to
-  // which the soft body's nodes inside it are anchored; a feature too thin to hold a whole tet
-  // gets feature_stiffness links only.
+  // The kept features become one rigid core body shaped as them (capsules of radius thickness
+  // along each path, balls of radius end_radius at a neck's ends), carrying the mass of the
+  // soft body's nodes inside it, which are anchored to it. Nodes are anchored out to the
+  // thickness, or farther (by factors of 1.25) where a mesh coarser than the tube has no node
+  // that close to the path, so the core holds the soft body all along the path. Links between
+  // anchored nodes get feature_stiffness.
   double stiffness = 0.05;         // link stiffness (0..1] of ordinary material
   double feature_stiffness = 1.0;  // link stiffness between nodes inside a kept feature
   bool keep_wide_parts = true;     // false: the wide parts are ordinary material (a control)

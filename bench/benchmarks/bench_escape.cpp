@@ -1,70 +1,116 @@
-// Escape trials of the dumbbell scene (R = 0.05, r = 0.015, L = 0.1; ring of eight boxes of inner
-// radius 0.025 around the bar, or 0.06 opened): simulated-to-wall time ratio per trial, rigid and
-// soft. Trials per run: CAGEBENCH_ESCAPE_TRIALS (default 16; the acceptance runs use 1000).
+// Escape trials on the synthesised cages of the synthesis scenes (dumbbell, queen,
+// monitor_two_hands), as `cagebench escape SCENE` runs them: rigid (tets at the default cell
+// size) and soft (three times coarser, the neck or fork kept), the certified cage and the
+// opened-gripper control. Counters: the median simulated-to-wall time ratio per trial, escapes,
+// trials, (soft) trials that reached 10% strain. Trials per run: CAGEBENCH_ESCAPE_TRIALS
+// (default 1000, the acceptance count; on two shared cores that takes hours for the soft runs,
+// so pass a smaller count for a quick look).
 
-#include "sim/escape.hpp"
-#include "tests/escape_fixture.hpp"
+#include "caging/scene.hpp"
+#include "caging/tet_mesh.hpp"
+#include "robots/gripper.hpp"
+#include "sim/escape_scene.hpp"
+#include "sim/scene_synthesis.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <map>
+#include <memory>
 #include <string>
 
 namespace {
 
 int trials_per_run() {
   const char* env = std::getenv("CAGEBENCH_ESCAPE_TRIALS");
-  return env ? std::max(1, std::atoi(env)) : 16;
+  return env ? std::max(1, std::atoi(env)) : 1000;
 }
 
-void run(benchmark::State& state, bool deformable, double ring_radius) {
-  const cage::fixture::Dumbbell dumbbell;
+struct SceneCage {
+  cage::SurfaceMesh mesh;
+  cage::GripperModel model;
+  cage::SceneSynthesis synthesis;
+  std::map<bool, cage::TetData> tets;  // by deformable
+};
+
+// The scene's synthesis and tet meshes, computed once per scene.
+const SceneCage& scene_cage(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<SceneCage>> cache;
+  auto& entry = cache[name];
+  if (!entry) {
+    const cage::Scene scene =
+        cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
+    entry = std::make_unique<SceneCage>();
+    entry->mesh = cage::scene_object_mesh(scene);
+    entry->model = cage::load_gripper(cage::default_gripper_path());
+    entry->synthesis =
+        cage::synthesize_scene(scene, entry->mesh, entry->model, cage::SceneSynthesisOptions{});
+    for (bool deformable : {false, true}) {
+      cage::TetOptions options;
+      options.cell_size = (deformable ? 3 : 1) * cage::default_cell_size(entry->mesh);
+      const cage::TetMesh tets = cage::tetrahedralize(entry->mesh, options);
+      entry->tets[deformable] = cage::TetData{tets.vertices, tets.tets};
+    }
+  }
+  return *entry;
+}
+
+void run(benchmark::State& state, const std::string& name, bool deformable, bool opened) {
+  const SceneCage& s = scene_cage(name);
+  const cage::EscapeConfiguration config = cage::escape_configuration(s.synthesis);
+  if (config.poses.empty()) {
+    state.SkipWithError("no configuration to test");
+    return;
+  }
   const cage::EscapeSetup setup =
-      cage::fixture::dumbbell_in_ring(dumbbell, deformable ? 0.0125 : 0.01, ring_radius);
+      cage::synthesis_escape_setup(s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
   cage::EscapeOptions options;
   options.trials = trials_per_run();
-  options.sim_time = 1.5;
+  options.seed = s.synthesis.seed;
   options.deformable = deformable;
-  if (deformable) {
-    options.solver_iterations = 10;
-    options.stiffness = 0.5;
-  }
   std::vector<double> ratios;
-  int escapes = 0, trials = 0, deformed = 0;
+  int escapes = 0, trials = 0, deformed = 0, overlap = 0;
   for (auto _ : state) {
     const cage::EscapeReport report = cage::run_escape_trials(setup, options);
-    for (const auto& r : report.results) ratios.push_back(r.sim_time / r.wall_time);
+    for (const auto& r : report.results)
+      if (r.wall_time > 0) ratios.push_back(r.sim_time / r.wall_time);
     escapes += report.escapes;
     deformed += report.deformed_trials;
     trials += report.trials;
+    overlap = report.initial_overlap;
     options.seed += 1;
   }
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  state.counters["sim_to_wall_median"] = ratios[ratios.size() / 2];
+  state.counters["sim_to_wall_median"] = ratios.empty() ? 0 : ratios[ratios.size() / 2];
   state.counters["trials"] = trials;
   state.counters["escapes"] = escapes;
+  state.counters["certified"] = config.certified;
+  state.counters["initial_overlap"] = overlap;
   if (deformable) state.counters["deformed"] = deformed;
 }
 
-void BM_EscapeRigidCaged(benchmark::State& state) {
-  run(state, false, 0.025);
+void register_all() {
+  for (const std::string name : {"dumbbell", "queen", "monitor_two_hands"})
+    for (bool deformable : {false, true})
+      for (bool opened : {false, true})
+        benchmark::RegisterBenchmark(
+            ("BM_Escape/" + name + (deformable ? "/soft" : "/rigid") +
+             (opened ? "/opened" : "/caged"))
+                .c_str(),
+            [=](benchmark::State& state) { run(state, name, deformable, opened); })
+            ->Unit(benchmark::kSecond)
+            ->Iterations(1)
+            ->UseRealTime();
 }
-void BM_EscapeRigidOpened(benchmark::State& state) {
-  run(state, false, 0.06);
-}
-void BM_EscapeSoftCaged(benchmark::State& state) {
-  run(state, true, 0.025);
-}
-void BM_EscapeSoftOpened(benchmark::State& state) {
-  run(state, true, 0.06);
-}
-
-BENCHMARK(BM_EscapeRigidCaged)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-BENCHMARK(BM_EscapeRigidOpened)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-BENCHMARK(BM_EscapeSoftCaged)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-BENCHMARK(BM_EscapeSoftOpened)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
