@@ -184,3 +184,45 @@ TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
       cage::testing::run_cagebench("escape " + cage::testing::shell_quote(scene) + " --hands 3");
   EXPECT_EQ(bad.exit_code, 2);
 }
+
+TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
+  const GripperModel model = load_gripper(default_gripper_path());
+  SceneSynthesis s;
+  CagingFeature neck;
+  neck.kind = "neck";
+  neck.neck.path = {Vec3(0, 0, -0.1), Vec3(0, 0, 0.1)};
+  neck.neck.epsilon = 0.01;
+  neck.neck.d = 0.04;
+  s.features = {neck};
+  GripperPose pose;
+  pose.palm.translation() = Vec3(-0.14, 0, 0);
+  pose.phi = 0.1;
+  Attempt verified, refused_start;
+  verified.poses = {pose};
+  s.synthesis.result.attempts = {verified, refused_start};  // the second has no configuration
+  s.synthesis.certificate_of = {0, -1};
+  Certificate refusal;
+  refusal.theorem = "Theorem 2";
+  refusal.reasons = {"gap epsilon' = 0.02 is not below epsilon = 0.01 (Corollary 1)"};
+  s.synthesis.certificates = {refusal};
+  s.synthesis.site_feature = {0};
+
+  const EscapeConfiguration config = escape_configuration(s);
+  EXPECT_FALSE(config.certified);
+  EXPECT_EQ(config.attempt, 0);
+  ASSERT_EQ(config.poses.size(), 1u);
+  ASSERT_NE(config.certificate, nullptr);
+  EXPECT_EQ(config.certificate->verdict, "undecided");
+  EXPECT_EQ(config.feature, &s.features[0]);
+  const TetData tets{{Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)},
+                     {{0, 1, 2, 3}}};
+  const EscapeSetup setup = synthesis_escape_setup(tet_boundary(tets), tets, model, s);
+  EXPECT_EQ(setup.obstacles.size(), link_boxes(model, pose).size());
+  EXPECT_EQ(setup.loop.tools.size(), caging_loop(model, pose).tools.size());
+  ASSERT_EQ(setup.features.size(), 1u);
+  EXPECT_EQ(setup.features[0].end_radius, 0.04);
+
+  s.synthesis.certificate_of = {-1, -1};  // nothing reached the verifier: nothing to test
+  EXPECT_TRUE(escape_configuration(s).poses.empty());
+  EXPECT_TRUE(synthesis_escape_setup(tet_boundary(tets), tets, model, s).obstacles.empty());
+}
