@@ -329,41 +329,27 @@ void images_stage(PipelineState& state, int, json& result) {
 
 bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
                     const GripperModel& model, const SceneSynthesis& synthesis) {
-  const CertifiedSynthesis& s = synthesis.synthesis;
-  std::vector<GripperPose> poses = s.result.poses;
-  const Certificate* certificate = &s.certificate;
-  const CagingFeature* feature = synthesis.feature();
-  if (!s.result.caged) {
-    poses.clear();
-    for (std::size_t i = s.result.attempts.size(); i-- > 0;)
-      if (i < s.certificate_of.size() && s.certificate_of[i] >= 0) {
-        poses = s.result.attempts[i].poses;
-        certificate = &s.certificates[s.certificate_of[i]];
-        const std::size_t site = s.result.attempts[i].site;
-        if (site < s.site_feature.size()) feature = &synthesis.features[s.site_feature[site]];
-        break;
-      }
-  }
-  if (poses.empty()) return false;
-  for (const GripperPose& pose : poses) render::add_gripper(scene, model, pose);
-  const Loop loop = s.result.caged      ? s.result.loop
-                    : poses.size() == 1 ? caging_loop(model, poses[0])
-                                        : two_hand_loop(model, poses[0], poses[1]);
+  const EscapeConfiguration c = escape_configuration(synthesis);
+  if (c.poses.empty() || !c.certificate) return false;
+  for (const GripperPose& pose : c.poses) render::add_gripper(scene, model, pose);
+  const Loop loop = c.certified           ? synthesis.synthesis.result.loop
+                    : c.poses.size() == 1 ? caging_loop(model, c.poses[0])
+                                          : two_hand_loop(model, c.poses[0], c.poses[1]);
   render::add_loop(scene, loop, render::LoopKind::caging);
-  if (feature) {
-    if (feature->kind == "neck")
-      render::add_neck(scene, feature->neck);
+  if (c.feature) {
+    if (c.feature->kind == "neck")
+      render::add_neck(scene, c.feature->neck);
     else
-      render::add_fork(scene, feature->fork);
+      render::add_fork(scene, c.feature->fork);
   }
-  caption.verdict = s.result.caged ? certificate->verdict : "not caged";
-  caption.theorem = certificate->theorem;
-  caption.d = certificate->d;
-  caption.epsilon = certificate->epsilon;
-  caption.diam_s = certificate->diam_S;
-  caption.gap = certificate->gap;
-  caption.object += " (" + synthesis.method + " synthesis, " + std::to_string(poses.size()) +
-                    (poses.size() == 1 ? " hand" : " hands") + ", seed " +
+  caption.verdict = c.certified ? c.certificate->verdict : "not caged";
+  caption.theorem = c.certificate->theorem;
+  caption.d = c.certificate->d;
+  caption.epsilon = c.certificate->epsilon;
+  caption.diam_s = c.certificate->diam_S;
+  caption.gap = c.certificate->gap;
+  caption.object += " (" + synthesis.method + " synthesis, " + std::to_string(c.poses.size()) +
+                    (c.poses.size() == 1 ? " hand" : " hands") + ", seed " +
                     std::to_string(synthesis.seed) + ")";
   return true;
 }
