@@ -1,6 +1,7 @@
 #include "caging/distance_field.hpp"
 
 #include "caging/error.hpp"
+#include "caging/triangle_bvh.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -10,9 +11,11 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <vector>
 
 namespace cage {
@@ -27,30 +30,40 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 Point to_point(const Vec3& p) {
   return {p.x(), p.y(), p.z()};
 }
-Vec3 to_vec(const Point& p) {
-  return {p.x(), p.y(), p.z()};
-}
 
 }  // namespace
 
+// Distances and nearest points come from a TriangleBvh (nearest box first, exact pruning, a
+// closed-form point-triangle projection): the same values as CGAL's AABB-tree distance up to
+// rounding, several times faster. The CGAL AABB tree serves the exact inside test and is built on
+// its first use.
 struct SurfaceDistance::Impl {
+  explicit Impl(const SurfaceMesh& surface) : bvh(surface) {
+    // A triangle soup: the distance needs no connectivity, so a non-manifold surface (a mesher's
+    // boundary can pinch at a thin part) is fine.
+    triangles.reserve(surface.faces.size());
+    for (const auto& f : surface.faces) {
+      triangles.emplace_back(to_point(surface.vertices[f[0]]), to_point(surface.vertices[f[1]]),
+                             to_point(surface.vertices[f[2]]));
+    }
+  }
+  const Tree& tree() const {
+    std::call_once(tree_built, [this] {
+      cgal_tree.insert(triangles.begin(), triangles.end());
+      cgal_tree.build();
+    });
+    return cgal_tree;
+  }
+
+  TriangleBvh bvh;
   std::vector<Triangle> triangles;
-  Tree tree;
+  mutable std::once_flag tree_built;
+  mutable Tree cgal_tree;
 };
 
-SurfaceDistance::SurfaceDistance(const SurfaceMesh& surface) : impl_(std::make_unique<Impl>()) {
+SurfaceDistance::SurfaceDistance(const SurfaceMesh& surface) {
   if (surface.faces.empty()) throw InputError("surface distance: the surface has no faces");
-  // A triangle soup: the distance needs no connectivity, so a non-manifold surface (a mesher's
-  // boundary can pinch at a thin part) is fine.
-  impl_->triangles.reserve(surface.faces.size());
-  for (const auto& f : surface.faces) {
-    impl_->triangles.emplace_back(to_point(surface.vertices[f[0]]),
-                                  to_point(surface.vertices[f[1]]),
-                                  to_point(surface.vertices[f[2]]));
-  }
-  impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
-  impl_->tree.build();
-  impl_->tree.accelerate_distance_queries();
+  impl_ = std::make_unique<Impl>(surface);
 }
 
 SurfaceDistance::~SurfaceDistance() = default;
@@ -58,11 +71,16 @@ SurfaceDistance::SurfaceDistance(SurfaceDistance&&) noexcept = default;
 SurfaceDistance& SurfaceDistance::operator=(SurfaceDistance&&) noexcept = default;
 
 double SurfaceDistance::distance(const Vec3& p) const {
-  return std::sqrt(impl_->tree.squared_distance(to_point(p)));
+  return std::sqrt(impl_->bvh.nearest(p).squared_distance);
 }
 
 Vec3 SurfaceDistance::closest_point(const Vec3& p) const {
-  return to_vec(impl_->tree.closest_point(to_point(p)));
+  return impl_->bvh.nearest(p).point;
+}
+
+SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p, int hint_triangle) const {
+  const TriangleBvh::Nearest n = impl_->bvh.nearest(p, hint_triangle);
+  return {n.point, std::sqrt(n.squared_distance), n.triangle};
 }
 
 std::vector<double> SurfaceDistance::distances(const std::vector<Vec3>& points) const {
@@ -119,11 +137,12 @@ double SurfaceDistance::min_distance_along(const Polyline& path, double toleranc
 bool SurfaceDistance::contains(const Vec3& p) const {
   // Ray parity with exact predicates over the same tree (CGAL's Side_of_triangle_mesh test).
   const Point q = to_point(p);
-  const CGAL::Bbox_3 box = impl_->tree.bbox();
+  const Tree& tree = impl_->tree();
+  const CGAL::Bbox_3 box = tree.bbox();
   if (q.x() < box.xmin() || q.x() > box.xmax() || q.y() < box.ymin() || q.y() > box.ymax() ||
       q.z() < box.zmin() || q.z() > box.zmax())
     return false;
-  return CGAL::internal::Point_inside_vertical_ray_cast<Kernel, Tree>()(q, impl_->tree) !=
+  return CGAL::internal::Point_inside_vertical_ray_cast<Kernel, Tree>()(q, tree) !=
          CGAL::ON_UNBOUNDED_SIDE;
 }
 
@@ -167,14 +186,24 @@ Polyline SurfaceDistance::climb(const Vec3& start, double tolerance, double firs
 }
 
 std::vector<double> distance_field(const TetMesh& mesh, const SurfaceDistance& surface) {
-  std::vector<double> result(mesh.vertices.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertices.size(), 256),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        const bool boundary = i < mesh.on_boundary.size() && mesh.on_boundary[i];
-                        result[i] = boundary ? 0.0 : surface.distance(mesh.vertices[i]);
-                      }
-                    });
+  const std::size_t n = mesh.vertices.size();
+  std::vector<double> result(n, 0.0);
+  // Fixed chunks (simple_partitioner), each in index order with the previous vertex's nearest
+  // triangle as the hint: the mesher numbers vertices cell by cell, so consecutive vertices are
+  // usually close. The hints change only the work, and the chunks do not depend on the threads.
+  constexpr std::size_t kChunk = 512;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, kChunk),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        int hint = -1;
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          if (i < mesh.on_boundary.size() && mesh.on_boundary[i]) continue;
+          const SurfaceDistance::Nearest nearest = surface.nearest(mesh.vertices[i], hint);
+          result[i] = nearest.distance;
+          hint = nearest.triangle;
+        }
+      },
+      tbb::simple_partitioner());
   return result;
 }
 

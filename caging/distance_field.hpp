@@ -26,6 +26,16 @@ class SurfaceDistance {
   // The nearest point of the surface to p.
   Vec3 closest_point(const Vec3& p) const;
 
+  // The nearest point of the surface to p, its distance and the index of its triangle (a face of
+  // the surface). `hint_triangle` (a face index, typically a nearby point's answer; -1: none)
+  // only makes the search faster: the answer is the same up to rounding.
+  struct Nearest {
+    Vec3 point = Vec3::Zero();
+    double distance = 0;
+    int triangle = -1;
+  };
+  Nearest nearest(const Vec3& p, int hint_triangle = -1) const;
+
   // Distances of many points, computed in parallel; result[i] belongs to points[i].
   std::vector<double> distances(const std::vector<Vec3>& points) const;
 

@@ -1,0 +1,55 @@
+#pragma once
+// Nearest-triangle queries over a triangle soup: a bounding volume hierarchy with exact pruning.
+
+#include "caging/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace cage {
+
+// A bounding volume hierarchy (axis-aligned boxes, median splits) over the triangles of a surface,
+// for exact nearest-point queries: a query visits boxes nearest first and skips every box farther
+// than the best triangle found, so the answer is the true nearest point of the union of the
+// triangles (up to floating-point rounding). Immutable once built; queries are const and can run
+// from any number of threads.
+class TriangleBvh {
+ public:
+  // The nearest point of the surface to a query point.
+  struct Nearest {
+    Vec3 point = Vec3::Zero();
+    double squared_distance = 0;
+    int triangle = -1;  // index into the surface's faces
+  };
+
+  // Builds the hierarchy over surface.faces (degenerate triangles are fine). Empty surfaces give
+  // an empty hierarchy, whose queries return triangle -1 at infinite distance.
+  explicit TriangleBvh(const SurfaceMesh& surface);
+
+  // The nearest point of the triangles to q.
+  Nearest nearest(const Vec3& q) const;
+
+  // The same, seeded with the triangle `hint` (a face index, e.g. a nearby point's nearest
+  // triangle): its distance to q bounds the search from the start. The answer is the nearest
+  // point whatever the hint; only the work depends on it. hint < 0: no hint.
+  Nearest nearest(const Vec3& q, int hint) const;
+
+  std::size_t triangle_count() const { return triangle_index_.size(); }
+
+ private:
+  struct Node {
+    double lo[3], hi[3];
+    std::int32_t first;  // leaf: first triangle slot; inner node: index of the left child
+    std::int32_t count;  // leaf: number of triangles (> 0); inner node: 0, right child first + 1
+  };
+  void build(int node, int begin, int end, std::vector<std::array<double, 3>>& centroid,
+             std::vector<int>& order);
+
+  std::vector<Node> nodes_;
+  std::vector<std::array<Vec3, 3>> corners_;  // triangles in leaf order
+  std::vector<int> triangle_index_;           // face index of each slot
+  std::vector<int> slot_of_triangle_;         // inverse of triangle_index_
+};
+
+}  // namespace cage
