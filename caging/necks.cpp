@@ -6,12 +6,14 @@
 #include "caging/mesh_check.hpp"
 #include "caging/union_find.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 
 namespace cage {
@@ -137,6 +139,16 @@ void centre_path(Polyline& path, const SurfaceDistance& surface, double limit, d
   }
 }
 
+// An integer image of v that sorts in decreasing v (-0 and 0 alike).
+std::uint64_t descending_key(double v) {
+  if (v == 0) v = 0;  // -0 sorts with 0
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  // Increasing integers for increasing doubles: flip all bits of negatives, the sign of others.
+  const std::uint64_t ascending = (bits >> 63) ? ~bits : bits | (std::uint64_t{1} << 63);
+  return ~ascending;
+}
+
 bool more_cageable(const Neck& a, const Neck& b) {
   if (a.d != b.d) return a.d > b.d;
   return a.d - a.epsilon > b.d - b.epsilon;
@@ -151,21 +163,38 @@ SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
     throw std::invalid_argument("superlevel_filtration: one value per vertex needed");
   const int n = static_cast<int>(vertex_count);
   // Vertices in decreasing value, ties by index: order[rank] = vertex, position[vertex] = rank.
-  std::vector<int> order(vertex_count);
-  std::iota(order.begin(), order.end(), 0);
-  tbb::parallel_sort(order.begin(), order.end(), [&](int a, int b) {
-    return value[a] > value[b] || (value[a] == value[b] && a < b);
+  // The sort runs on (key, vertex) records, the key an order-reversing integer image of the
+  // value, so that the comparisons touch no other memory.
+  struct Record {
+    std::uint64_t key;
+    int vertex;
+  };
+  std::vector<Record> records(vertex_count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex_count, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t v = range.begin(); v != range.end(); ++v)
+                        records[v] = {descending_key(value[v]), static_cast<int>(v)};
+                    });
+  tbb::parallel_sort(records.begin(), records.end(), [](const Record& a, const Record& b) {
+    return a.key < b.key || (a.key == b.key && a.vertex < b.vertex);
   });
+  std::vector<int> order(vertex_count);
   std::vector<int> position(vertex_count);
-  for (int r = 0; r < n; ++r) position[order[r]] = r;
+  for (int r = 0; r < n; ++r) {
+    order[r] = records[r].vertex;
+    position[order[r]] = r;
+  }
+  records = {};
 
   // Each tet edge is stored at the rank of its later end (when it enters the filtration),
-  // pointing to its earlier end. Repeated edges are harmless to union-find.
+  // pointing to its earlier end. An edge shared by several tets is stored once per tet; the
+  // union-find pass skips the repeats.
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   std::vector<int> offset(vertex_count + 1, 0);
   for (const auto& t : tets) {
+    const int rank[4] = {position[t[0]], position[t[1]], position[t[2]], position[t[3]]};
     for (const auto& e : kEdges) {
-      const int a = position[t[e[0]]], b = position[t[e[1]]];
+      const int a = rank[e[0]], b = rank[e[1]];
       if (a != b) ++offset[std::max(a, b) + 1];
     }
   }
@@ -173,30 +202,39 @@ SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
   std::vector<int> fill(offset.begin(), offset.end() - 1);
   std::vector<int> earlier(offset.back());
   for (const auto& t : tets) {
+    const int rank[4] = {position[t[0]], position[t[1]], position[t[2]], position[t[3]]};
     for (const auto& e : kEdges) {
-      const int a = position[t[e[0]]], b = position[t[e[1]]];
+      const int a = rank[e[0]], b = rank[e[1]];
       if (a != b) earlier[fill[std::max(a, b)]++] = std::min(a, b);
     }
   }
+  fill = {};
 
-  // Union-find over ranks; elder[root] is the rank of the deepest vertex of the component.
+  // Union-find over ranks; elder[root] is the rank of the deepest vertex of the component. At
+  // its own rank r, vertex r is still alone, so its root is tracked rather than searched for.
   SuperlevelFiltration result;
+  result.forest.reserve(vertex_count);
   UnionFind sets(vertex_count);
   std::vector<int> elder(vertex_count);
   std::iota(elder.begin(), elder.end(), 0);
+  std::vector<int> seen_at(vertex_count, -1);  // the rank whose edge to this vertex came last
   for (int r = 0; r < n; ++r) {
+    int root_v = r;
     for (int k = offset[r]; k < offset[r + 1]; ++k) {
-      const int root_u = static_cast<int>(sets.find(earlier[k]));
-      const int root_v = static_cast<int>(sets.find(r));
+      const int u = earlier[k];
+      if (seen_at[u] == r) continue;  // a repeat of an edge of this rank
+      seen_at[u] = r;
+      const int root_u = static_cast<int>(sets.find(u));
       if (root_u == root_v) continue;
-      result.forest.push_back({order[earlier[k]], order[r]});
+      result.forest.push_back({order[u], order[r]});
       const int older = std::min(elder[root_u], elder[root_v]);
       const int younger = std::max(elder[root_u], elder[root_v]);
       const int vertex = order[younger];
       if (younger != r && value[vertex] != value[order[r]]) {
         result.pairs.push_back({vertex, order[r], order[older], value[vertex], value[order[r]]});
       }
-      elder[sets.unite_roots(root_u, root_v)] = older;
+      root_v = static_cast<int>(sets.unite_roots(root_u, root_v));
+      elder[root_v] = older;
     }
   }
   for (int r = 0; r < n; ++r) {

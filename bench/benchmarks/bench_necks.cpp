@@ -52,9 +52,10 @@ const Meshed& paper_size_bear() {
   return m;
 }
 
-// About 1M tet vertices: the default cell size divided by (1M / 13k)^(1/3).
+// About 1M tet vertices (1.0M measured): the default cell size divided by 4.55. Meshing takes
+// about two minutes; it is done once and reported as the tetrahedralisation_ms counter.
 const Meshed& large_bear() {
-  static const Meshed m = mesh_bear(default_cell_size(bear()) / 4.2);
+  static const Meshed m = mesh_bear(default_cell_size(bear()) / 4.55);
   return m;
 }
 
@@ -83,6 +84,21 @@ void BM_BearDistanceField(benchmark::State& state) {
 }
 BENCHMARK(BM_BearDistanceField)->Unit(benchmark::kMillisecond)->Repetitions(5);
 
+// One thread, one query per interior vertex (CPU time per query: the cost of an exact distance).
+void BM_BearDistanceQuery(benchmark::State& state) {
+  const Meshed& m = paper_size_bear();
+  const SurfaceDistance surface(boundary_surface(m.mesh));
+  std::vector<Vec3> interior;
+  for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i)
+    if (!m.mesh.on_boundary[i]) interior.push_back(m.mesh.vertices[i]);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(surface.distance(interior[next]));
+    if (++next == interior.size()) next = 0;
+  }
+}
+BENCHMARK(BM_BearDistanceQuery)->Unit(benchmark::kMicrosecond);
+
 void BM_BearFiltrationAndPaths(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
   const SurfaceDistance surface(boundary_surface(m.mesh));
@@ -109,7 +125,31 @@ void BM_BearNeckDetection(benchmark::State& state) {
 }
 BENCHMARK(BM_BearNeckDetection)->Unit(benchmark::kMillisecond)->Repetitions(5);
 
-// The same on about 1M tet vertices (target: 5 s).
+void BM_LargeBearDistanceField(benchmark::State& state) {
+  const Meshed& m = large_bear();
+  for (auto _ : state) {
+    const SurfaceDistance surface(boundary_surface(m.mesh));
+    benchmark::DoNotOptimize(distance_field(m.mesh, surface).data());
+  }
+  counters(state, m);
+}
+BENCHMARK(BM_LargeBearDistanceField)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
+void BM_LargeBearFiltrationAndPaths(benchmark::State& state) {
+  const Meshed& m = large_bear();
+  const SurfaceDistance surface(boundary_surface(m.mesh));
+  const std::vector<double> distance = distance_field(m.mesh, surface);
+  std::size_t necks = 0;
+  for (auto _ : state) necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
+  counters(state, m);
+  state.counters["necks"] = static_cast<double>(necks);
+}
+BENCHMARK(BM_LargeBearFiltrationAndPaths)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+
+// Neck detection after tetrahedralisation on about 1M tet vertices (target: 5 s).
 void BM_LargeBearNeckDetection(benchmark::State& state) {
   const Meshed& m = large_bear();
   std::size_t necks = 0;
