@@ -108,16 +108,93 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
     self.count = end - begin;
     return;
   }
-  int axis = 0;
-  for (int k = 1; k < 3; ++k)
-    if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
-  const int middle = begin + (end - begin) / 2;
-  // Ties by face index, so that the hierarchy does not depend on the standard library's choice.
-  std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
-                   [&](int a, int b) {
-                     return centroid[a][axis] < centroid[b][axis] ||
-                            (centroid[a][axis] == centroid[b][axis] && a < b);
-                   });
+  // Binned surface-area heuristic: the split plane (among kBins - 1 per axis) that minimises
+  // the children's box areas weighted by their triangle counts; the median when all centroids
+  // fall in one bin.
+  constexpr int kBins = 16;
+  struct Bin {
+    double lo[3], hi[3];
+    int count;
+  };
+  auto empty_bin = [] {
+    Bin b{};
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::numeric_limits<double>::infinity();
+      b.hi[k] = -std::numeric_limits<double>::infinity();
+    }
+    return b;
+  };
+  auto merge = [](Bin& into, const Bin& b) {
+    for (int k = 0; k < 3; ++k) {
+      into.lo[k] = std::min(into.lo[k], b.lo[k]);
+      into.hi[k] = std::max(into.hi[k], b.hi[k]);
+    }
+    into.count += b.count;
+  };
+  auto area = [](const Bin& b) {
+    if (b.count == 0) return 0.0;
+    const double x = b.hi[0] - b.lo[0], y = b.hi[1] - b.lo[1], z = b.hi[2] - b.lo[2];
+    return x * y + y * z + z * x;
+  };
+  auto bin_of = [&](int face, int axis) {
+    const double extent = chi[axis] - clo[axis];
+    const int b = static_cast<int>(kBins * (centroid[face][axis] - clo[axis]) / extent);
+    return std::clamp(b, 0, kBins - 1);
+  };
+  double best_cost = std::numeric_limits<double>::infinity();
+  int best_axis = -1, best_split = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(chi[axis] > clo[axis])) continue;
+    Bin bins[kBins];
+    for (Bin& b : bins) b = empty_bin();
+    for (int i = begin; i < end; ++i) {
+      Bin& b = bins[bin_of(order[i], axis)];
+      for (const Vec3& v : corners_[order[i]]) {
+        for (int k = 0; k < 3; ++k) {
+          b.lo[k] = std::min(b.lo[k], v[k]);
+          b.hi[k] = std::max(b.hi[k], v[k]);
+        }
+      }
+      ++b.count;
+    }
+    double right_area[kBins];
+    int right_count[kBins];
+    Bin right = empty_bin();
+    for (int b = kBins - 1; b > 0; --b) {
+      merge(right, bins[b]);
+      right_area[b] = area(right);
+      right_count[b] = right.count;
+    }
+    Bin left = empty_bin();
+    for (int split = 1; split < kBins; ++split) {
+      merge(left, bins[split - 1]);
+      if (left.count == 0 || right_count[split] == 0) continue;
+      const double cost = area(left) * left.count + right_area[split] * right_count[split];
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = axis;
+        best_split = split;
+      }
+    }
+  }
+  int middle;
+  if (best_axis >= 0) {
+    middle = static_cast<int>(
+        std::stable_partition(order.begin() + begin, order.begin() + end,
+                              [&](int face) { return bin_of(face, best_axis) < best_split; }) -
+        order.begin());
+  } else {
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+    middle = begin + (end - begin) / 2;
+    // Ties by face index, so that the hierarchy does not depend on the standard library.
+    std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
+                     [&](int a, int b) {
+                       return centroid[a][axis] < centroid[b][axis] ||
+                              (centroid[a][axis] == centroid[b][axis] && a < b);
+                     });
+  }
   const int left = static_cast<int>(nodes_.size());
   nodes_[node].first = left;
   nodes_[node].count = 0;
