@@ -1,6 +1,7 @@
 #include "caging/triangle_bvh.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -103,6 +104,33 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
   Node& self = nodes_[node];
   std::copy(lo, lo + 3, self.lo);
   std::copy(hi, hi + 3, self.hi);
+  {
+    Vec3 normal = Vec3::Zero();
+    for (int i = begin; i < end; ++i) {
+      const auto& t = corners_[order[i]];
+      normal += (t[1] - t[0]).cross(t[2] - t[0]);
+    }
+    normal = normal.norm() > 0 ? Vec3(normal.normalized()) : Vec3::UnitZ();
+    const Vec3 centre(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]));
+    double slab_min = std::numeric_limits<double>::infinity();
+    double slab_max = -slab_min, radius2 = 0;
+    for (int i = begin; i < end; ++i) {
+      for (const Vec3& v : corners_[order[i]]) {
+        const double s = normal.dot(v);
+        slab_min = std::min(slab_min, s);
+        slab_max = std::max(slab_max, s);
+        const Vec3 w = v - centre;
+        radius2 = std::max(radius2, (w - normal.dot(w) * normal).squaredNorm());
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      self.normal[k] = normal[k];
+      self.centre[k] = centre[k];
+    }
+    self.slab_min = slab_min;
+    self.slab_max = slab_max;
+    self.radius = std::sqrt(radius2);
+  }
   if (end - begin <= kLeafSize) {
     self.first = begin;
     self.count = end - begin;
@@ -230,6 +258,20 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
     const double gz = std::max({node.lo[2] - qz, qz - node.hi[2], 0.0});
     return gx * gx + gy * gy + gz * gz;
   };
+  // The larger of the box and the puck distances (the puck only when the box does not prune),
+  // shrunk by a relative 1e-12 so that rounding never prunes a nearer triangle.
+  auto bound = [&](const Node& node) {
+    const double box = box_d2(node);
+    if (!(box < best.squared_distance)) return box;
+    const double s = node.normal[0] * qx + node.normal[1] * qy + node.normal[2] * qz;
+    const double axial = std::max({node.slab_min - s, s - node.slab_max, 0.0});
+    const double vx = qx - node.centre[0], vy = qy - node.centre[1], vz = qz - node.centre[2];
+    const double a = node.normal[0] * vx + node.normal[1] * vy + node.normal[2] * vz;
+    const double wx = vx - a * node.normal[0], wy = vy - a * node.normal[1],
+                 wz = vz - a * node.normal[2];
+    const double lateral = std::max(std::sqrt(wx * wx + wy * wy + wz * wz) - node.radius, 0.0);
+    return std::max(box, (1 - 1e-12) * (axial * axial + lateral * lateral));
+  };
   if (hint >= 0 && hint < static_cast<int>(slot_of_triangle_.size()))
     visit(slot_of_triangle_[hint]);
   // Depth-first, nearer child first; a box is skipped once it is no nearer than the best.
@@ -239,7 +281,7 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = {0, box_d2(nodes_[0])};
+  stack[top++] = {0, bound(nodes_[0])};
   while (top > 0) {
     const Entry e = stack[--top];
     if (!(e.d2 < best.squared_distance)) continue;
@@ -249,8 +291,8 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
       continue;
     }
     const int left = node.first;
-    const double dl = box_d2(nodes_[left]);
-    const double dr = box_d2(nodes_[left + 1]);
+    const double dl = bound(nodes_[left]);
+    const double dr = bound(nodes_[left + 1]);
     // The nearer child goes on top of the stack.
     if (dl <= dr) {
       if (dr < best.squared_distance) stack[top++] = {left + 1, dr};

@@ -38,8 +38,13 @@ class TriangleBvh {
   std::size_t triangle_count() const { return triangle_index_.size(); }
 
  private:
+  // A node bounds its triangles twice: by an axis-aligned box and by a puck (a slab along the
+  // patch's mean normal, cut by a cylinder around it), which hugs a flat patch far more tightly
+  // than a box when the patch is tilted. Either distance is a lower bound; the larger is used.
   struct Node {
     double lo[3], hi[3];
+    double normal[3], slab_min, slab_max;  // n . x over the node's corners
+    double centre[3], radius;              // lateral distance of the corners from the axis
     std::int32_t first;  // leaf: first triangle slot; inner node: index of the left child
     std::int32_t count;  // leaf: number of triangles (> 0); inner node: 0, right child first + 1
   };

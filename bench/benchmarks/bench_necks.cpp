@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 
 namespace cage {
@@ -98,6 +99,48 @@ void BM_BearDistanceQuery(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BearDistanceQuery)->Unit(benchmark::kMicrosecond);
+
+// Each boundary triangle split into 16 (edges 4 times shorter, the same surface): queries from
+// the same vertices see triangles as small, relative to their distance, as in the mesh with 1M
+// tet vertices, without its two minutes of meshing.
+SurfaceMesh subdivided(const SurfaceMesh& s, int times) {
+  SurfaceMesh out = s;
+  for (int t = 0; t < times; ++t) {
+    SurfaceMesh next{out.vertices, {}};
+    std::map<std::pair<int, int>, int> middle;
+    auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto [it, inserted] = middle.emplace(key, static_cast<int>(next.vertices.size()));
+      if (inserted) next.vertices.push_back(0.5 * (out.vertices[a] + out.vertices[b]));
+      return it->second;
+    };
+    for (const auto& f : out.faces) {
+      const int ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
+      next.faces.push_back({f[0], ab, ca});
+      next.faces.push_back({ab, f[1], bc});
+      next.faces.push_back({ca, bc, f[2]});
+      next.faces.push_back({ab, bc, ca});
+    }
+    out = std::move(next);
+  }
+  return out;
+}
+
+void BM_BearFineSurfaceDistanceQuery(benchmark::State& state) {
+  const Meshed& m = paper_size_bear();
+  const SurfaceMesh fine = subdivided(boundary_surface(m.mesh), 2);
+  const SurfaceDistance surface(fine);
+  std::vector<Vec3> interior;
+  for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i)
+    if (!m.mesh.on_boundary[i]) interior.push_back(m.mesh.vertices[i]);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(surface.distance(interior[next]));
+    if (++next == interior.size()) next = 0;
+  }
+  state.counters["triangles"] = static_cast<double>(fine.faces.size());
+}
+BENCHMARK(BM_BearFineSurfaceDistanceQuery)->Unit(benchmark::kMicrosecond);
 
 void BM_BearFiltrationAndPaths(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
