@@ -71,7 +71,15 @@ TriangleBvh::TriangleBvh(const SurfaceMesh& surface) {
   }
   nodes_.reserve(2 * static_cast<std::size_t>(n));
   nodes_.push_back({});
-  build(0, 0, n, centroid, order);
+  std::vector<std::array<double, 6>> boxes_of_faces(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& t = corners_[i];
+    for (int k = 0; k < 3; ++k) {
+      boxes_of_faces[i][k] = std::min({t[0][k], t[1][k], t[2][k]});
+      boxes_of_faces[i][3 + k] = std::max({t[0][k], t[1][k], t[2][k]});
+    }
+  }
+  build(0, 0, n, centroid, order, boxes_of_faces);
   // Triangles in leaf order, so that a leaf's triangles are contiguous.
   std::vector<std::array<Vec3, 3>> sorted(n);
   for (int slot = 0; slot < n; ++slot) sorted[slot] = corners_[order[slot]];
@@ -82,7 +90,8 @@ TriangleBvh::TriangleBvh(const SurfaceMesh& surface) {
 }
 
 void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<double, 3>>& centroid,
-                        std::vector<int>& order) {
+                        std::vector<int>& order,
+                        const std::vector<std::array<double, 6>>& boxes_of_faces) {
   // corners_ is still in face order here; order[begin, end) are the node's faces.
   double lo[3], hi[3], clo[3], chi[3];
   for (int k = 0; k < 3; ++k) {
@@ -90,11 +99,10 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
     hi[k] = chi[k] = -std::numeric_limits<double>::infinity();
   }
   for (int i = begin; i < end; ++i) {
-    for (const Vec3& v : corners_[order[i]]) {
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], v[k]);
-        hi[k] = std::max(hi[k], v[k]);
-      }
+    const auto& box = boxes_of_faces[order[i]];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], box[k]);
+      hi[k] = std::max(hi[k], box[3 + k]);
     }
     for (int k = 0; k < 3; ++k) {
       clo[k] = std::min(clo[k], centroid[order[i]][k]);
@@ -177,11 +185,10 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
     for (Bin& b : bins) b = empty_bin();
     for (int i = begin; i < end; ++i) {
       Bin& b = bins[bin_of(order[i], axis)];
-      for (const Vec3& v : corners_[order[i]]) {
-        for (int k = 0; k < 3; ++k) {
-          b.lo[k] = std::min(b.lo[k], v[k]);
-          b.hi[k] = std::max(b.hi[k], v[k]);
-        }
+      const auto& box = boxes_of_faces[order[i]];
+      for (int k = 0; k < 3; ++k) {
+        b.lo[k] = std::min(b.lo[k], box[k]);
+        b.hi[k] = std::max(b.hi[k], box[3 + k]);
       }
       ++b.count;
     }
@@ -228,8 +235,8 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
   nodes_[node].count = 0;
   nodes_.push_back({});
   nodes_.push_back({});
-  build(left, begin, middle, centroid, order);
-  build(left + 1, middle, end, centroid, order);
+  build(left, begin, middle, centroid, order, boxes_of_faces);
+  build(left + 1, middle, end, centroid, order, boxes_of_faces);
 }
 
 TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q) const {

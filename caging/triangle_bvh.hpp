@@ -49,7 +49,7 @@ class TriangleBvh {
     std::int32_t count;  // leaf: number of triangles (> 0); inner node: 0, right child first + 1
   };
   void build(int node, int begin, int end, std::vector<std::array<double, 3>>& centroid,
-             std::vector<int>& order);
+             std::vector<int>& order, const std::vector<std::array<double, 6>>& boxes_of_faces);
 
   std::vector<Node> nodes_;
   std::vector<std::array<Vec3, 3>> corners_;  // triangles in leaf order
