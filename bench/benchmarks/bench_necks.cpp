@@ -1,6 +1,8 @@
 // Neck detection speed: the libcgal-demo bear at the paper's size (about 13k tet vertices; the
 // paper reports 2472 ms for its neck detection) and the bear meshed to about 1M tet vertices.
 // Tetrahedralisation is timed apart from neck detection (distance field, filtration, paths).
+// Stage benchmarks report wall time and the CPU time of all threads (on a shared machine the
+// wall time also counts waiting for a core).
 // Distances are to the tet mesh's boundary, as find_necks computes them.
 
 #include "caging/data_paths.hpp"
@@ -83,7 +85,11 @@ void BM_BearDistanceField(benchmark::State& state) {
   }
   counters(state, m);
 }
-BENCHMARK(BM_BearDistanceField)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_BearDistanceField)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // One thread, one query per interior vertex (CPU time per query: the cost of an exact distance).
 void BM_BearDistanceQuery(benchmark::State& state) {
@@ -151,7 +157,11 @@ void BM_BearFiltrationAndPaths(benchmark::State& state) {
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
 }
-BENCHMARK(BM_BearFiltrationAndPaths)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_BearFiltrationAndPaths)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Neck detection as find_necks does it after tetrahedralisation: the AABB tree, the distance
 // field, the filtration and the paths (target: 25 ms median).
@@ -166,7 +176,11 @@ void BM_BearNeckDetection(benchmark::State& state) {
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
 }
-BENCHMARK(BM_BearNeckDetection)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_BearNeckDetection)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_LargeBearDistanceField(benchmark::State& state) {
   const Meshed& m = large_bear();
@@ -176,7 +190,12 @@ void BM_LargeBearDistanceField(benchmark::State& state) {
   }
   counters(state, m);
 }
-BENCHMARK(BM_LargeBearDistanceField)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_LargeBearDistanceField)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_LargeBearFiltrationAndPaths(benchmark::State& state) {
   const Meshed& m = large_bear();
@@ -190,7 +209,9 @@ void BM_LargeBearFiltrationAndPaths(benchmark::State& state) {
 BENCHMARK(BM_LargeBearFiltrationAndPaths)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(3);
+    ->Repetitions(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Neck detection after tetrahedralisation on about 1M tet vertices (target: 5 s).
 void BM_LargeBearNeckDetection(benchmark::State& state) {
@@ -204,7 +225,12 @@ void BM_LargeBearNeckDetection(benchmark::State& state) {
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
 }
-BENCHMARK(BM_LargeBearNeckDetection)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_LargeBearNeckDetection)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace cage
