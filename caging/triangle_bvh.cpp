@@ -9,6 +9,8 @@ namespace cage {
 namespace {
 
 constexpr int kLeafSize = 4;
+constexpr int kMaxSahDepth = 48;
+constexpr int kStackSize = kMaxSahDepth + 34;  // median splits halve: 2^32 triangles at most
 
 // The nearest point of the segment [a, b] to p.
 Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -79,7 +81,7 @@ TriangleBvh::TriangleBvh(const SurfaceMesh& surface) {
       boxes_of_faces[i][3 + k] = std::max({t[0][k], t[1][k], t[2][k]});
     }
   }
-  build(0, 0, n, centroid, order, boxes_of_faces);
+  build(0, 0, n, 0, centroid, order, boxes_of_faces);
   // Triangles in leaf order, so that a leaf's triangles are contiguous.
   std::vector<std::array<Vec3, 3>> sorted(n);
   for (int slot = 0; slot < n; ++slot) sorted[slot] = corners_[order[slot]];
@@ -89,8 +91,8 @@ TriangleBvh::TriangleBvh(const SurfaceMesh& surface) {
   for (int slot = 0; slot < n; ++slot) slot_of_triangle_[triangle_index_[slot]] = slot;
 }
 
-void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<double, 3>>& centroid,
-                        std::vector<int>& order,
+void TriangleBvh::build(int node, int begin, int end, int depth,
+                        std::vector<std::array<double, 3>>& centroid, std::vector<int>& order,
                         const std::vector<std::array<double, 6>>& boxes_of_faces) {
   // corners_ is still in face order here; order[begin, end) are the node's faces.
   double lo[3], hi[3], clo[3], chi[3];
@@ -213,7 +215,9 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
     }
   }
   int middle;
-  if (best_axis >= 0) {
+  // From depth kMaxSahDepth on only median splits, so that the depth (and the query stack) stays
+  // below kMaxSahDepth + log2(triangles) whatever the input.
+  if (best_axis >= 0 && depth < kMaxSahDepth) {
     middle = static_cast<int>(
         std::stable_partition(order.begin() + begin, order.begin() + end,
                               [&](int face) { return bin_of(face, best_axis) < best_split; }) -
@@ -235,8 +239,8 @@ void TriangleBvh::build(int node, int begin, int end, std::vector<std::array<dou
   nodes_[node].count = 0;
   nodes_.push_back({});
   nodes_.push_back({});
-  build(left, begin, middle, centroid, order, boxes_of_faces);
-  build(left + 1, middle, end, centroid, order, boxes_of_faces);
+  build(left, begin, middle, depth + 1, centroid, order, boxes_of_faces);
+  build(left + 1, middle, end, depth + 1, centroid, order, boxes_of_faces);
 }
 
 TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q) const {
@@ -286,7 +290,7 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
     int node;
     double d2;
   };
-  Entry stack[128];
+  Entry stack[kStackSize];
   int top = 0;
   stack[top++] = {0, bound(nodes_[0])};
   while (top > 0) {

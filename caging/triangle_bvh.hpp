@@ -48,7 +48,7 @@ class TriangleBvh {
     std::int32_t first;  // leaf: first triangle slot; inner node: index of the left child
     std::int32_t count;  // leaf: number of triangles (> 0); inner node: 0, right child first + 1
   };
-  void build(int node, int begin, int end, std::vector<std::array<double, 3>>& centroid,
+  void build(int node, int begin, int end, int depth, std::vector<std::array<double, 3>>& centroid,
              std::vector<int>& order, const std::vector<std::array<double, 6>>& boxes_of_faces);
 
   std::vector<Node> nodes_;

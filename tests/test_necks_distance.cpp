@@ -92,6 +92,30 @@ TEST(TriangleBvh, NearestMatchesCgalOverEveryTriangle) {
   }
 }
 
+TEST(TriangleBvh, SkewedTriangleSizesStayExact) {
+  // Triangles halving in size and distance towards the origin: the split heuristic peels them
+  // off one by one (a hierarchy as deep as there are triangles) until the depth cap switches to
+  // median splits; queries stay exact.
+  SurfaceMesh s;
+  for (int i = 0; i < 300; ++i) {
+    const double x = std::pow(0.5, i);
+    const int base = static_cast<int>(s.vertices.size());
+    s.vertices.insert(s.vertices.end(),
+                      {Vec3(x, 0, 0), Vec3(x, 0.01 * x, 0), Vec3(x, 0, 0.01 * x)});
+    s.faces.push_back({base, base + 1, base + 2});
+  }
+  const TriangleBvh bvh(s);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> around(-0.1, 1.1);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 q(around(random), around(random) * 0.02, around(random) * 0.02);
+    double brute = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < static_cast<int>(s.faces.size()); ++f)
+      brute = std::min(brute, squared_distance(to_point(q), triangle(s, f)));
+    EXPECT_NEAR(bvh.nearest(q).squared_distance, brute, 1e-14 * (1 + brute)) << i;
+  }
+}
+
 TEST(TriangleBvh, EmptyAndTinySurfaces) {
   const TriangleBvh empty(SurfaceMesh{});
   EXPECT_EQ(empty.nearest(Vec3(0, 0, 0)).triangle, -1);
