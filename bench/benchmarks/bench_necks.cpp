@@ -1,6 +1,8 @@
 // Neck detection speed: the libcgal-demo bear at the paper's size (about 13k tet vertices; the
 // paper reports 2472 ms for its neck detection) and the bear meshed to about 1M tet vertices.
 // Tetrahedralisation is timed apart from neck detection (distance field, filtration, paths).
+// Stage benchmarks report wall time and the CPU time of all threads (on a shared machine the
+// wall time also counts waiting for a core).
 // Distances are to the tet mesh's boundary, as find_necks computes them.
 
 #include "caging/data_paths.hpp"
@@ -14,6 +16,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 
 namespace cage {
@@ -52,9 +55,10 @@ const Meshed& paper_size_bear() {
   return m;
 }
 
-// About 1M tet vertices: the default cell size divided by (1M / 13k)^(1/3).
+// About 1M tet vertices (1.0M measured): the default cell size divided by 4.55. Meshing takes
+// about two minutes; it is done once and reported as the tetrahedralisation_ms counter.
 const Meshed& large_bear() {
-  static const Meshed m = mesh_bear(default_cell_size(bear()) / 4.2);
+  static const Meshed m = mesh_bear(default_cell_size(bear()) / 4.55);
   return m;
 }
 
@@ -81,7 +85,68 @@ void BM_BearDistanceField(benchmark::State& state) {
   }
   counters(state, m);
 }
-BENCHMARK(BM_BearDistanceField)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_BearDistanceField)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// One thread, one query per interior vertex (CPU time per query: the cost of an exact distance).
+void BM_BearDistanceQuery(benchmark::State& state) {
+  const Meshed& m = paper_size_bear();
+  const SurfaceDistance surface(boundary_surface(m.mesh));
+  std::vector<Vec3> interior;
+  for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i)
+    if (!m.mesh.on_boundary[i]) interior.push_back(m.mesh.vertices[i]);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(surface.distance(interior[next]));
+    if (++next == interior.size()) next = 0;
+  }
+}
+BENCHMARK(BM_BearDistanceQuery)->Unit(benchmark::kMicrosecond);
+
+// Each boundary triangle split into 16 (edges 4 times shorter, the same surface): queries from
+// the same vertices see triangles as small, relative to their distance, as in the mesh with 1M
+// tet vertices, without its two minutes of meshing.
+SurfaceMesh subdivided(const SurfaceMesh& s, int times) {
+  SurfaceMesh out = s;
+  for (int t = 0; t < times; ++t) {
+    SurfaceMesh next{out.vertices, {}};
+    std::map<std::pair<int, int>, int> middle;
+    auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto [it, inserted] = middle.emplace(key, static_cast<int>(next.vertices.size()));
+      if (inserted) next.vertices.push_back(0.5 * (out.vertices[a] + out.vertices[b]));
+      return it->second;
+    };
+    for (const auto& f : out.faces) {
+      const int ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
+      next.faces.push_back({f[0], ab, ca});
+      next.faces.push_back({ab, f[1], bc});
+      next.faces.push_back({ca, bc, f[2]});
+      next.faces.push_back({ab, bc, ca});
+    }
+    out = std::move(next);
+  }
+  return out;
+}
+
+void BM_BearFineSurfaceDistanceQuery(benchmark::State& state) {
+  const Meshed& m = paper_size_bear();
+  const SurfaceMesh fine = subdivided(boundary_surface(m.mesh), 2);
+  const SurfaceDistance surface(fine);
+  std::vector<Vec3> interior;
+  for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i)
+    if (!m.mesh.on_boundary[i]) interior.push_back(m.mesh.vertices[i]);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(surface.distance(interior[next]));
+    if (++next == interior.size()) next = 0;
+  }
+  state.counters["triangles"] = static_cast<double>(fine.faces.size());
+}
+BENCHMARK(BM_BearFineSurfaceDistanceQuery)->Unit(benchmark::kMicrosecond);
 
 void BM_BearFiltrationAndPaths(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
@@ -92,7 +157,11 @@ void BM_BearFiltrationAndPaths(benchmark::State& state) {
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
 }
-BENCHMARK(BM_BearFiltrationAndPaths)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_BearFiltrationAndPaths)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Neck detection as find_necks does it after tetrahedralisation: the AABB tree, the distance
 // field, the filtration and the paths (target: 25 ms median).
@@ -107,9 +176,44 @@ void BM_BearNeckDetection(benchmark::State& state) {
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
 }
-BENCHMARK(BM_BearNeckDetection)->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_BearNeckDetection)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
-// The same on about 1M tet vertices (target: 5 s).
+void BM_LargeBearDistanceField(benchmark::State& state) {
+  const Meshed& m = large_bear();
+  for (auto _ : state) {
+    const SurfaceDistance surface(boundary_surface(m.mesh));
+    benchmark::DoNotOptimize(distance_field(m.mesh, surface).data());
+  }
+  counters(state, m);
+}
+BENCHMARK(BM_LargeBearDistanceField)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+void BM_LargeBearFiltrationAndPaths(benchmark::State& state) {
+  const Meshed& m = large_bear();
+  const SurfaceDistance surface(boundary_surface(m.mesh));
+  const std::vector<double> distance = distance_field(m.mesh, surface);
+  std::size_t necks = 0;
+  for (auto _ : state) necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
+  counters(state, m);
+  state.counters["necks"] = static_cast<double>(necks);
+}
+BENCHMARK(BM_LargeBearFiltrationAndPaths)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// Neck detection after tetrahedralisation on about 1M tet vertices (target: 5 s).
 void BM_LargeBearNeckDetection(benchmark::State& state) {
   const Meshed& m = large_bear();
   std::size_t necks = 0;
@@ -121,7 +225,12 @@ void BM_LargeBearNeckDetection(benchmark::State& state) {
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
 }
-BENCHMARK(BM_LargeBearNeckDetection)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_LargeBearNeckDetection)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace cage
