@@ -4,8 +4,9 @@
 // opened-gripper control. Counters: the median simulated-to-wall time ratio per trial, escapes,
 // trials, (soft) trials that reached 10% strain. Trials per run: CAGEBENCH_ESCAPE_TRIALS
 // (default 1000, the acceptance count). On two cores shared with other work (load 5) 16 trials
-// per run took 521 s for the twelve runs, so 1000 take about nine hours; pass a smaller count
-// for a quick look, and --benchmark_filter=rigid for the rigid runs only.
+// per run took 521 s for the twelve runs, and 1000 rigid trials per run 2365 s for the six rigid
+// runs, so the soft runs at 1000 take many hours; pass a smaller count for a quick look, and
+// --benchmark_filter=rigid for the rigid runs only.
 
 #include "caging/scene.hpp"
 #include "caging/tet_mesh.hpp"
