@@ -115,6 +115,12 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
   };
 }
 
+// The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
+std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
+  return f.kind == "neck" ? cageable_edges(f.neck.path, {})
+                          : cageable_edges(f.fork.p, f.fork.p_prime);
+}
+
 // Maps attempts to certificates: the verifier runs exactly once for each attempt that ends
 // verified or refused, in attempt order.
 void index_certificates(CertifiedSynthesis& s) {
@@ -141,8 +147,7 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   for (std::size_t k = 0; k < features.size(); ++k) {
     const CagingFeature& f = features[k];
     verifiers.push_back(recording_verifier(object, f, s.certificates));
-    const auto own = f.kind == "neck" ? cageable_edges(f.neck.path, {})
-                                      : cageable_edges(f.fork.p, f.fork.p_prime);
+    const auto own = feature_edges(f);
     edges.insert(edges.end(), own.begin(), own.end());
     edge_feature.insert(edge_feature.end(), own.size(), k);
   }
@@ -195,8 +200,7 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
     const CagingFeature& f = features[k];
     // The surface loop grows around the middle of the feature's narrowest cageable edge, where
     // the gripper is likeliest to close tightly (as in the region-based order).
-    const auto edges = f.kind == "neck" ? cageable_edges(f.neck.path, {})
-                                        : cageable_edges(f.fork.p, f.fork.p_prime);
+    const auto edges = feature_edges(f);
     CagingLoopOptions loop_options;
     double narrowest = std::numeric_limits<double>::infinity();
     for (const auto& [a, b] : edges) {

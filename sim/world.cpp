@@ -8,7 +8,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 namespace cage {
 
@@ -229,6 +231,16 @@ struct GripperWorld::Impl {
     return finder.found;
   }
 
+  // The distances from p along +direction and -direction to the first surface crossings, when
+  // p is inside the object and both rays cross the surface.
+  std::optional<std::pair<double, double>> chord(const Vec3& p, const Vec3& direction) {
+    if (direction.norm() < 1e-12 || !inside_object(p)) return std::nullopt;
+    const Vec3 dir = direction.normalized();
+    const double ahead = first_crossing(p, dir), behind = first_crossing(p, -dir);
+    if (ahead < 0 || behind < 0) return std::nullopt;
+    return std::make_pair(ahead, behind);
+  }
+
   bool overlaps_obstacle() const {
     for (const LinkBox& b : placed)
       for (const LinkBox& o : obstacles)
@@ -259,21 +271,13 @@ void GripperWorld::set_obstacles(std::vector<LinkBox> obstacles) {
 }
 
 double chord_length(GripperWorld& world, const Vec3& point, const Vec3& direction) {
-  GripperWorld::Impl& w = *world.impl_;
-  const double none = std::numeric_limits<double>::infinity();
-  if (direction.norm() < 1e-12 || !w.inside_object(point)) return none;
-  const Vec3 dir = direction.normalized();
-  const double ahead = w.first_crossing(point, dir), behind = w.first_crossing(point, -dir);
-  return ahead < 0 || behind < 0 ? none : ahead + behind;
+  const auto c = world.impl_->chord(point, direction);
+  return c ? c->first + c->second : std::numeric_limits<double>::infinity();
 }
 
 Vec3 chord_middle(GripperWorld& world, const Vec3& point, const Vec3& direction) {
-  GripperWorld::Impl& w = *world.impl_;
-  if (direction.norm() < 1e-12 || !w.inside_object(point)) return point;
-  const Vec3 dir = direction.normalized();
-  const double ahead = w.first_crossing(point, dir), behind = w.first_crossing(point, -dir);
-  if (ahead < 0 || behind < 0) return point;
-  return point + 0.5 * (ahead - behind) * dir;
+  const auto c = world.impl_->chord(point, direction);
+  return c ? Vec3(point + 0.5 * (c->first - c->second) * direction.normalized()) : point;
 }
 
 std::vector<Contact> contact_points(GripperWorld& world, const GripperPose& pose,
