@@ -36,6 +36,7 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
   for (const Polyline& tool : loop.tools)
     if (tool.size() == 1) facts.gamma.push_back({tool[0], tool[0]});
   c.gap = longest_gap(loop);
+  c.gap_reach = gap_reach(loop);
   c.augmented = c.gap > 0;
   c.loop_simple = is_simple_closed(facts.polygon);
   if (!c.loop_simple)
@@ -150,12 +151,10 @@ double path_epsilon(const SurfaceQueries& object, const PathLinking& link, const
   return proven_path_epsilon(object, path, claimed);
 }
 
-// A proven lower bound on the distance from an end point inside the object to the surface: the
-// claimed d or a fraction of it when a ball test proves it, otherwise the distance itself.
+// The distance from an end point inside the object to the surface, capped at the claimed d:
+// the claim when a ball test proves it, otherwise the distance itself.
 double end_distance(const SurfaceQueries& object, const Vec3& p, double claimed) {
-  if (claimed > 0)
-    for (double fraction : {1.0, 0.9, 0.75, 0.5})
-      if (object.ball_is_clear(p, fraction * claimed)) return fraction * claimed;
+  if (claimed > 0 && object.ball_is_clear(p, claimed)) return claimed;
   return object.distance(p);
 }
 
@@ -163,6 +162,20 @@ double end_distance(const SurfaceQueries& object, const Vec3& p, double claimed)
 // what the mesh shows.
 double used(double claimed, double measured) {
   return claimed > 0 ? std::min(claimed, measured) : measured;
+}
+
+// Corollary 1 as the paper states it (epsilon' < epsilon), or in its sharp form when only that
+// holds: every gap point is within gap_reach < epsilon of the tool curves.
+std::string corollary_1_name(const Certificate& c) {
+  return c.gap < c.epsilon ? "Corollary 1" : "Corollary 1 (gap reach)";
+}
+
+// The gap condition of Corollary 1 / Proposition 2 in its sharp form (docs/conditions.md).
+void check_gap(Certificate& c, const std::string& result) {
+  if (!(c.gap_reach < c.epsilon))
+    c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " reaches " + number(c.gap_reach) +
+                        " from the tool curves, not below epsilon = " + number(c.epsilon) + " (" +
+                        result + ")");
 }
 
 void finish(Certificate& c) {
@@ -234,10 +247,8 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
   }
   c.theorem = theorem_2 ? "Theorem 2" : reach ? "Theorem 2 (reach)" : "Theorem 2";
   if (c.augmented) {
-    c.theorem += " with Corollary 1";
-    if (!(c.gap < c.epsilon))
-      c.reasons.push_back("the gap epsilon' = " + number(c.gap) +
-                          " is not below epsilon = " + number(c.epsilon) + " (Corollary 1)");
+    c.theorem += " with " + corollary_1_name(c);
+    check_gap(c, "Corollary 1");
   }
   finish(c);
   return c;
@@ -279,12 +290,11 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   if (c.epsilon <= 0 && c.paths[0].inside_object && c.paths[1].inside_object)
     c.reasons.push_back("epsilon = 0: a fork path touches the surface");
   c.theorem = c.augmented ? "Proposition 2" : "Theorem 1";
+  if (c.augmented && !(c.gap < c.epsilon)) c.theorem += " (gap reach)";
   if (facts.hull && !(c.diam_S < c.d))
     c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
                         " (" + c.theorem + ")");
-  if (c.augmented && !(c.gap < c.epsilon))
-    c.reasons.push_back("the gap epsilon' = " + number(c.gap) +
-                        " is not below epsilon = " + number(c.epsilon) + " (Proposition 2)");
+  if (c.augmented) check_gap(c, "Proposition 2");
   finish(c);
   return c;
 }
@@ -317,6 +327,7 @@ nlohmann::json to_json(const Certificate& c) {
             {"loop_simple", c.loop_simple},
             {"augmented", c.augmented},
             {"gap", c.gap},
+            {"gap_reach", c.gap_reach},
             {"hull_dimension", c.hull_dimension},
             {"diam_S", c.diam_S},
             {"clearance", c.clearance},

@@ -1,7 +1,8 @@
 #pragma once
 // Certificates that a loop cages an object (Algorithm 7, checked against every hypothesis of
-// Theorems 1 and 2, Proposition 2 and Corollary 1, plus the reach condition of
-// docs/design "neck reach": rho(l) < d).
+// Theorems 1 and 2, Proposition 2 and Corollary 1, plus the reach condition rho(l) < d for
+// necks and Corollary 1's gap condition in the sharp form gap_reach < epsilon; both are proved
+// in docs/conditions.md).
 
 #include "caging/surface_queries.hpp"
 #include "caging/types.hpp"
@@ -58,6 +59,8 @@ struct Certificate {
   bool loop_simple = false;  // the loop is a simple closed curve
   bool augmented = false;    // some gap segment has positive length
   double gap = 0;            // epsilon': the longest gap segment
+  double gap_reach = 0;      // sound upper bound on max over gap points of dist(., Gamma),
+                             // at most gap / 2: Corollary 1 needs it below epsilon
   int hull_dimension = 0;    // 3, or 2 for a planar loop
   double diam_S = 0;         // diam(S(l))
   double clearance = 0;      // least distance between the tool curves and the object
@@ -73,9 +76,8 @@ struct Certificate {
   // feature's claim and what the mesh shows.
   double d = 0;
   double d_feature = 0;
-  double d_measured = 0;  // neck: proven lower bound on the end points' distance to the
-                          // surface (the claimed d or 0.9, 0.75, 0.5 of it, whichever a ball
-                          // test proves first, else the distance); fork: least of
+  double d_measured = 0;  // neck: the end points' distance to the surface, capped at the
+                          // claimed d when a ball test proves that; fork: least of
                           // dist(p, {u', v'}) and dist(p', {u, v})
   double epsilon = 0;
   double epsilon_feature = 0;
@@ -94,7 +96,8 @@ struct Certificate {
 double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed);
 
 // Certifies a neck caged by a loop (Theorem 2 for diam(S(l)) < d or the reach condition
-// rho(l) < d; with Corollary 1 for an augmented loop, which also needs epsilon' < epsilon).
+// rho(l) < d; with Corollary 1 for an augmented loop, which also needs every gap point closer
+// than epsilon to the tool curves: gap_reach < epsilon, implied by epsilon' < epsilon).
 // `object` must be a closed surface. Every failing condition is listed in `reasons`.
 Certificate verify_neck(const SurfaceMesh& object, const Loop& loop, const Neck& neck,
                         const CertificateOptions& options = {});

@@ -1,6 +1,7 @@
 #include "caging/loop.hpp"
 
 #include "caging/error.hpp"
+#include "caging/loop_hull.hpp"
 
 #include <algorithm>
 
@@ -53,6 +54,24 @@ double longest_gap(const Loop& loop) {
   double longest = 0;
   for (const Segment& gap : gap_segments(loop)) longest = std::max(longest, gap.length());
   return longest;
+}
+
+double gap_reach(const Loop& loop) {
+  constexpr int kSamples = 64;
+  std::vector<Segment> gamma = tool_segments(loop);
+  for (const Polyline& tool : loop.tools)
+    if (tool.size() == 1) gamma.push_back({tool[0], tool[0]});
+  double reach = 0;
+  for (const Segment& gap : gap_segments(loop)) {
+    const double length = gap.length();
+    double farthest = 0;
+    for (int i = 0; i <= kSamples; ++i) {
+      const double t = static_cast<double>(i) / kSamples;
+      farthest = std::max(farthest, distance_to_segments(gap.a + t * (gap.b - gap.a), gamma));
+    }
+    reach = std::max(reach, std::min(length / 2, farthest + length / (2 * kSamples)));
+  }
+  return reach;
 }
 
 bool is_augmented(const Loop& loop) {

@@ -10,9 +10,11 @@
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 #include <CGAL/intersections.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <queue>
@@ -326,15 +328,49 @@ std::optional<Polyline> LoopHull::radial_augmentation(const Vec3& u, const Vec3&
   return path;
 }
 
+namespace {
+
+double point_segment_squared_distance(const Vec3& p, const Segment& s) {
+  const Vec3 ab = s.b - s.a;
+  const double len2 = ab.squaredNorm();
+  double t = len2 > 0 ? (p - s.a).dot(ab) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (s.a + t * ab - p).squaredNorm();
+}
+
+double point_segment_distance(const Vec3& p, const Segment& s) {
+  return std::sqrt(point_segment_squared_distance(p, s));
+}
+
+// The convex hull of 2D points, counter-clockwise (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> convex_polygon(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (points.size() < 3) return points;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+}  // namespace
+
 double distance_to_segments(const Vec3& p, const std::vector<Segment>& segments) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Segment& s : segments) {
-    const Vec3 ab = s.b - s.a;
-    const double len2 = ab.squaredNorm();
-    double t = len2 > 0 ? (p - s.a).dot(ab) / len2 : 0.0;
-    t = std::clamp(t, 0.0, 1.0);
-    best = std::min(best, (s.a + t * ab - p).squaredNorm());
-  }
+  for (const Segment& s : segments) best = std::min(best, point_segment_squared_distance(p, s));
   return std::sqrt(best);
 }
 
@@ -342,14 +378,70 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
                                  double decide) const {
   if (gamma.empty()) throw std::invalid_argument("reach_bound: no tool segments");
   const Impl& h = *impl_;
-  const int dim = h.dimension;
+  // A 3D hull thinner than `thin` (rounding off a flat loop, as two coplanar hands give) is
+  // refined with squares in its mean plane: every point of S(l) is within `thickness` of its
+  // projection, which lies in the projected hull, so a square is pruned only when its centre is
+  // farther than half-diagonal + thickness from S(l), and the bound grows by the thickness
+  // (dist(., Gamma) is 1-Lipschitz).
+  Vec3 origin = h.origin, e1 = h.e1, e2 = h.e2;
+  double thickness = 0;
+  int dim = h.dimension;
+  if (dim == 3) {
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& x : h.vertices) centre += x;
+    centre /= static_cast<double>(h.vertices.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    double size = 0;
+    for (const Vec3& x : h.vertices) {
+      scatter += (x - centre) * (x - centre).transpose();
+      size = std::max(size, (x - centre).norm());
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+    const Vec3 normal = solver.eigenvectors().col(0).normalized();
+    for (const Vec3& x : h.vertices)
+      thickness = std::max(thickness, std::abs((x - centre).dot(normal)));
+    if (thickness <= 1e-7 * size) {
+      dim = 2;
+      origin = centre;
+      e1 = solver.eigenvectors().col(2).normalized();
+      e2 = normal.cross(e1).normalized();
+    } else {
+      thickness = 0;
+    }
+  }
+  // The projected hull (counter-clockwise) when refining a thin hull in its plane.
+  std::vector<Eigen::Vector2d> projected_hull;
+  if (thickness > 0) {
+    std::vector<Eigen::Vector2d> q;
+    for (const Vec3& x : h.vertices) q.emplace_back((x - origin).dot(e1), (x - origin).dot(e2));
+    projected_hull = convex_polygon(q);
+  }
+  // Outward unit normals and offsets of the projected hull's edges.
+  std::vector<Eigen::Vector2d> edge_normals;
+  std::vector<double> edge_offsets;
+  for (std::size_t i = 0; i < projected_hull.size(); ++i) {
+    const Eigen::Vector2d a = projected_hull[i],
+                          b = projected_hull[(i + 1) % projected_hull.size()];
+    const Eigen::Vector2d n = Eigen::Vector2d(b.y() - a.y(), a.x() - b.x()).normalized();
+    edge_normals.push_back(n);
+    edge_offsets.push_back(n.dot(a));
+  }
+  // A lower bound on the distance from a cell centre to S(l) (3D), or to the projected hull.
+  const auto outside_of = [&](const Vec3& centre, const Vec3& p) {
+    if (thickness == 0) return distance_lower_bound(p);
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < edge_normals.size(); ++i)
+      best = std::max(
+          best, edge_normals[i].dot(Eigen::Vector2d(centre.x(), centre.y())) - edge_offsets[i]);
+    return best;
+  };
   // Cells in frame coordinates: 3D uses the world axes, a flat hull its in-plane frame.
   const auto world = [&](const Vec3& q) -> Vec3 {
-    return dim == 3 ? q : Vec3(h.origin + q.x() * h.e1 + q.y() * h.e2);
+    return dim == 3 ? q : Vec3(origin + q.x() * e1 + q.y() * e2);
   };
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Vec3& x : h.vertices) {
-    const Vec3 q = dim == 3 ? x : Vec3((x - h.origin).dot(h.e1), (x - h.origin).dot(h.e2), 0.0);
+    const Vec3 q = dim == 3 ? x : Vec3((x - origin).dot(e1), (x - origin).dot(e2), 0.0);
     lo = lo.cwiseMin(q);
     hi = hi.cwiseMax(q);
   }
@@ -359,30 +451,46 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
   // Slack for floating-point rounding in frames, planes and distances (relative to the size).
   const double slack = 1e-9 * std::max(half, 1e-300);
   struct Cell {
-    Vec3 centre;   // frame coordinates
-    double half;   // half side
-    double bound;  // dist(centre) + half-diagonal
+    Vec3 centre;             // frame coordinates
+    double half;             // half side
+    double bound;            // dist(centre) + half-diagonal
+    std::size_t first, end;  // its range in `candidates`: the segments that can be nearest in it
   };
   auto worse = [](const Cell& a, const Cell& b) { return a.bound < b.bound; };
   std::priority_queue<Cell, std::vector<Cell>, decltype(worse)> queue(worse);
+  // For a point x of a cell with centre c and half-diagonal r, the nearest segment s* has
+  // d(c, s*) <= d(x, s*) + r <= d(c) + 2r: only those segments are kept for its sub-cells.
+  std::vector<std::uint32_t> candidates;
+  for (std::uint32_t i = 0; i < gamma.size(); ++i) candidates.push_back(i);
   ReachBound result;
   result.lower = -1;
-  auto visit = [&](const Vec3& centre, double cell_half) {
+  std::vector<double> distances;
+  auto visit = [&](const Vec3& centre, double cell_half, std::size_t first, std::size_t end) {
     const Vec3 p = world(centre);
     const double r = cell_half * diag_factor;
-    const double outside = distance_lower_bound(p);
-    if (outside > r + slack) return;  // the cell cannot meet S(l)
-    const double dist = distance_to_segments(p, gamma);
+    const double outside = outside_of(centre, p);
+    if (outside > r + slack) return;  // the cell cannot meet S(l) (or its projection)
+    distances.clear();
+    double dist = std::numeric_limits<double>::infinity();
+    for (std::size_t k = first; k < end; ++k) {
+      distances.push_back(point_segment_distance(p, gamma[candidates[k]]));
+      dist = std::min(dist, distances.back());
+    }
     ++result.samples;
-    if (outside <= 0 && dist > result.lower) {
-      result.lower = dist;
+    // A centre in the projected hull is within `thickness` of a point of S(l).
+    const double attained = outside > 0 ? -1 : dist - thickness;
+    if (attained > result.lower) {
+      result.lower = attained;
       result.farthest = p;
     }
-    queue.push({centre, cell_half, dist + r});
+    const std::size_t kept = candidates.size();
+    for (std::size_t k = first; k < end; ++k)
+      if (distances[k - first] <= dist + 2 * r + slack) candidates.push_back(candidates[k]);
+    queue.push({centre, cell_half, dist + r, kept, candidates.size()});
   };
   Vec3 start = 0.5 * (lo + hi);
   if (dim == 2) start.z() = 0;
-  visit(start, half);
+  visit(start, half, 0, gamma.size());
   // Corners always lie in S(l): they seed the lower bound.
   for (const Vec3& x : h.vertices) {
     const double dist = distance_to_segments(x, gamma);
@@ -403,11 +511,11 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
     for (int k = 0; k < children; ++k) {
       Vec3 offset((k & 1) ? child : -child, (k & 2) ? child : -child, (k & 4) ? child : -child);
       if (dim == 2) offset.z() = 0;
-      visit(cell.centre + offset, child);
+      visit(cell.centre + offset, child, cell.first, cell.end);
     }
   }
   const double top = queue.empty() ? result.lower : queue.top().bound;
-  result.upper = std::max(top, result.lower) + slack;
+  result.upper = std::max(top, result.lower) + thickness + slack;
   return result;
 }
 

@@ -112,9 +112,44 @@ TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
   EXPECT_FALSE(c.penetrates);
   EXPECT_TRUE(c.ends_outside_S);
   EXPECT_EQ(c.gap, 0);
-  // rho of a regular 64-gon of radius 0.02: the distance from its centre to its edges.
+  EXPECT_EQ(c.gap_reach, 0);
+  // rho of a regular 64-gon of radius 0.02 is the distance from its centre to its edges; the
+  // bound stops refining once it is below d, so it lies between the two.
   EXPECT_GE(c.rho, 0.02 * std::cos(M_PI / 64));
-  EXPECT_NEAR(c.rho, 0.02 * std::cos(M_PI / 64), 1e-4);
+  EXPECT_LT(c.rho, c.d);
+  EXPECT_LE(c.rho_lower, 0.02 * std::cos(M_PI / 64) + 1e-12);
+}
+
+TEST(Certificate, ReachBoundOfTheRegular64GonIsTightWithoutADecision) {
+  const Polyline polygon = circle(bar_centre(), 0.02);
+  const cage::LoopHull hull(polygon);
+  const auto gamma = cage::tool_segments(cage::plain_loop(polygon));
+  const cage::ReachBound bound = hull.reach_bound(gamma, 1e-5);
+  EXPECT_GE(bound.upper, 0.02 * std::cos(M_PI / 64));
+  EXPECT_NEAR(bound.upper, 0.02 * std::cos(M_PI / 64), 2e-5);
+  EXPECT_LE(bound.lower, 0.02 * std::cos(M_PI / 64) + 1e-12);
+}
+
+// A flat loop whose points are off their plane by rounding only (as two coplanar gripper hands
+// give) has a 3D hull thinner than 1e-7 of its size; the reach is refined in its plane and the
+// bound grows by the thickness, so it stays above every point of the hull.
+TEST(Certificate, ReachBoundOfANearlyFlatLoopIsAsTightAsTheFlatOne) {
+  Polyline flat = circle(Vec3::Zero(), 1.0, 40), rough = flat;
+  const Vec3 tilt = Vec3(1, 2, 3).normalized();
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.7, tilt).toRotationMatrix();
+  for (std::size_t i = 0; i < rough.size(); ++i) {
+    flat[i] = rotation * flat[i];
+    rough[i] = rotation * (rough[i] + Vec3(0, 0, (i % 3 == 0 ? 1e-12 : -1e-12)));
+  }
+  const cage::LoopHull flat_hull(flat), rough_hull(rough);
+  ASSERT_EQ(rough_hull.dimension(), 3);
+  const cage::ReachBound a =
+      flat_hull.reach_bound(cage::tool_segments(cage::plain_loop(flat)), 1e-4);
+  const cage::ReachBound b =
+      rough_hull.reach_bound(cage::tool_segments(cage::plain_loop(rough)), 1e-4);
+  EXPECT_GE(b.upper, std::cos(M_PI / 40) - 1e-9);
+  EXPECT_NEAR(b.upper, a.upper, 2e-4);
+  EXPECT_LE(b.lower, b.upper);
 }
 
 TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
@@ -169,16 +204,45 @@ Loop two_tools(double gap_degrees) {
   return loop;
 }
 
-TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonIsUndecided) {
+// Corollary 1 in its sharp form: every point of a gap is within half its length of the tool
+// curves, so a gap up to twice epsilon keeps the thickened path out.
+TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonButNotItsReachIsCaged) {
   const Loop loop = two_tools(60);  // chord 2 * 0.02 * sin(30 deg) = 0.02 > epsilon = 0.015
   EXPECT_NEAR(cage::longest_gap(loop), 0.02, 1e-12);
   const Certificate c = cage::verify_neck(queries(), loop, bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
   EXPECT_TRUE(c.augmented);
   EXPECT_NEAR(c.gap, 0.02, 1e-12);
+  EXPECT_GT(c.gap, c.epsilon);
+  EXPECT_NEAR(c.gap_reach, 0.01, 1e-9);  // the chord's middle, half the chord from its ends
+  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1 (gap reach)");
+  EXPECT_EQ(std::abs(c.paths[0].lk), 1);
+}
+
+TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
+  const Loop loop = two_tools(120);  // chord 0.04 * sin(60 deg) = 0.0346: reach 0.0173 > 0.015
+  const Certificate c = cage::verify_neck(queries(), loop, bar_neck());
+  EXPECT_NEAR(c.gap, 0.04 * std::sin(M_PI / 3), 1e-12);
+  EXPECT_NEAR(c.gap_reach, 0.02 * std::sin(M_PI / 3), 1e-9);
+  EXPECT_GT(c.gap_reach, c.epsilon);
+  EXPECT_EQ(c.verdict, "undecided");
   EXPECT_TRUE(has_reason(c, "Corollary 1"));
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
+}
+
+TEST(Certificate, GapReachIsHalfTheGapAwayFromOtherTools) {
+  EXPECT_EQ(cage::gap_reach(cage::plain_loop(circle(bar_centre(), 0.02))), 0);
+  EXPECT_NEAR(cage::gap_reach(two_tools(90)), 0.02 * std::sin(M_PI / 4), 1e-9);
+  // A tool running above part of a gap brings that part closer: the gap (0,0)-(2,0) has the
+  // tool (2,0.2)-(1,0.2) above its right half, so its farthest point is x = 0.52 (as far from
+  // (0,0) as from (1,0.2)), not its middle. The bound is within half a sample spacing above it.
+  Loop loop;
+  loop.tools.push_back({Vec3(0, 0.2, 0), Vec3(0, 0, 0)});
+  loop.tools.push_back({Vec3(2, 0, 0), Vec3(2, 0.2, 0), Vec3(1, 0.2, 0)});
+  EXPECT_NEAR(cage::longest_gap(loop), 2.0, 1e-12);
+  EXPECT_GE(cage::gap_reach(loop), 0.52 - 1e-9);
+  EXPECT_LE(cage::gap_reach(loop), 0.52 + 1.0 / 64 + 1e-9);
 }
 
 TEST(Certificate, AugmentedLoopWithASmallGapIsCagedByTheorem2WithCorollary1) {
@@ -308,9 +372,10 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
   EXPECT_GT(c.epsilon, 0);
   EXPECT_FALSE(c.reach_checked);
 
-  const Certificate wide = cage::verify_fork(queries(), two_tools(60), fork);
+  const Certificate wide = cage::verify_fork(queries(), two_tools(120), fork);
+  EXPECT_GT(wide.gap_reach, wide.epsilon);
   EXPECT_EQ(wide.verdict, "undecided");
-  EXPECT_EQ(wide.theorem, "Proposition 2");
+  EXPECT_EQ(wide.theorem, "Proposition 2 (gap reach)");
   EXPECT_TRUE(has_reason(wide, "Proposition 2"));
 
   const Certificate big =
@@ -324,7 +389,7 @@ TEST(Certificate, JsonHoldsEveryNumber) {
       cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
   const nlohmann::json j = cage::to_json(c);
   for (const char* key : {"verdict", "theorem", "reasons", "lk", "diam_S", "rho", "d", "epsilon",
-                          "gap", "clearance", "ends_outside_S", "paths"})
+                          "gap", "gap_reach", "clearance", "ends_outside_S", "paths"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["verdict"], "caged");
 }
