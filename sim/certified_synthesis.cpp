@@ -81,9 +81,9 @@ Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
 namespace {
 
 // The verifier that certifies each loop and keeps every certificate, in order. A loop whose gap
-// epsilon' is not below the epsilon the certificate will use (proven_path_epsilon of the
-// feature's paths, computed once) fails Corollary 1 / Proposition 2 whatever else holds, so it
-// is refused with that reason without the full certificate.
+// reach (gap_reach, at most epsilon' / 2) is not below the epsilon the certificate will use
+// (proven_path_epsilon of the feature's paths, computed once) fails Corollary 1 / Proposition 2
+// whatever else holds, so it is refused with that reason without the full certificate.
 LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeature& feature,
                                 std::vector<Certificate>& certificates) {
   std::vector<double> path_epsilons;
@@ -96,17 +96,20 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
   }
   const double epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
   return [&object, &feature, &certificates, epsilon, path_epsilons](const Loop& loop) {
-    const double gap = longest_gap(loop);
-    if (gap >= epsilon) {
+    const double reach = gap_reach(loop);
+    if (reach >= epsilon) {
       Certificate refused;
       refused.feature = feature.kind;
       refused.theorem = feature.kind == "neck" ? "Corollary 1" : "Proposition 2";
-      refused.gap = gap;
+      refused.gap = longest_gap(loop);
+      refused.gap_reach = reach;
       refused.augmented = true;
       refused.epsilon_feature = epsilon;
-      refused.reasons.push_back("gap epsilon' = " + std::to_string(gap) +
-                                " is not below epsilon = " + std::to_string(epsilon) + " (" +
-                                refused.theorem + ")");
+      refused.epsilon = epsilon;
+      refused.reasons.push_back(
+          "gap epsilon' = " + std::to_string(refused.gap) + " reaches " + std::to_string(reach) +
+          " from the tool curves, not below epsilon = " + std::to_string(epsilon) + " (" +
+          refused.theorem + ")");
       certificates.push_back(refused);
       return false;
     }
@@ -115,10 +118,83 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
   };
 }
 
+// Walking the path from vertex `from` by `step` (+1 or -1), the first point farther than
+// `radius` from `centre` (on the edge that leaves the ball); the path's end when none is.
+Vec3 ball_exit(const Polyline& path, std::size_t from, int step, const Vec3& centre,
+               double radius) {
+  for (std::size_t i = from;;) {
+    const std::size_t next = step > 0 ? i + 1 : i - 1;
+    if ((step > 0 && next >= path.size()) || (step < 0 && i == 0)) return path[i];
+    if ((path[next] - centre).norm() > radius) {
+      // Solve |path[i] + t (path[next] - path[i]) - centre| = radius for t in [0, 1].
+      const Vec3 d = path[next] - path[i], f = path[i] - centre;
+      const double a = d.squaredNorm(), b = f.dot(d), c = f.squaredNorm() - radius * radius;
+      const double t =
+          a > 0 ? std::clamp((-b + std::sqrt(std::max(0.0, b * b - a * c))) / a, 0.0, 1.0) : 0.0;
+      return path[i] + t * d;
+    }
+    i = next;
+  }
+}
+
+// The path with every edge longer than `step` cut into equal pieces no longer than it.
+Polyline refined_path(const Polyline& path, double step) {
+  if (path.empty() || !(step > 0)) return path;
+  Polyline refined{path.front()};
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil((path[i + 1] - path[i]).norm() / step)));
+    for (int k = 1; k < pieces; ++k)
+      refined.push_back(path[i] + (static_cast<double>(k) / pieces) * (path[i + 1] - path[i]));
+    refined.push_back(path[i + 1]);
+  }
+  return refined;
+}
+
+// Edge (a, b) of `path` turned about its middle to the path's direction at scale `radius`: from
+// where the path, walked backwards from the edge, leaves the ball of that radius about the middle
+// to where it leaves it walked forwards. Skeleton paths zig-zag between tetrahedron vertices, and
+// the plane orthogonal to one zig is tilted against the narrow part. Unchanged when (a, b) is not
+// an edge of the path.
+std::pair<Vec3, Vec3> smoothed_edge(const Polyline& path, const std::pair<Vec3, Vec3>& edge,
+                                    double radius) {
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const bool forward = path[i] == edge.first && path[i + 1] == edge.second;
+    const bool backward = path[i] == edge.second && path[i + 1] == edge.first;
+    if (!forward && !backward) continue;
+    const Vec3 centre = 0.5 * (edge.first + edge.second);
+    const Vec3 tangent =
+        ball_exit(path, i + 1, +1, centre, radius) - ball_exit(path, i, -1, centre, radius);
+    if (tangent.norm() < 1e-12) return edge;
+    const Vec3 half =
+        (forward ? 0.5 : -0.5) * (edge.second - edge.first).norm() * tangent.normalized();
+    return {centre - half, centre + half};
+  }
+  return edge;
+}
+
 // The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
 std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
   return f.kind == "neck" ? cageable_edges(f.neck.path, {})
                           : cageable_edges(f.fork.p, f.fork.p_prime);
+}
+
+// The sites around which the region-based method closes the gripper: the edges G_c, a neck's
+// cut into pieces no longer than epsilon / 2, each turned to its path's direction at the scale
+// of the feature (smoothed_edge: d for a neck, epsilon for a fork).
+std::vector<std::pair<Vec3, Vec3>> region_sites(const CagingFeature& f) {
+  if (f.kind == "neck") {
+    const Polyline path = refined_path(f.neck.path, f.neck.epsilon / 2);
+    auto edges = cageable_edges(path, {});
+    for (auto& e : edges) e = smoothed_edge(path, e, f.neck.d);
+    return edges;
+  }
+  auto edges = feature_edges(f);
+  for (auto& e : edges) {
+    const auto along_p = smoothed_edge(f.fork.p, e, f.fork.epsilon);
+    e = along_p != e ? along_p : smoothed_edge(f.fork.p_prime, e, f.fork.epsilon);
+  }
+  return edges;
 }
 
 // Maps attempts to certificates: the verifier runs exactly once for each attempt that ends
@@ -147,14 +223,14 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   for (std::size_t k = 0; k < features.size(); ++k) {
     const CagingFeature& f = features[k];
     verifiers.push_back(recording_verifier(object, f, s.certificates));
-    const auto own = feature_edges(f);
+    const auto own = region_sites(f);
     edges.insert(edges.end(), own.begin(), own.end());
     edge_feature.insert(edge_feature.end(), own.size(), k);
   }
-  // Narrowest cross-section first; ties keep their order.
+  // Thinnest first: the edge's middle nearest the surface; ties keep their order.
   std::vector<std::pair<double, std::size_t>> keyed;
   for (std::size_t i = 0; i < edges.size(); ++i)
-    keyed.emplace_back(cross_section_width(world, edges[i].first, edges[i].second), i);
+    keyed.emplace_back(object.distance(0.5 * (edges[i].first + edges[i].second)), i);
   std::stable_sort(keyed.begin(), keyed.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   std::mt19937_64 rng(options.seed);

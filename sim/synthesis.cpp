@@ -193,7 +193,10 @@ bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::si
     const double theta = 2 * kPi * unit_draw(rng);
     v1.push_back(std::cos(theta) * u + std::sin(theta) * w);
     if (options.hands == 2) {
-      const double theta_b = theta + kPi + spread * (2 * unit_draw(rng) - 1);
+      // Every other try puts the second hand exactly opposite the first, where the fingertips
+      // of both hands meet and the joins of the two-hand loop are shortest.
+      const double offset = spread * (2 * unit_draw(rng) - 1);
+      const double theta_b = theta + kPi + (trial % 2 == 0 ? 0.0 : offset);
       v1.push_back(std::cos(theta_b) * u + std::sin(theta_b) * w);
     }
     for (const Vec3& d : v1) {

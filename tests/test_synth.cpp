@@ -67,7 +67,8 @@ void expect_certified_cage(const Prepared& p, const SceneSynthesis& synthesis) {
                                                : verify_fork(p.mesh, loop, feature.fork, options);
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_FALSE(c.penetrates);
-  EXPECT_LT(c.gap, c.epsilon);
+  EXPECT_LT(c.gap_reach, c.epsilon);
+  EXPECT_LE(c.gap_reach, c.gap / 2 + 1e-12);
   EXPECT_EQ(s.certificate.verdict, "caged");
   GripperWorld world(p.mesh, pr2());
   for (const GripperPose& pose : s.result.poses) EXPECT_LE(penetration_depth(world, pose), 1e-3);
@@ -112,6 +113,30 @@ TEST(Synth, MonitorColumnIsCagedByTwoHands) {
     EXPECT_TRUE((a.synthesis.result.poses[h].palm.matrix().array() ==
                  b.synthesis.result.poses[h].palm.matrix().array())
                     .all());
+}
+
+// The bear's neck is a short groove (epsilon about 0.63 d): two hands opposite each other, fingers
+// open, with the fingertips against the neck's sides, leave joins of about 1.5 epsilon (within
+// Corollary 1's sharp form) and a window whose reach is below d.
+TEST(Synth, BearNeckIsCagedByTwoHandsAndTheSameSeedGivesTheSameConfiguration) {
+  const Prepared p = prepare("bear_synth");
+  ASSERT_EQ(p.scene.grippers.front().hands, 2);
+  ASSERT_EQ(p.features.front().kind, "neck");
+  SceneSynthesisOptions options;
+  options.seed = 1;
+  const SceneSynthesis a = synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
+  const SceneSynthesis b = synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
+  expect_certified_cage(p, a);
+  EXPECT_EQ(a.synthesis.certificate.theorem, "Theorem 2 (reach) with Corollary 1 (gap reach)");
+  EXPECT_LT(a.synthesis.certificate.rho, a.synthesis.certificate.d);
+  ASSERT_TRUE(b.synthesis.result.caged);
+  ASSERT_EQ(a.synthesis.result.attempts.size(), b.synthesis.result.attempts.size());
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_EQ(a.synthesis.result.poses[h].phi, b.synthesis.result.poses[h].phi);
+    EXPECT_TRUE((a.synthesis.result.poses[h].palm.matrix().array() ==
+                 b.synthesis.result.poses[h].palm.matrix().array())
+                    .all());
+  }
 }
 
 TEST(Synth, DumbbellIsCagedByTheLoopMethod) {
