@@ -7,11 +7,13 @@
 #include "caging/surface_loops.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace cage {
 
@@ -173,6 +175,19 @@ std::pair<Vec3, Vec3> smoothed_edge(const Polyline& path, const std::pair<Vec3, 
   return edge;
 }
 
+// Half the thickness of the gripper's thinnest link along the thickness axis (z of every link
+// frame, the axis the finger joints turn about): the fingertips, whose pads close on the object.
+double fingertip_half_thickness(const GripperModel& model) {
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (const GripperLink& link : model.links) {
+    double half = 0;
+    for (const BoxPart& box : link.boxes)
+      half = std::max(half, std::abs(box.center.z()) + box.half_extents.z());
+    if (!link.boxes.empty()) thinnest = std::min(thinnest, half);
+  }
+  return std::isfinite(thinnest) ? thinnest : 0.0;
+}
+
 // The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
 std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
   return f.kind == "neck" ? cageable_edges(f.neck.path, {})
@@ -227,15 +242,33 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
     edges.insert(edges.end(), own.begin(), own.end());
     edge_feature.insert(edge_feature.end(), own.size(), k);
   }
-  // Thinnest first: the edge's middle nearest the surface; ties keep their order.
-  std::vector<std::pair<double, std::size_t>> keyed;
-  for (std::size_t i = 0; i < edges.size(); ++i)
-    keyed.emplace_back(object.distance(0.5 * (edges[i].first + edges[i].second)), i);
-  std::stable_sort(keyed.begin(), keyed.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  // Thinnest first. A neck site's thickness is the object's over the slab the fingertips fill
+  // about the site's plane, where the pads close: the largest distance to the surface at the
+  // site's middle and at half the fingertips' thickness either way along the neck. A fork site's is
+  // its cross-section width (a fork's central edges lie in a junction, where the distance to the
+  // surface says little). Neck sites come first; ties keep their order.
+  const double slab = fingertip_half_thickness(world.model());
+  std::vector<std::tuple<bool, double, std::size_t>> keyed;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const auto& [a, b] = edges[i];
+    const bool fork = features[edge_feature[i]].kind != "neck";
+    double key = 0;
+    if (fork) {
+      key = cross_section_width(world, a, b);
+    } else {
+      const Vec3 middle = 0.5 * (a + b);
+      const Vec3 along = (b - a).norm() > 0 ? Vec3((b - a).normalized()) : Vec3::Zero();
+      for (double offset : {0.0, slab, -slab})
+        key = std::max(key, object.distance(middle + offset * along));
+    }
+    keyed.emplace_back(fork, key, i);
+  }
+  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) {
+    return std::tie(std::get<0>(x), std::get<1>(x)) < std::tie(std::get<0>(y), std::get<1>(y));
+  });
   std::mt19937_64 rng(options.seed);
   for (std::size_t site = 0; site < keyed.size(); ++site) {
-    const std::size_t i = keyed[site].second;
+    const std::size_t i = std::get<2>(keyed[site]);
     s.site_feature.push_back(edge_feature[i]);
     if (cage_around_edge(world, edges[i].first, edges[i].second, site, verifiers[edge_feature[i]],
                          options, rng, s.result)) {

@@ -68,11 +68,12 @@ struct CertifiedSynthesis {
 };
 
 // Region-based synthesis (Algorithms 5 and 6) around the features' paths with each feature's
-// certificate as the verifier: the edges of every neck path and the cageable edges of every
-// fork, pooled and tried narrowest cross_section_width first (a gripper closing around the
-// thinnest cross-section is the likeliest to leave a pad gap below epsilon; sites index that
-// order), one random
-// stream seeded by options.seed. Deterministic for a given seed.
+// certificate as the verifier. The sites are the edges of every neck path, cut into pieces no
+// longer than epsilon / 2, and the cageable edges of every fork, each turned to its path's
+// direction over the feature's size (raw skeleton paths zig-zag); they are pooled and tried
+// nearest the surface first (the thinnest part, where a gripper leaves the smallest gaps; sites
+// index that order), with one random stream seeded by options.seed. Deterministic for a given
+// seed.
 CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const SurfaceQueries& object,
                                               const std::vector<CagingFeature>& features,
                                               const SynthesisOptions& options);

@@ -2,8 +2,7 @@
 // scene (timed apart), then the region-based (Algorithms 5, 6) and loop-based (Algorithm 4)
 // methods run for seeds 1..20. Reported per scene and method: the median wall time per certified
 // cage (seconds, successful seeds only: approach, close and certify, every attempt), the success
-// rate over the 20 seeds and the median number of attempts. The bear is left out: no attempt
-// cages it with this gripper (docs/cli.md, synth), and every seed would exhaust its attempts.
+// rate over the 20 seeds and the median number of attempts.
 
 #include "caging/scene.hpp"
 #include "robots/gripper.hpp"
@@ -100,6 +99,8 @@ SYNTH_BENCHMARK(queen, region);
 SYNTH_BENCHMARK(queen, loop);
 SYNTH_BENCHMARK(monitor_two_hands, region);
 SYNTH_BENCHMARK(monitor_two_hands, loop);
+SYNTH_BENCHMARK(bear_synth, region);
+SYNTH_BENCHMARK(bear_synth, loop);
 
 }  // namespace
 
