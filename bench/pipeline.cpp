@@ -348,6 +348,7 @@ bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
   caption.epsilon = c.certificate->epsilon;
   caption.diam_s = c.certificate->diam_S;
   caption.gap = c.certificate->gap;
+  if (c.certificate->augmented) caption.gap_reach = c.certificate->gap_reach;
   caption.object += " (" + synthesis.method + " synthesis, " + std::to_string(c.poses.size()) +
                     (c.poses.size() == 1 ? " hand" : " hands") + ", seed " +
                     std::to_string(synthesis.seed) + ")";

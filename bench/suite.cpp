@@ -108,10 +108,11 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
               {"model", "skeleton vertices", "mesh vertices", "forks", "d", "double forks ms",
                "skeleton ms", "loop construction ms", "loop verdict"},
               {}};
-  Table synthesis{"Cage synthesis (PR2)",
-                  {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
-                   "time per cage ms", "verdict", "theorem", "gap", "epsilon", "penetration mm"},
-                  {}};
+  Table synthesis{
+      "Cage synthesis (PR2)",
+      {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
+       "time per cage ms", "verdict", "theorem", "gap", "gap reach", "epsilon", "penetration mm"},
+      {}};
   Table escape{"Escape trials",
                {"model", "configuration", "rigid escapes", "deformable escapes", "deformed trials",
                 "max strain", "control rigid escapes", "control deformable escapes",
@@ -152,7 +153,8 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
              cell(at(y, {"attempts"})), cell(at(y, {"time_per_cage_ms"})),
              cell(y.value("caged", false) ? at(y, {"certificate", "verdict"}) : json("not caged")),
              cell(at(y, {"certificate", "theorem"})), cell(at(y, {"certificate", "gap"})),
-             cell(at(y, {"certificate", "epsilon"})), cell(at(y, {"penetration_mm"}))});
+             cell(at(y, {"certificate", "gap_reach"})), cell(at(y, {"certificate", "epsilon"})),
+             cell(at(y, {"penetration_mm"}))});
     const json& e = at(s, {"escape"});
     if (e.is_object())
       escape.rows.push_back(

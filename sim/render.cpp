@@ -407,6 +407,7 @@ std::vector<std::string> caption_lines(const ResultCaption& c) {
   add("epsilon", c.epsilon);
   add("diam_S", c.diam_s);
   add("gap", c.gap);
+  add("gap reach", c.gap_reach);
   if (!numbers.empty()) lines.push_back(numbers);
   return lines;
 }

@@ -90,11 +90,11 @@ struct ResultCaption {
   std::string object;
   std::string verdict;  // e.g. "caged", "not caged", "escaped"
   std::string theorem;  // e.g. "Theorem 15"
-  std::optional<double> d, epsilon, diam_s, gap;
+  std::optional<double> d, epsilon, diam_s, gap, gap_reach;
 };
 
 // The caption lines of a result: "object NAME", "verdict V (THEOREM)", and one line of the
-// numbers "d .. epsilon .. diam_S .. gap .." (4 significant digits).
+// numbers "d .. epsilon .. diam_S .. gap .. gap reach .." (4 significant digits).
 std::vector<std::string> caption_lines(const ResultCaption& caption);
 
 struct RenderOptions {
