@@ -100,7 +100,8 @@ TEST(SceneFiles, SuiteStageOptionsAreRead) {
   const Suite paper = load_suite((kScenes / "paper.suite.json").string());
   EXPECT_EQ(paper.synthesis.methods, (std::vector<std::string>{"region", "loop"}));
   EXPECT_EQ(paper.synthesis.seeds, 3);
-  EXPECT_EQ(paper.synthesis.scenes, (std::vector<std::string>{"queen", "monitor_two_hands"}));
+  EXPECT_EQ(paper.synthesis.scenes,
+            (std::vector<std::string>{"queen", "monitor_two_hands", "bear_synth"}));
   EXPECT_EQ(paper.escape.trials, 8);
   EXPECT_EQ(paper.escape.deformable_trials, 2);
   EXPECT_TRUE(stage_runs_on(paper.escape.scenes, "queen"));
