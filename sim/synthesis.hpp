@@ -73,7 +73,7 @@ std::vector<std::pair<Vec3, Vec3>> cageable_edges(const Polyline& p, const Polyl
 
 // Algorithm 6 for one edge (a, b): up to tries_per_edge random approach directions V1 orthogonal
 // to the edge at its midpoint M, V2 = e x V1; with two hands the second V1 is at an angle in
-// [min_hand_angle, pi] from the first. Each hand aims at the middle of the object's chord
+// [min_hand_angle, pi] from the first, exactly pi on the even tries (0, 2, ...). Each hand aims at the middle of the object's chord
 // through M along its V2 (chord_middle), so the object sits centred between the open fingers.
 // Attempts are appended to `result`; returns true when a verified configuration was stored in it.
 // Angles are drawn from `rng` as raw 53-bit fractions (no library distribution), so a seed gives
