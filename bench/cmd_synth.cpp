@@ -82,7 +82,7 @@ const CommandRegistration registration{Command{
         int hands = 0;
         std::int64_t seed = -1;
         int tries = 50;
-        bool json = false;
+        bool json = false, paper_gap = false;
       };
       auto o = std::make_shared<Options>();
       app.add_option("SCENE", o->scene, "Scene file (scenes/README.md) or a mesh in metres")
@@ -95,6 +95,9 @@ const CommandRegistration registration{Command{
           ->check(CLI::NonNegativeNumber);
       app.add_option("--tries", o->tries, "Approach directions per edge (default 50)")
           ->check(CLI::PositiveNumber);
+      app.add_flag("--paper-gap", o->paper_gap,
+                   "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
+                   "form (every gap point closer than epsilon to the tools; docs/conditions.md)");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
         const ObjectInput object = load_object_argument(o->scene, false);
@@ -106,6 +109,7 @@ const CommandRegistration registration{Command{
         options.hands = o->hands;
         options.seed = o->seed;
         options.tries_per_edge = o->tries;
+        options.paper_gap = o->paper_gap;
         const SceneSynthesis s = synthesize_scene(scene, object.mesh, model, options);
         if (o->json) {
           nlohmann::json j = to_json(model, s);

@@ -69,7 +69,7 @@ const CommandRegistration registration{Command{
         std::string mesh, loop, neck, fork, augmentation = "scaled-hull";
         std::size_t index = 0, loop_index = 0;
         double reach_tolerance = 0;
-        bool json = false, repair = false;
+        bool json = false, repair = false, paper_gap = false;
       };
       auto o = std::make_shared<Options>();
       app.add_option("--mesh", o->mesh, "The object: a mesh file (closed surface, metres)")
@@ -89,6 +89,9 @@ const CommandRegistration registration{Command{
       app.add_option("--reach-tolerance", o->reach_tolerance,
                      "Bound rho(l) to within this (metres; default 1e-3 diam(S(l)))")
           ->check(CLI::NonNegativeNumber);
+      app.add_flag("--paper-gap", o->paper_gap,
+                   "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
+                   "form (every gap point closer than epsilon to the tools; docs/conditions.md)");
       app.add_flag("--repair", o->repair, "Repair the mesh before use");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
@@ -100,6 +103,7 @@ const CommandRegistration registration{Command{
         options.augmentation = o->augmentation == "radial" ? AugmentationMethod::Radial
                                                            : AugmentationMethod::ScaledHull;
         options.reach_tolerance = o->reach_tolerance;
+        options.paper_gap = o->paper_gap;
         const SurfaceQueries queries(object.mesh);
         Certificate c;
         std::string title;

@@ -167,11 +167,18 @@ double used(double claimed, double measured) {
 // Corollary 1 as the paper states it (epsilon' < epsilon), or in its sharp form when only that
 // holds: every gap point is within gap_reach < epsilon of the tool curves.
 std::string corollary_1_name(const Certificate& c) {
-  return c.gap < c.epsilon ? "Corollary 1" : "Corollary 1 (gap reach)";
+  return c.paper_gap || c.gap < c.epsilon ? "Corollary 1" : "Corollary 1 (gap reach)";
 }
 
-// The gap condition of Corollary 1 / Proposition 2 in its sharp form (docs/conditions.md).
+// The gap condition of Corollary 1 / Proposition 2: in its sharp form (docs/conditions.md), or
+// as the paper states it when the certificate was asked to.
 void check_gap(Certificate& c, const std::string& result) {
+  if (c.paper_gap) {
+    if (!(c.gap < c.epsilon))
+      c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " is not below epsilon = " +
+                          number(c.epsilon) + " (" + result + " as the paper states it)");
+    return;
+  }
   if (!(c.gap_reach < c.epsilon))
     c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " reaches " + number(c.gap_reach) +
                         " from the tool curves, not below epsilon = " + number(c.epsilon) + " (" +
@@ -208,6 +215,7 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
   if (loop.tools.empty()) throw InputError("loop: no tool curves");
   Certificate c;
   c.feature = "neck";
+  c.paper_gap = options.paper_gap;
   const LoopFacts facts = check_loop(object, loop, c);
   c.paths.push_back(check_path(object, facts, "p", neck.path, options, c));
   PathLinking& p = c.paths.front();
@@ -266,6 +274,7 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   if (loop.tools.empty()) throw InputError("loop: no tool curves");
   Certificate c;
   c.feature = "double fork";
+  c.paper_gap = options.paper_gap;
   const LoopFacts facts = check_loop(object, loop, c);
   c.paths.push_back(check_path(object, facts, "p", fork.p, options, c));
   c.paths.push_back(check_path(object, facts, "p_prime", fork.p_prime, options, c));
@@ -290,7 +299,7 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   if (c.epsilon <= 0 && c.paths[0].inside_object && c.paths[1].inside_object)
     c.reasons.push_back("epsilon = 0: a fork path touches the surface");
   c.theorem = c.augmented ? "Proposition 2" : "Theorem 1";
-  if (c.augmented && !(c.gap < c.epsilon)) c.theorem += " (gap reach)";
+  if (c.augmented && !c.paper_gap && !(c.gap < c.epsilon)) c.theorem += " (gap reach)";
   if (facts.hull && !(c.diam_S < c.d))
     c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
                         " (" + c.theorem + ")");
@@ -328,6 +337,7 @@ nlohmann::json to_json(const Certificate& c) {
             {"augmented", c.augmented},
             {"gap", c.gap},
             {"gap_reach", c.gap_reach},
+            {"paper_gap", c.paper_gap},
             {"hull_dimension", c.hull_dimension},
             {"diam_S", c.diam_S},
             {"clearance", c.clearance},

@@ -28,6 +28,9 @@ struct CertificateOptions {
   // The paths' epsilon as proven_path_epsilon gave them for this feature (neck: {p}; fork:
   // {p, p_prime}), to skip recomputing them for every loop; empty: computed.
   std::vector<double> path_epsilons;
+  // Corollary 1 / Proposition 2 as the paper states them, epsilon' < epsilon, instead of the
+  // sharp form gap_reach < epsilon (docs/conditions.md).
+  bool paper_gap = false;
 };
 
 // One path of the feature (p, or p' of a double fork) and its linking with the loop.
@@ -61,6 +64,7 @@ struct Certificate {
   double gap = 0;            // epsilon': the longest gap segment
   double gap_reach = 0;      // sound upper bound on max over gap points of dist(., Gamma),
                              // at most gap / 2: Corollary 1 needs it below epsilon
+  bool paper_gap = false;    // the gap was held to the paper's epsilon' < epsilon instead
   int hull_dimension = 0;    // 3, or 2 for a planar loop
   double diam_S = 0;         // diam(S(l))
   double clearance = 0;      // least distance between the tool curves and the object

@@ -68,11 +68,13 @@ double closed_loop_diameter(const GripperModel& model) {
 }
 
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
-                         const CagingFeature& feature, const std::vector<double>& path_epsilons) {
+                         const CagingFeature& feature, const std::vector<double>& path_epsilons,
+                         bool paper_gap) {
   // rho(l) need only be told apart from d: a bound within 5 % of d decides rho(l) < d soundly
   // (the bound is an upper bound at any tolerance) and is far cheaper than the default.
   CertificateOptions options;
   options.path_epsilons = path_epsilons;
+  options.paper_gap = paper_gap;
   if (feature.kind == "neck") {
     options.reach_tolerance = 0.05 * feature.neck.d;
     return verify_neck(object, loop, feature.neck, options);
@@ -87,7 +89,7 @@ namespace {
 // (proven_path_epsilon of the feature's paths, computed once) fails Corollary 1 / Proposition 2
 // whatever else holds, so it is refused with that reason without the full certificate.
 LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeature& feature,
-                                std::vector<Certificate>& certificates) {
+                                std::vector<Certificate>& certificates, bool paper_gap) {
   std::vector<double> path_epsilons;
   if (feature.kind == "neck") {
     path_epsilons.push_back(proven_path_epsilon(object, feature.neck.path, feature.neck.epsilon));
@@ -97,25 +99,30 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
         proven_path_epsilon(object, feature.fork.p_prime, feature.fork.epsilon));
   }
   const double epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
-  return [&object, &feature, &certificates, epsilon, path_epsilons](const Loop& loop) {
+  return [&object, &feature, &certificates, epsilon, path_epsilons, paper_gap](const Loop& loop) {
     const double reach = gap_reach(loop);
-    if (reach >= epsilon) {
+    if (reach >= epsilon || (paper_gap && longest_gap(loop) >= epsilon)) {
       Certificate refused;
       refused.feature = feature.kind;
       refused.theorem = feature.kind == "neck" ? "Corollary 1" : "Proposition 2";
       refused.gap = longest_gap(loop);
       refused.gap_reach = reach;
+      refused.paper_gap = paper_gap;
       refused.augmented = true;
       refused.epsilon_feature = epsilon;
       refused.epsilon = epsilon;
-      refused.reasons.push_back(
-          "gap epsilon' = " + std::to_string(refused.gap) + " reaches " + std::to_string(reach) +
-          " from the tool curves, not below epsilon = " + std::to_string(epsilon) + " (" +
-          refused.theorem + ")");
+      refused.reasons.push_back(reach < epsilon
+                                    ? "gap epsilon' = " + std::to_string(refused.gap) +
+                                          " is not below epsilon = " + std::to_string(epsilon) +
+                                          " (" + refused.theorem + " as the paper states it)"
+                                    : "gap epsilon' = " + std::to_string(refused.gap) +
+                                          " reaches " + std::to_string(reach) +
+                                          " from the tool curves, not below epsilon = " +
+                                          std::to_string(epsilon) + " (" + refused.theorem + ")");
       certificates.push_back(refused);
       return false;
     }
-    certificates.push_back(certify_loop(object, loop, feature, path_epsilons));
+    certificates.push_back(certify_loop(object, loop, feature, path_epsilons, paper_gap));
     return certificates.back().caged();
   };
 }
@@ -237,7 +244,7 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   std::vector<std::size_t> edge_feature;
   for (std::size_t k = 0; k < features.size(); ++k) {
     const CagingFeature& f = features[k];
-    verifiers.push_back(recording_verifier(object, f, s.certificates));
+    verifiers.push_back(recording_verifier(object, f, s.certificates, options.paper_gap));
     const auto own = region_sites(f);
     edges.insert(edges.end(), own.begin(), own.end());
     edge_feature.insert(edge_feature.end(), own.size(), k);
@@ -291,7 +298,8 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceQu
                                             const Polyline& approximate,
                                             const SynthesisOptions& options) {
   CertifiedSynthesis s;
-  const LoopVerifier verify = recording_verifier(object, feature, s.certificates);
+  const LoopVerifier verify =
+      recording_verifier(object, feature, s.certificates, options.paper_gap);
   s.result = loop_based_synthesis(world, approximate, verify, options);
   s.site_feature.assign(approximate.size(), 0);
   index_certificates(s);

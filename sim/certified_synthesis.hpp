@@ -51,10 +51,11 @@ std::optional<CagingFeature> detect_caging_feature(const SurfaceMesh& object,
 double closed_loop_diameter(const GripperModel& model);
 
 // The certificate of `loop` for `feature`: verify_neck or verify_fork. `path_epsilons`, when
-// given, are the feature's paths' proven_path_epsilon values (CertificateOptions).
+// given, are the feature's paths' proven_path_epsilon values; `paper_gap` holds gaps to the
+// paper's epsilon' < epsilon (CertificateOptions).
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
                          const CagingFeature& feature,
-                         const std::vector<double>& path_epsilons = {});
+                         const std::vector<double>& path_epsilons = {}, bool paper_gap = false);
 
 enum class SynthesisMethod { kRegion, kLoop };
 

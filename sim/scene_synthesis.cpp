@@ -49,6 +49,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   synthesis.seed = s.seed;
   synthesis.hands = s.hands;
   synthesis.tries_per_edge = options.tries_per_edge;
+  synthesis.paper_gap = options.paper_gap;
   const auto t0 = std::chrono::steady_clock::now();
   GripperWorld world(mesh, model);
   const SurfaceQueries queries(mesh);

@@ -21,6 +21,7 @@ struct SceneSynthesisOptions {
   int hands = 0;                  // 1 or 2; 0: the scene's
   std::int64_t seed = -1;         // negative: the scene's
   int tries_per_edge = 50;        // Algorithm 6
+  bool paper_gap = false;         // gaps held to the paper's epsilon' < epsilon
 };
 
 struct SceneSynthesis {

@@ -33,6 +33,7 @@ struct SynthesisOptions {
   double resolution = 1e-4;       // motion resolution (metres), see move_until_collision
   double max_penetration = 1e-3;  // a final configuration penetrating deeper is refused
   double min_hand_angle = 0.75 * 3.14159265358979323846;  // two hands: angle between V1s
+  bool paper_gap = false;  // certify gaps by the paper's epsilon' < epsilon (CertificateOptions)
 };
 
 // Why an attempt ended.
@@ -73,11 +74,11 @@ std::vector<std::pair<Vec3, Vec3>> cageable_edges(const Polyline& p, const Polyl
 
 // Algorithm 6 for one edge (a, b): up to tries_per_edge random approach directions V1 orthogonal
 // to the edge at its midpoint M, V2 = e x V1; with two hands the second V1 is at an angle in
-// [min_hand_angle, pi] from the first, exactly pi on the even tries (0, 2, ...). Each hand aims at the middle of the object's chord
-// through M along its V2 (chord_middle), so the object sits centred between the open fingers.
-// Attempts are appended to `result`; returns true when a verified configuration was stored in it.
-// Angles are drawn from `rng` as raw 53-bit fractions (no library distribution), so a seed gives
-// the same directions everywhere.
+// [min_hand_angle, pi] from the first, exactly pi on the even tries (0, 2, ...). Each hand aims at
+// the middle of the object's chord through M along its V2 (chord_middle), so the object sits
+// centred between the open fingers. Attempts are appended to `result`; returns true when a verified
+// configuration was stored in it. Angles are drawn from `rng` as raw 53-bit fractions (no library
+// distribution), so a seed gives the same directions everywhere.
 bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::size_t site,
                       const LoopVerifier& verify, const SynthesisOptions& options,
                       std::mt19937_64& rng, SynthesisResult& result);

@@ -219,6 +219,20 @@ TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonButNotItsReachIsCaged) {
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
 }
 
+TEST(Certificate, ThePapersGapConditionRefusesAGapAboveEpsilonWhenAskedFor) {
+  cage::CertificateOptions options;
+  options.paper_gap = true;
+  const Certificate c = cage::verify_neck(queries(), two_tools(60), bar_neck(), options);
+  EXPECT_TRUE(c.paper_gap);
+  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
+  ASSERT_EQ(c.reasons.size(), 1u);
+  EXPECT_TRUE(has_reason(c, "as the paper states it"));
+  const Certificate small = cage::verify_neck(queries(), two_tools(20), bar_neck(), options);
+  EXPECT_EQ(small.verdict, "caged") << (small.reasons.empty() ? "" : small.reasons.front());
+  EXPECT_EQ(small.theorem, "Theorem 2 with Corollary 1");
+}
+
 TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
   const Loop loop = two_tools(120);  // chord 0.04 * sin(60 deg) = 0.0346: reach 0.0173 > 0.015
   const Certificate c = cage::verify_neck(queries(), loop, bar_neck());

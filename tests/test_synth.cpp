@@ -12,6 +12,7 @@
 #include "tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <string>
 
@@ -144,6 +145,16 @@ TEST(Synth, DumbbellIsCagedByTheLoopMethod) {
   const SceneSynthesis s = synthesize(p, 1, "loop");
   expect_certified_cage(p, s);
   EXPECT_EQ(s.method, "loop");
+}
+
+TEST(SynthCommand, PaperGapHoldsTheCertificateToThePapersCondition) {
+  const testing::CliResult r = testing::run_cagebench("synth " + std::string(CAGEBENCH_SOURCE_DIR) +
+                                                      "/scenes/dumbbell.json --paper-gap --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["caged"].get<bool>());
+  EXPECT_TRUE(j["certificate"]["paper_gap"].get<bool>());
+  EXPECT_LT(j["certificate"]["gap"].get<double>(), j["certificate"]["epsilon"].get<double>());
 }
 
 TEST(SynthCommand, BadInputExitsTwo) {
