@@ -34,7 +34,8 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
   facts.polygon = loop_polygon(loop);
   facts.gamma = tool_segments(loop);
   for (const Polyline& tool : loop.tools)
-    if (tool.size() == 1) facts.gamma.push_back({tool[0], tool[0]});
+    if (!tool.empty() && tool_segments(Loop{{tool}}).empty())
+      facts.gamma.push_back({tool[0], tool[0]});
   c.gap = longest_gap(loop);
   c.gap_reach = gap_reach(loop);
   c.augmented = c.gap > 0;
@@ -213,6 +214,8 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
                         const CertificateOptions& options) {
   if (neck.path.size() < 2) throw InputError("neck: the path needs at least two points");
   if (loop.tools.empty()) throw InputError("loop: no tool curves");
+  for (const Polyline& tool : loop.tools)
+    if (tool.empty()) throw InputError("loop: a tool curve has no points");
   Certificate c;
   c.feature = "neck";
   c.paper_gap = options.paper_gap;
@@ -272,6 +275,8 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   if (fork.p.size() < 2 || fork.p_prime.size() < 2)
     throw InputError("double fork: p and p_prime need at least two points each");
   if (loop.tools.empty()) throw InputError("loop: no tool curves");
+  for (const Polyline& tool : loop.tools)
+    if (tool.empty()) throw InputError("loop: a tool curve has no points");
   Certificate c;
   c.feature = "double fork";
   c.paper_gap = options.paper_gap;

@@ -60,7 +60,7 @@ double gap_reach(const Loop& loop) {
   constexpr int kSamples = 64;
   std::vector<Segment> gamma = tool_segments(loop);
   for (const Polyline& tool : loop.tools)
-    if (tool.size() == 1) gamma.push_back({tool[0], tool[0]});
+    if (!tool.empty() && tool_segments(Loop{{tool}}).empty()) gamma.push_back({tool[0], tool[0]});
   double reach = 0;
   for (const Segment& gap : gap_segments(loop)) {
     const double length = gap.length();
@@ -69,7 +69,9 @@ double gap_reach(const Loop& loop) {
       const double t = static_cast<double>(i) / kSamples;
       farthest = std::max(farthest, distance_to_segments(gap.a + t * (gap.b - gap.a), gamma));
     }
-    reach = std::max(reach, std::min(length / 2, farthest + length / (2 * kSamples)));
+    // Half a sample spacing, and a margin for rounding in the distances.
+    const double bound = std::min(length / 2, farthest + length / (2 * kSamples));
+    reach = std::max(reach, bound + 1e-9 * length);
   }
   return reach;
 }

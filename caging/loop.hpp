@@ -39,7 +39,8 @@ double longest_gap(const Loop& loop);
 // A sound upper bound on the largest distance from a point of a gap segment to the tool curves
 // Gamma (0 for a plain loop). Every gap joins the ends of two tool curves, so it is never above
 // half the longest gap; where other tool curves pass near a gap it is smaller. The distance to
-// Gamma is 1-Lipschitz along a gap, so samples every h give the bound max + h / 2.
+// Gamma is 1-Lipschitz along a gap, so samples every h give the bound max + h / 2 (plus 1e-9 of
+// the gap for rounding).
 double gap_reach(const Loop& loop);
 
 // True when some gap has positive length (an epsilon'-augmented loop with epsilon' > 0).

@@ -503,8 +503,10 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
   constexpr std::size_t kMaxSamples = 500000;  // the bound stays sound if refinement stops early
   while (!queue.empty() && result.samples < kMaxSamples) {
     const Cell cell = queue.top();
-    if (cell.bound <= result.lower + tol) break;
-    if (decide > 0 && (cell.bound + slack < decide || result.lower >= decide)) break;
+    // In a thin hull the upper bound exceeds a cell's by the thickness and the lower bound is
+    // the distance less the thickness.
+    if (cell.bound <= result.lower + tol + 2 * thickness) break;
+    if (decide > 0 && (cell.bound + thickness + slack < decide || result.lower >= decide)) break;
     queue.pop();
     const double child = 0.5 * cell.half;
     const int children = dim == 3 ? 8 : 4;

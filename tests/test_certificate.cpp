@@ -2,6 +2,7 @@
 // the bar's axis from ball centre to ball centre, d = R, epsilon = r.
 
 #include "caging/certificate.hpp"
+#include "caging/error.hpp"
 #include "caging/feature_json.hpp"
 #include "caging/linking.hpp"
 #include "caging/loop.hpp"
@@ -396,6 +397,13 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
       cage::verify_fork(queries(), cage::plain_loop(circle(bar_centre(), 0.03)), fork);
   EXPECT_EQ(big.verdict, "undecided");  // diam 0.06 > d; no reach condition for forks
   EXPECT_TRUE(has_reason(big, "diam(S(l))"));
+}
+
+TEST(Certificate, ALoopWithAnEmptyToolCurveIsRefusedAsBadInput) {
+  Loop loop = two_tools(20);
+  loop.tools.insert(loop.tools.begin() + 1, Polyline{});
+  EXPECT_THROW(cage::verify_neck(queries(), loop, bar_neck()), cage::InputError);
+  EXPECT_THROW(cage::verify_fork(queries(), loop, bar_fork()), cage::InputError);
 }
 
 TEST(Certificate, JsonHoldsEveryNumber) {

@@ -69,7 +69,7 @@ void expect_certified_cage(const Prepared& p, const SceneSynthesis& synthesis) {
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_FALSE(c.penetrates);
   EXPECT_LT(c.gap_reach, c.epsilon);
-  EXPECT_LE(c.gap_reach, c.gap / 2 + 1e-12);
+  EXPECT_LE(c.gap_reach, c.gap / 2 * (1 + 1e-8));  // half the gap, plus the rounding margin
   EXPECT_EQ(s.certificate.verdict, "caged");
   GripperWorld world(p.mesh, pr2());
   for (const GripperPose& pose : s.result.poses) EXPECT_LE(penetration_depth(world, pose), 1e-3);
