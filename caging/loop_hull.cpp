@@ -483,9 +483,16 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
       result.lower = attained;
       result.farthest = p;
     }
+    const double keep = dist + 2 * r + slack;
+    std::size_t count = 0;
+    for (double distance : distances) count += distance <= keep ? 1 : 0;
+    if (count == end - first) {  // nothing pruned: the sub-cells share the parent's range
+      queue.push({centre, cell_half, dist + r, first, end});
+      return;
+    }
     const std::size_t kept = candidates.size();
     for (std::size_t k = first; k < end; ++k)
-      if (distances[k - first] <= dist + 2 * r + slack) candidates.push_back(candidates[k]);
+      if (distances[k - first] <= keep) candidates.push_back(candidates[k]);
     queue.push({centre, cell_half, dist + r, kept, candidates.size()});
   };
   Vec3 start = 0.5 * (lo + hi);
