@@ -32,10 +32,7 @@ struct LoopFacts {
 LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate& c) {
   LoopFacts facts;
   facts.polygon = loop_polygon(loop);
-  facts.gamma = tool_segments(loop);
-  for (const Polyline& tool : loop.tools)
-    if (!tool.empty() && tool_segments(Loop{{tool}}).empty())
-      facts.gamma.push_back({tool[0], tool[0]});
+  facts.gamma = gamma_segments(loop);
   c.gap = longest_gap(loop);
   c.gap_reach = gap_reach(loop);
   c.augmented = c.gap > 0;

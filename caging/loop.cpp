@@ -38,6 +38,16 @@ std::vector<Segment> tool_segments(const Loop& loop) {
   return segments;
 }
 
+std::vector<Segment> gamma_segments(const Loop& loop) {
+  std::vector<Segment> gamma;
+  for (const Polyline& tool : loop.tools) {
+    const std::vector<Segment> own = tool_segments(Loop{{tool}});
+    if (own.empty() && !tool.empty()) gamma.push_back({tool[0], tool[0]});
+    gamma.insert(gamma.end(), own.begin(), own.end());
+  }
+  return gamma;
+}
+
 std::vector<Segment> gap_segments(const Loop& loop) {
   std::vector<Segment> gaps;
   const std::size_t n = loop.tools.size();
@@ -58,9 +68,7 @@ double longest_gap(const Loop& loop) {
 
 double gap_reach(const Loop& loop) {
   constexpr int kSamples = 64;
-  std::vector<Segment> gamma = tool_segments(loop);
-  for (const Polyline& tool : loop.tools)
-    if (!tool.empty() && tool_segments(Loop{{tool}}).empty()) gamma.push_back({tool[0], tool[0]});
+  const std::vector<Segment> gamma = gamma_segments(loop);
   double reach = 0;
   for (const Segment& gap : gap_segments(loop)) {
     const double length = gap.length();

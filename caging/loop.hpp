@@ -30,6 +30,10 @@ Polyline loop_points(const Loop& loop);
 // The segments of the tool curves, Gamma (zero-length segments left out).
 std::vector<Segment> tool_segments(const Loop& loop);
 
+// Gamma for distance queries: tool_segments, plus a zero-length segment at each tool curve that
+// is a single point (or one point repeated), which tool_segments leaves out.
+std::vector<Segment> gamma_segments(const Loop& loop);
+
 // The virtual gap segments of positive length: from tools[i].back() to tools[i+1].front().
 std::vector<Segment> gap_segments(const Loop& loop);
 
