@@ -361,31 +361,6 @@ double median(std::vector<double> values) {
   return values[(values.size() - 1) / 2];
 }
 
-std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
-                                             const FeatureSearch& search) {
-  std::vector<CagingFeature> features;
-  if (search.necks && analysis.necks)
-    for (const Neck& neck : analysis.necks->necks) features.push_back({"neck", neck, {}});
-  if (!features.empty() || !search.forks || !analysis.forks) return features;
-  const DoubleForkAnalysis& forks = *analysis.forks;
-  if (search.fork_min_d < 0) {
-    for (const DoubleFork& fork : forks.forks) features.push_back({"double fork", {}, fork});
-    return features;
-  }
-  ForkSearchOptions options;
-  options.min_d = search.fork_min_d;
-  options.max_forks = std::numeric_limits<std::size_t>::max();
-  std::set<std::vector<int>> centres;
-  for (const SkeletonFork& f : find_double_forks(forks.skeleton, options)) {
-    std::vector<int> central = f.central;
-    std::sort(central.begin(), central.end());
-    if (!centres.insert(central).second) continue;
-    features.push_back({"double fork", {}, to_double_fork(forks.skeleton, f)});
-    if (features.size() >= search.max_forks) break;
-  }
-  return features;
-}
-
 PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir,
                                   const Suite* suite) {
   PipelineState state;

@@ -34,12 +34,6 @@ struct PipelineState {
 PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir,
                                   const Suite* suite = nullptr);
 
-// The caging-feature candidates of a feature analysis, as detect_caging_features would give
-// them for `search` (scene_feature_search): every neck; without necks, the double forks wider
-// than search.fork_min_d, the widest of each central set, at most search.max_forks.
-std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
-                                             const FeatureSearch& search);
-
 // The stages by name: features, loops, images (and those other modules register).
 std::map<std::string, StageFunction> pipeline_stages();
 

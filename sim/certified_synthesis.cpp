@@ -17,37 +17,44 @@
 
 namespace cage {
 
+std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
+                                             const FeatureSearch& search) {
+  std::vector<CagingFeature> features;
+  if (search.necks && analysis.necks)
+    for (const Neck& neck : analysis.necks->necks) features.push_back({"neck", neck, {}});
+  if (!features.empty() || !search.forks || !analysis.forks) return features;
+  const DoubleForkAnalysis& forks = *analysis.forks;
+  if (search.fork_min_d < 0) {
+    for (const DoubleFork& fork : forks.forks) features.push_back({"double fork", {}, fork});
+    return features;
+  }
+  // Every fork wider than fork_min_d, widest first; forks sharing their central vertices are
+  // caged around the same edges, so only the widest of each central set is kept.
+  ForkSearchOptions options;
+  options.min_d = search.fork_min_d;
+  options.max_forks = std::numeric_limits<std::size_t>::max();
+  std::set<std::vector<int>> centres;
+  for (const SkeletonFork& f : find_double_forks(forks.skeleton, options)) {
+    std::vector<int> central = f.central;
+    std::sort(central.begin(), central.end());
+    if (!centres.insert(central).second) continue;
+    features.push_back({"double fork", {}, to_double_fork(forks.skeleton, f)});
+    if (features.size() >= search.max_forks) break;
+  }
+  return features;
+}
+
 std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
                                                   const FeatureSearch& search) {
-  std::vector<CagingFeature> features;
+  FeatureAnalysis analysis;
   if (search.necks) {
     NeckOptions options;
     options.min_d = search.min_d;
-    for (const Neck& neck : find_necks(object, options).necks)
-      features.push_back(CagingFeature{"neck", neck, {}});
+    analysis.necks = find_necks(object, options);
   }
-  if (features.empty() && search.forks) {
-    const DoubleForkAnalysis analysis = analyze_double_forks(object);
-    if (search.fork_min_d < 0 || analysis.forks.empty()) {
-      for (const DoubleFork& fork : analysis.forks)
-        features.push_back(CagingFeature{"double fork", {}, fork});
-      return features;
-    }
-    // Every fork wider than fork_min_d, widest first; forks sharing their central vertices are
-    // caged around the same edges, so only the widest of each central set is kept.
-    ForkSearchOptions options;
-    options.min_d = search.fork_min_d;
-    options.max_forks = std::numeric_limits<std::size_t>::max();
-    std::set<std::vector<int>> centres;
-    for (const SkeletonFork& f : find_double_forks(analysis.skeleton, options)) {
-      std::vector<int> central = f.central;
-      std::sort(central.begin(), central.end());
-      if (!centres.insert(central).second) continue;
-      features.push_back(CagingFeature{"double fork", {}, to_double_fork(analysis.skeleton, f)});
-      if (features.size() >= search.max_forks) break;
-    }
-  }
-  return features;
+  const bool found_necks = analysis.necks && !analysis.necks->necks.empty();
+  if (!found_necks && search.forks) analysis.forks = analyze_double_forks(object);
+  return caging_candidates(analysis, search);
 }
 
 std::optional<CagingFeature> detect_caging_feature(const SurfaceMesh& object,

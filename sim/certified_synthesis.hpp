@@ -5,6 +5,7 @@
 // a refusal can say which condition failed.
 
 #include "caging/certificate.hpp"
+#include "caging/features.hpp"
 #include "caging/surface_queries.hpp"
 #include "caging/types.hpp"
 #include "robots/gripper.hpp"
@@ -40,6 +41,12 @@ struct FeatureSearch {
 // (InputError otherwise).
 std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
                                                   const FeatureSearch& search = {});
+
+// The candidate features of an analysis already made, as detect_caging_features selects them:
+// every neck of analysis.necks (when searched); without necks, the double forks of
+// analysis.forks (see FeatureSearch::fork_min_d).
+std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
+                                             const FeatureSearch& search);
 
 // The first of detect_caging_features, or nullopt.
 std::optional<CagingFeature> detect_caging_feature(const SurfaceMesh& object,
