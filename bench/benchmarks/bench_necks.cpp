@@ -148,14 +148,18 @@ void BM_BearFineSurfaceDistanceQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_BearFineSurfaceDistanceQuery)->Unit(benchmark::kMicrosecond);
 
-void BM_BearFiltrationAndPaths(benchmark::State& state) {
-  const Meshed& m = paper_size_bear();
+// The filtration and paths of find_necks on a distance field computed beforehand.
+void filtration_and_paths(benchmark::State& state, const Meshed& m) {
   const SurfaceDistance surface(boundary_surface(m.mesh));
   const std::vector<double> distance = distance_field(m.mesh, surface);
   std::size_t necks = 0;
   for (auto _ : state) necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
+}
+
+void BM_BearFiltrationAndPaths(benchmark::State& state) {
+  filtration_and_paths(state, paper_size_bear());
 }
 BENCHMARK(BM_BearFiltrationAndPaths)
     ->Unit(benchmark::kMillisecond)
@@ -198,13 +202,7 @@ BENCHMARK(BM_LargeBearDistanceField)
     ->UseRealTime();
 
 void BM_LargeBearFiltrationAndPaths(benchmark::State& state) {
-  const Meshed& m = large_bear();
-  const SurfaceDistance surface(boundary_surface(m.mesh));
-  const std::vector<double> distance = distance_field(m.mesh, surface);
-  std::size_t necks = 0;
-  for (auto _ : state) necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
-  counters(state, m);
-  state.counters["necks"] = static_cast<double>(necks);
+  filtration_and_paths(state, large_bear());
 }
 BENCHMARK(BM_LargeBearFiltrationAndPaths)
     ->Unit(benchmark::kMillisecond)
