@@ -8,11 +8,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 option(CAGEBENCH_BUILD_TESTS "Build the tests" ON)
 option(CAGEBENCH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 include(GNUInstallDirs)
+include(cmake/CagebenchLibrary.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -22,15 +24,38 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # Warnings for the project's own code only.
 add_library(cagebench_warnings INTERFACE)
 target_compile_options(cagebench_warnings INTERFACE -Wall -Wextra)
 
-add_subdirectory(caging)
+# Every header is included as "cagebench/FOLDER/FILE.hpp", in the source tree as when
+# installed: the build tree's include/cagebench is a link to the source folder.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/include/cagebench SYMBOLIC)
+add_library(cagebench_headers INTERFACE)
+target_include_directories(cagebench_headers INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS cagebench_headers EXPORT cagebenchTargets)
+
+# The pipeline, one library per folder, each using only those before it:
+#   base -> geometry -> mesh -> features, certificate (= core) -> robots -> sim, render -> bench
+add_subdirectory(base)
+add_subdirectory(geometry)
+add_subdirectory(mesh)
+add_subdirectory(features)
+add_subdirectory(certificate)
+add_library(cagebench_core INTERFACE)
+add_library(cagebench::core ALIAS cagebench_core)
+set_target_properties(cagebench_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(cagebench_core INTERFACE cagebench_base cagebench_geometry cagebench_mesh
+  cagebench_features cagebench_certificate)
+install(TARGETS cagebench_core EXPORT cagebenchTargets)
 add_subdirectory(robots)
 add_subdirectory(sim)
+add_subdirectory(render)
 add_subdirectory(bench)
 
 if(CAGEBENCH_BUILD_TESTS)
@@ -38,7 +63,8 @@ if(CAGEBENCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Installed CMake package: find_package(cagebench) gives cagebench::core.
+# Installed CMake package: find_package(cagebench) gives cagebench::core, cagebench::robots,
+# cagebench::sim and cagebench::render.
 include(CMakePackageConfigHelpers)
 install(EXPORT cagebenchTargets NAMESPACE cagebench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cagebench)
 configure_package_config_file(cmake/cagebenchConfig.cmake.in

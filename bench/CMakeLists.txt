@@ -1,11 +1,19 @@
-# The cagebench program: one executable, one file per subcommand (cmd_*.cpp).
-file(GLOB CAGEBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(cagebench ${CAGEBENCH_CLI_SOURCES})
-target_link_libraries(cagebench PRIVATE cage_core cage_robots cage_sim cagebench_warnings
-  CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+# The cagebench program: scenes, suites, tables and JSON (the app library), one file per
+# subcommand (cmd_*.cpp) in the executable, so that each registers itself.
+file(GLOB CAGEBENCH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER CAGEBENCH_APP_SOURCES EXCLUDE REGEX "/(cmd_[a-z_]+|main)\\.cpp$")
+file(GLOB CAGEBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_library(cagebench_app STATIC ${CAGEBENCH_APP_SOURCES})
+target_link_libraries(cagebench_app PUBLIC cagebench_core cagebench_robots cagebench_sim
+  cagebench_render nlohmann_json::nlohmann_json CLI11::CLI11
+  PRIVATE cagebench_warnings TBB::tbb CGAL::CGAL assimp::assimp)
+target_compile_definitions(cagebench_app PRIVATE CAGEBENCH_VERSION="${PROJECT_VERSION}")
+
+add_executable(cagebench main.cpp ${CAGEBENCH_CLI_SOURCES})
+target_link_libraries(cagebench PRIVATE cagebench_app cagebench_warnings TBB::tbb)
 target_compile_definitions(cagebench PRIVATE CAGEBENCH_VERSION="${PROJECT_VERSION}"
   CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(cagebench PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+set_target_properties(cagebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS cagebench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Benchmarks (Google Benchmark): one executable per bench_*.cpp.
@@ -15,8 +23,8 @@ if(CAGEBENCH_BUILD_BENCHMARKS)
   foreach(src ${CAGEBENCH_BENCHES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE cage_core cage_robots cage_sim cagebench_warnings
-      benchmark::benchmark nlohmann_json::nlohmann_json TBB::tbb)
+    target_link_libraries(${name} PRIVATE cagebench_app cagebench_warnings benchmark::benchmark
+      TBB::tbb)
     target_compile_definitions(${name} PRIVATE CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()

@@ -2,15 +2,15 @@
 // OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
 // with the caging tools held fixed, and the same trials with the tools opened (a control).
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/tet_mesh.hpp"
-#include "robots/gripper.hpp"
-#include "sim/escape.hpp"
-#include "sim/escape_scene.hpp"
-#include "sim/scene_synthesis.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/escape.hpp"
+#include "cagebench/bench/escape_scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,7 +18,7 @@
 #include <iostream>
 #include <optional>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 // Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
@@ -440,4 +440,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,10 +1,10 @@
 // `cagebench forks MESH|SCENE`: the curve skeleton of an object and its double forks.
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "caging/atomic_file.hpp"
-#include "caging/double_fork.hpp"
-#include "caging/feature_json.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/features/double_fork.hpp"
+#include "cagebench/bench/feature_json.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +12,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 nlohmann::json skeleton_json(const Skeleton& s, const SkeletonStats& stats) {
@@ -130,4 +130,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,10 +1,10 @@
 // `cagebench gripper [DESCRIPTION]`: checks a gripper description and shows its kinematics and
 // caging loop at one finger angle (or gap), in the palm frame.
 
-#include "bench/command.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "robots/gripper.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +13,7 @@
 #include <optional>
 #include <sstream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 std::string point_text(const Vec3& p) {
@@ -102,4 +102,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,14 +1,14 @@
 // `cagebench info MESH`: what a mesh file holds and whether it is a usable solid surface.
 
-#include "bench/command.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <iostream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 nlohmann::json box_json(const Box& b) {
@@ -126,4 +126,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

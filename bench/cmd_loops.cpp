@@ -1,19 +1,19 @@
 // `cagebench loops MESH|SCENE`: a certified caging loop on the surface around each neck and double
 // fork of the object (Algorithm 3).
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "caging/atomic_file.hpp"
-#include "caging/caging_loops.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/features.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/features/analysis.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <iostream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -147,4 +147,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

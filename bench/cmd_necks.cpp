@@ -1,17 +1,17 @@
 // `cagebench necks MESH|SCENE`: the necks of an object (section VI-A, Algorithm 1).
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/necks.hpp"
-#include "caging/tet_mesh.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <iostream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 nlohmann::json report_json(const std::string& name, const ObjectInput& input,
@@ -126,4 +126,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,12 +1,12 @@
 // `cagebench object RECIPE|SCENE`: builds a procedural object (or a scene's object), writes its
 // mesh and reports its analytic sizes and volume.
 
-#include "bench/command.hpp"
-#include "caging/error.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/procedural.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <iostream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 // Parses "key=value" into the map; throws InputError for anything else.
@@ -137,4 +137,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

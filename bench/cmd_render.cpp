@@ -1,13 +1,13 @@
 // `cagebench render MESH|SCENE --out FILE.png`: an off-screen image of an object with the
 // necks, double forks and loops read from files, or (--grippers) with a synthesised cage.
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "bench/pipeline.hpp"
-#include "caging/atomic_file.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "sim/render.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/pipeline.hpp"
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/render/render.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +15,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 // How many entries a file holds: 1 when it is the value itself, else the length of its list.
@@ -196,4 +196,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,15 +1,15 @@
 // `cagebench suite SUITE.json --out DIR`: every scene of a suite through its stages, in parallel,
 // with result tables, images and one JSON file of every number.
 
-#include "bench/command.hpp"
-#include "bench/pipeline.hpp"
-#include "bench/suite.hpp"
-#include "caging/error.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/pipeline.hpp"
+#include "cagebench/bench/suite.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <iostream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 const CommandRegistration registration{Command{
@@ -64,4 +64,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,12 +1,12 @@
 // `cagebench synth`: a gripper configuration that cages a scene's object, certified.
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/scene.hpp"
-#include "robots/gripper.hpp"
-#include "sim/scene_synthesis.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +17,7 @@
 #include <regex>
 #include <sstream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 // Exit code when every attempt failed: the input was fine, no certified cage was found.
@@ -125,4 +125,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

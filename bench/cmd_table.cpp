@@ -1,13 +1,13 @@
 // `cagebench table`: regenerate result tables from suite result folders (merging shards), or
 // compare two result folders.
 
-#include "bench/command.hpp"
-#include "bench/suite.hpp"
-#include "caging/error.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/suite.hpp"
+#include "cagebench/base/error.hpp"
 
 #include <iostream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 const CommandRegistration registration{Command{
@@ -41,4 +41,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,18 +1,18 @@
 // `cagebench verify`: certifies that a loop cages an object around a neck or a double fork.
 
-#include "bench/command.hpp"
-#include "bench/object_input.hpp"
-#include "caging/certificate.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/loop.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/certificate/loop.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <iostream>
 #include <sstream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 std::string point_text(const Vec3& p) {
@@ -134,4 +134,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 // Exit codes of every subcommand.
 constexpr int kExitOk = 0;
@@ -30,4 +30,4 @@ struct CommandRegistration {
   explicit CommandRegistration(Command command) { registry().push_back(std::move(command)); }
 };
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,22 +1,22 @@
 // cagebench: finds, proves and tests caging grasps of 3D objects.
 
-#include "bench/command.hpp"
-#include "caging/error.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/base/error.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <map>
 
-namespace cage::cli {
+namespace cagebench::cli {
 std::vector<Command>& registry() {
   static std::vector<Command> commands;
   return commands;
 }
-}  // namespace cage::cli
+}  // namespace cagebench::cli
 
 int main(int argc, char** argv) {
-  using namespace cage::cli;
+  using namespace cagebench::cli;
   CLI::App app{
       "cagebench: finds necks and double forks of 3D objects, builds and certifies caging "
       "loops, synthesises PR2 gripper cages in Bullet and tests them.\n"
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
-  } catch (const cage::InputError& e) {
+  } catch (const cagebench::InputError& e) {
     std::cerr << "cagebench: " << e.what() << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {

@@ -1,13 +1,13 @@
-#include "bench/object_input.hpp"
+#include "cagebench/bench/object_input.hpp"
 
-#include "caging/error.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <filesystem>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 ObjectInput load_object_argument(const std::string& path, bool repair,
                                  bool allow_self_intersections) {
@@ -35,4 +35,4 @@ ObjectInput load_object_argument(const std::string& path, bool repair,
   return input;
 }
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

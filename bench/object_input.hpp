@@ -1,15 +1,15 @@
 #pragma once
 // The object argument of the feature commands: a mesh file, or a scene file naming an object.
 
-#include "caging/scene.hpp"
-#include "caging/types.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/geometry/types.hpp"
 
 #include <optional>
 
 #include <string>
 #include <vector>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 // An object ready for analysis: a closed surface in metres.
 struct ObjectInput {
@@ -29,4 +29,4 @@ struct ObjectInput {
 ObjectInput load_object_argument(const std::string& mesh_or_scene, bool repair,
                                  bool allow_self_intersections = false);
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

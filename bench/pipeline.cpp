@@ -1,12 +1,12 @@
-#include "bench/pipeline.hpp"
+#include "cagebench/bench/pipeline.hpp"
 
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/tet_mesh.hpp"
-#include "sim/escape.hpp"
-#include "sim/escape_scene.hpp"
-#include "sim/render.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/sim/escape.hpp"
+#include "cagebench/bench/escape_scene.hpp"
+#include "cagebench/render/render.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -14,7 +14,7 @@
 #include <limits>
 #include <set>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace {
 
 using nlohmann::json;
@@ -279,7 +279,7 @@ void escape_stage(PipelineState& state, int, json& result) {
 }
 
 void images_stage(PipelineState& state, int, json& result) {
-  using namespace cage::render;
+  using namespace cagebench::render;
   RenderScene scene;
   scene.object = state.mesh;
   ResultCaption caption;
@@ -380,4 +380,4 @@ std::map<std::string, StageFunction> pipeline_stages() {
           {"images", images_stage}};
 }
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

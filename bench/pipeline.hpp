@@ -1,19 +1,19 @@
 #pragma once
 // The stages a suite runs on one scene, and what they hand on to each other.
 
-#include "bench/suite.hpp"
-#include "caging/caging_loops.hpp"
-#include "caging/features.hpp"
-#include "caging/scene.hpp"
-#include "robots/gripper.hpp"
-#include "sim/render.hpp"
-#include "sim/scene_synthesis.hpp"
+#include "cagebench/bench/suite.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/features/analysis.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/render/render.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 // What the stages of one scene hand on. Built by make_pipeline_state, filled stage by stage.
 struct PipelineState {
@@ -48,4 +48,4 @@ bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
 // Median of the values (the lower middle for an even count); 0 for none.
 double median(std::vector<double> values);
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

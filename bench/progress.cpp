@@ -1,10 +1,10 @@
-#include "bench/progress.hpp"
+#include "cagebench/bench/progress.hpp"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 Progress::Progress(std::size_t total, std::string label, bool quiet)
     : total_(total),
@@ -36,4 +36,4 @@ void Progress::step(const std::string& what) {
   std::fflush(stderr);
 }
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <string>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 class Progress {
  public:
@@ -26,4 +26,4 @@ class Progress {
   std::mutex mutex_;
 };
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -1,12 +1,12 @@
-#include "bench/suite.hpp"
+#include "cagebench/bench/suite.hpp"
 
-#include "bench/pipeline.hpp"
-#include "bench/progress.hpp"
-#include "bench/table.hpp"
-#include "caging/atomic_file.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/versions.hpp"
+#include "cagebench/bench/pipeline.hpp"
+#include "cagebench/bench/progress.hpp"
+#include "cagebench/bench/table.hpp"
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/versions.hpp"
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-namespace cage::cli {
+namespace cagebench::cli {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -336,4 +336,4 @@ std::string compare_results(const std::string& old_dir, const std::string& new_d
   return out.str();
 }
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

@@ -3,7 +3,7 @@
 // per scene (written atomically, so an interrupted run leaves only complete results), then the
 // tables regenerated from the result files.
 
-#include "caging/scene.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 struct PipelineState;  // bench/pipeline.hpp: what the stages of one scene hand on
 
@@ -47,4 +47,4 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
 // readable text.
 std::string compare_results(const std::string& old_dir, const std::string& new_dir);
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

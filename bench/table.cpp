@@ -1,10 +1,10 @@
-#include "bench/table.hpp"
+#include "cagebench/bench/table.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 std::string cell(const nlohmann::json& value, int digits) {
   if (value.is_null()) return "-";
@@ -66,4 +66,4 @@ std::string to_markdown(const Table& table) {
   return out.str();
 }
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

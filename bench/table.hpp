@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace cage::cli {
+namespace cagebench::cli {
 
 struct Table {
   std::string title;
@@ -24,4 +24,4 @@ std::string to_csv(const Table& table);
 // A GitHub-style Markdown table preceded by "### title".
 std::string to_markdown(const Table& table);
 
-}  // namespace cage::cli
+}  // namespace cagebench::cli

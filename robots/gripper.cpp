@@ -1,7 +1,7 @@
-#include "robots/gripper.hpp"
+#include "cagebench/robots/gripper.hpp"
 
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -14,7 +14,7 @@
 #include <set>
 #include <stdexcept>
 
-namespace cage {
+namespace cagebench {
 
 using nlohmann::json;
 
@@ -636,7 +636,7 @@ json pose_to_json(const GripperModel& model, const GripperPose& pose) {
   const Eigen::Quaterniond q(r);
   json rows = json::array();
   for (int i = 0; i < 3; ++i) rows.push_back({r(i, 0), r(i, 1), r(i, 2)});
-  return {{"position", to_json(Vec3(pose.palm.translation()))},
+  return {{"position", {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
           {"rotation", rows},
           {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
           {"phi", pose.phi},
@@ -792,4 +792,4 @@ Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const Grippe
   return Loop{{tool_a, tool_b}};
 }
 
-}  // namespace cage
+}  // namespace cagebench

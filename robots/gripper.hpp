@@ -4,7 +4,7 @@
 // the pad-to-pad gap as a function of phi, and the caging loop read off the box geometry.
 // Units: metres, radians. All functions are pure and deterministic.
 
-#include "caging/types.hpp"
+#include "cagebench/geometry/types.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 
 // One box of a link: centre and half extents along the link frame's axes.
 struct BoxPart {
@@ -151,4 +151,4 @@ GripperPose pose_from_json(const nlohmann::json& j, const std::string& what);
 // to the part between its two joins, which holds its middle (the palm).
 Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const GripperPose& b);
 
-}  // namespace cage
+}  // namespace cagebench

@@ -1,10 +1,10 @@
-#include "sim/certified_synthesis.hpp"
+#include "cagebench/sim/certified_synthesis.hpp"
 
-#include "caging/caging_loops.hpp"
-#include "caging/double_fork.hpp"
-#include "caging/loop.hpp"
-#include "caging/necks.hpp"
-#include "caging/surface_loops.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/features/double_fork.hpp"
+#include "cagebench/certificate/loop.hpp"
+#include "cagebench/features/necks.hpp"
+#include "cagebench/certificate/surface_loops.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,7 @@
 #include <string>
 #include <tuple>
 
-namespace cage {
+namespace cagebench {
 
 std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
                                              const FeatureSearch& search) {
@@ -366,4 +366,4 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
   return all;
 }
 
-}  // namespace cage
+}  // namespace cagebench

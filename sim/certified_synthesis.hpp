@@ -4,19 +4,19 @@
 // verifier is verify_neck / verify_fork, and the certificate of every verified attempt, so that
 // a refusal can say which condition failed.
 
-#include "caging/certificate.hpp"
-#include "caging/features.hpp"
-#include "caging/surface_queries.hpp"
-#include "caging/types.hpp"
-#include "robots/gripper.hpp"
-#include "sim/synthesis.hpp"
-#include "sim/world.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/features/analysis.hpp"
+#include "cagebench/geometry/surface_queries.hpp"
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/synthesis.hpp"
+#include "cagebench/sim/world.hpp"
 
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 
 // The feature a synthesis cages: a neck or a double fork.
 struct CagingFeature {
@@ -108,4 +108,4 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
                                             const std::vector<CagingFeature>& features,
                                             const SynthesisOptions& options);
 
-}  // namespace cage
+}  // namespace cagebench

@@ -1,6 +1,6 @@
-#include "sim/escape.hpp"
+#include "cagebench/sim/escape.hpp"
 
-#include "caging/error.hpp"
+#include "cagebench/base/error.hpp"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
@@ -23,7 +23,7 @@
 #include <set>
 #include <tuple>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -889,4 +889,4 @@ SurfaceMesh tet_boundary(const TetData& tets) {
   return mesh;
 }
 
-}  // namespace cage
+}  // namespace cagebench

@@ -5,14 +5,14 @@
 // caging loop exceeds a threshold. Every trial is replayable from its own seed and bit-for-bit
 // deterministic: one Bullet world per trial, stepped single-threaded in a fixed order.
 
-#include "caging/types.hpp"
+#include "cagebench/geometry/types.hpp"
 
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 
 // A world-space oriented box: centre, rotation (columns are the box's axes in world space) and
 // half extents along those axes. Metres.
@@ -149,4 +149,4 @@ double distance_to_loop(const Vec3& p, const Loop& loop);
 // The boundary triangles of a tet mesh (faces of exactly one tet), oriented outward.
 SurfaceMesh tet_boundary(const TetData& tets);
 
-}  // namespace cage
+}  // namespace cagebench

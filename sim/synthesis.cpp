@@ -1,9 +1,7 @@
-#include "sim/synthesis.hpp"
+#include "cagebench/sim/synthesis.hpp"
 
-#include "caging/feature_json.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
-namespace cage {
+namespace cagebench {
 
 namespace {
 
@@ -280,26 +278,6 @@ SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approx
   return result;
 }
 
-nlohmann::json to_json(const GripperModel& model, const SynthesisResult& result) {
-  using nlohmann::json;
-  auto poses_json = [&](const std::vector<GripperPose>& poses) {
-    json a = json::array();
-    for (const GripperPose& p : poses) a.push_back(pose_to_json(model, p));
-    return a;
-  };
-  json attempts = json::array();
-  for (const Attempt& a : result.attempts)
-    attempts.push_back({{"site", a.site},
-                        {"trial", a.trial},
-                        {"outcome", outcome_name(a.outcome)},
-                        {"v1", to_json(Polyline(a.v1))},
-                        {"v2", to_json(Polyline(a.v2))},
-                        {"penetration", a.penetration},
-                        {"poses", poses_json(a.poses)}});
-  json j = {{"caged", result.caged}, {"poses", poses_json(result.poses)}, {"attempts", attempts}};
-  if (result.caged) j["loop"] = to_json(result.loop);
-  return j;
-}
 
 bool grippers_overlap(const GripperModel& model, const GripperPose& a, const GripperPose& b) {
   const auto boxes_a = link_boxes(model, a), boxes_b = link_boxes(model, b);
@@ -309,4 +287,4 @@ bool grippers_overlap(const GripperModel& model, const GripperPose& a, const Gri
   return false;
 }
 
-}  // namespace cage
+}  // namespace cagebench

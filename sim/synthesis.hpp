@@ -7,11 +7,9 @@
 // holds the first hand's final boxes, so the hands may touch but never overlap. Deterministic for a
 // given seed.
 
-#include "caging/types.hpp"
-#include "robots/gripper.hpp"
-#include "sim/world.hpp"
-
-#include <nlohmann/json_fwd.hpp>
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/world.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -19,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 
 // Decides whether a loop cages the object (a certificate check); true means caged.
 using LoopVerifier = std::function<bool(const Loop&)>;
@@ -110,11 +108,7 @@ SynthesisResult region_based_synthesis(GripperWorld& world, const Polyline& p,
 SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approximate,
                                      const LoopVerifier& verify, const SynthesisOptions& options);
 
-// {"caged", "poses": [pose_to_json], "loop" (when caged), "attempts": [{"site", "trial",
-// "outcome" (outcome_name), "v1": [...], "v2": [...], "penetration", "poses": [...]}]}.
-nlohmann::json to_json(const GripperModel& model, const SynthesisResult& result);
-
 // True when some box of gripper a overlaps some box of gripper b (boxes_overlap).
 bool grippers_overlap(const GripperModel& model, const GripperPose& a, const GripperPose& b);
 
-}  // namespace cage
+}  // namespace cagebench

@@ -1,6 +1,6 @@
-#include "sim/world.hpp"
+#include "cagebench/sim/world.hpp"
 
-#include "caging/error.hpp"
+#include "cagebench/base/error.hpp"
 
 #include <btBulletCollisionCommon.h>
 
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <utility>
 
-namespace cage {
+namespace cagebench {
 
 namespace {
 
@@ -407,4 +407,4 @@ std::optional<GripperPose> collision_free_eef_position(GripperWorld& world, cons
   return std::nullopt;
 }
 
-}  // namespace cage
+}  // namespace cagebench

@@ -4,15 +4,15 @@
 // contact, close the fingers until first contact, and a collision-free start pose. Bullet does
 // the contact queries; its headers stay in world.cpp. Everything here is deterministic.
 
-#include "caging/types.hpp"
-#include "robots/gripper.hpp"
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 
 // A contact between a gripper box and the object, from Bullet's contact manifolds. distance < 0
 // is penetration; normal points from the object towards the gripper.
@@ -107,4 +107,4 @@ std::optional<GripperPose> collision_free_eef_position(GripperWorld& world, cons
                                                        const Vec3& v2, const Vec3& target,
                                                        double standoff, double max_backoff = 0.5);
 
-}  // namespace cage
+}  // namespace cagebench

@@ -1,22 +1,35 @@
-# One GoogleTest executable per tests/test_*.cpp.
+# One GoogleTest executable per tests/test_*.cpp, each linking only the libraries it tests.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# What each test links beyond GoogleTest; a test not listed links the program's library.
+set(test_linking_LIBS cagebench_geometry)
+set(test_mesh_io_LIBS cagebench_mesh)
+set(test_procedural_LIBS cagebench_mesh)
+set(test_packaged_meshes_LIBS cagebench_mesh)
+set(test_object_cli_LIBS cagebench_mesh)
+set(test_intake_cli_LIBS cagebench_mesh assimp::assimp)
+set(test_necks_distance_LIBS cagebench_features CGAL::CGAL)
+set(test_sim_world_LIBS cagebench_sim)
+set(test_suite_LIBS cagebench_base)
+
 file(GLOB CAGEBENCH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${CAGEBENCH_TESTS})
   get_filename_component(name ${src} NAME_WE)
+  if(NOT DEFINED ${name}_LIBS)
+    set(${name}_LIBS cagebench_app)
+  endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE cage_core cage_robots cage_sim cagebench_warnings
-    GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json CGAL::CGAL TBB::tbb
-    assimp::assimp)
-  target_compile_definitions(${name} PRIVATE CGAL_EIGEN3_ENABLED
-    CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  target_link_libraries(${name} PRIVATE ${${name}_LIBS} cagebench_warnings GTest::gtest_main
+    GTest::gmock)
+  target_compile_definitions(${name} PRIVATE CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAGEBENCH_BINARY="$<TARGET_FILE:cagebench>")
   add_dependencies(${name} cagebench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 
-# `cmake --install` gives a package that another project finds and links (cagebench::core).
+# `cmake --install` gives a package that another project finds and links (cagebench::sim).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cube.off
   "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n")
 add_test(NAME install_consumer

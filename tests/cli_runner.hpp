@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-namespace cage::testing {
+namespace cagebench::testing {
 
 struct CliResult {
   int exit_code = -1;  // -1: did not exit normally (crash, signal)
@@ -60,4 +60,4 @@ inline CliResult run_cagebench(const std::string& args, int timeout_seconds = 12
   return result;
 }
 
-}  // namespace cage::testing
+}  // namespace cagebench::testing

@@ -3,7 +3,7 @@
 // Kuhn-split cubic grid (boundary vertices snapped onto the exact surface), a ring of static boxes
 // around its bar, and the ring's loop.
 
-#include "sim/escape.hpp"
+#include "cagebench/sim/escape.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +13,7 @@
 #include <tuple>
 #include <vector>
 
-namespace cage::fixture {
+namespace cagebench::fixture {
 
 // Dumbbell along z: balls of radius R centred at z = +-(L/2 + R), bar of radius r between them.
 struct Dumbbell {
@@ -161,4 +161,4 @@ inline EscapeSetup dumbbell_in_ring(const Dumbbell& d, double h, double inner_ra
   return s;
 }
 
-}  // namespace cage::fixture
+}  // namespace cagebench::fixture

@@ -1,14 +1,14 @@
 // Caging loops on the surface (Algorithm 3): around the dumbbell's bar, the queen's waist and the
 // bear's neck, certified, and short compared with a brute-force search for verifying loops.
 
-#include "caging/caging_loops.hpp"
-#include "caging/data_paths.hpp"
-#include "caging/linking.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/necks.hpp"
-#include "caging/procedural.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/geometry/linking.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@
 
 namespace {
 
-using namespace cage;
+using namespace cagebench;
 
 // The neck path closed far outside any loop near it: out along the path's axis, across, back.
 Polyline closed_far(const Polyline& path, double far) {
@@ -135,24 +135,24 @@ TEST(CagingLoops, DumbbellLoopHugsTheBarAndIsCagedByTheorem2) {
 }
 
 TEST(CagingLoops, LoopsCommandPrintsALoopThatVerifyReChecks) {
-  const std::string dir = cage::testing::fresh_temp_dir("loops_cli");
+  const std::string dir = cagebench::testing::fresh_temp_dir("loops_cli");
   const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
   const auto r =
-      cage::testing::run_cagebench("loops --json --out " + dir + "/loops.json " + scene, 300);
+      cagebench::testing::run_cagebench("loops --json --out " + dir + "/loops.json " + scene, 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["loops"].size(), 1u);
   EXPECT_TRUE(j["loops"][0]["found"]);
   EXPECT_EQ(j["loops"][0]["certificate"]["verdict"], "caged");
   const auto obj =
-      cage::testing::run_cagebench("object " + scene + " --out " + dir + "/dumbbell.off");
+      cagebench::testing::run_cagebench("object " + scene + " --out " + dir + "/dumbbell.off");
   ASSERT_EQ(obj.exit_code, 0) << obj.err;
   const auto v =
-      cage::testing::run_cagebench("verify --json --mesh " + dir + "/dumbbell.off --loop " + dir +
+      cagebench::testing::run_cagebench("verify --json --mesh " + dir + "/dumbbell.off --loop " + dir +
                                    "/loops.json --neck " + dir + "/loops.json");
   ASSERT_EQ(v.exit_code, 0) << v.err;
   EXPECT_EQ(nlohmann::json::parse(v.out)["verdict"], "caged");
-  EXPECT_EQ(cage::testing::run_cagebench("loops " + dir + "/missing.off").exit_code, 2);
+  EXPECT_EQ(cagebench::testing::run_cagebench("loops " + dir + "/missing.off").exit_code, 2);
 }
 
 void expect_short_verified_loop(const SurfaceMesh& mesh, const Neck& neck,

@@ -1,15 +1,15 @@
 // Certificates on the procedural dumbbell (R = 0.05, r = 0.015), whose neck is known exactly:
 // the bar's axis from ball centre to ball centre, d = R, epsilon = r.
 
-#include "caging/certificate.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/linking.hpp"
-#include "caging/loop.hpp"
-#include "caging/loop_hull.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/procedural.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/geometry/linking.hpp"
+#include "cagebench/certificate/loop.hpp"
+#include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/procedural.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,15 +23,15 @@
 
 namespace {
 
-using cage::Certificate;
-using cage::Loop;
-using cage::Polyline;
-using cage::Vec3;
+using cagebench::Certificate;
+using cagebench::Loop;
+using cagebench::Polyline;
+using cagebench::Vec3;
 
 constexpr double kR = 0.05, kr = 0.015;
 
 struct Dumbbell {
-  cage::SurfaceMesh mesh;
+  cagebench::SurfaceMesh mesh;
   Vec3 low, high;  // ball centres
   double mid_z = 0;
 };
@@ -39,8 +39,8 @@ struct Dumbbell {
 const Dumbbell& dumbbell() {
   static const Dumbbell d = [] {
     Dumbbell out;
-    out.mesh = cage::make_procedural("dumbbell", {{"R", kR}, {"r", kr}}).mesh;
-    const cage::Box box = cage::bounding_box(out.mesh);
+    out.mesh = cagebench::make_procedural("dumbbell", {{"R", kR}, {"r", kr}}).mesh;
+    const cagebench::Box box = cagebench::bounding_box(out.mesh);
     const Vec3 c = box.center();
     out.low = Vec3(c.x(), c.y(), box.min.z() + kR);
     out.high = Vec3(c.x(), c.y(), box.max.z() - kR);
@@ -50,13 +50,13 @@ const Dumbbell& dumbbell() {
   return d;
 }
 
-const cage::SurfaceQueries& queries() {
-  static const cage::SurfaceQueries q(dumbbell().mesh);
+const cagebench::SurfaceQueries& queries() {
+  static const cagebench::SurfaceQueries q(dumbbell().mesh);
   return q;
 }
 
-cage::Neck bar_neck() {
-  cage::Neck neck;
+cagebench::Neck bar_neck() {
+  cagebench::Neck neck;
   const Dumbbell& d = dumbbell();
   for (int i = 0; i <= 40; ++i) neck.path.push_back(d.low + (d.high - d.low) * (i / 40.0));
   neck.d = kR;
@@ -88,14 +88,14 @@ bool has_reason(const Certificate& c, const std::string& word) {
 }
 
 TEST(Certificate, DumbbellIsAValidSolidWithTheExpectedBallCentres) {
-  EXPECT_TRUE(cage::is_solid_surface(cage::analyze_mesh(dumbbell().mesh)));
+  EXPECT_TRUE(cagebench::is_solid_surface(cagebench::analyze_mesh(dumbbell().mesh)));
   EXPECT_NEAR(queries().distance(dumbbell().low), kR, 1e-3);
   EXPECT_NEAR(queries().distance(bar_centre()), kr, 1e-3);
 }
 
 TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
   const Certificate c =
-      cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
+      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_EQ(c.theorem, "Theorem 2");
   EXPECT_TRUE(c.reasons.empty());
@@ -123,9 +123,9 @@ TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
 
 TEST(Certificate, ReachBoundOfTheRegular64GonIsTightWithoutADecision) {
   const Polyline polygon = circle(bar_centre(), 0.02);
-  const cage::LoopHull hull(polygon);
-  const auto gamma = cage::tool_segments(cage::plain_loop(polygon));
-  const cage::ReachBound bound = hull.reach_bound(gamma, 1e-5);
+  const cagebench::LoopHull hull(polygon);
+  const auto gamma = cagebench::tool_segments(cagebench::plain_loop(polygon));
+  const cagebench::ReachBound bound = hull.reach_bound(gamma, 1e-5);
   EXPECT_GE(bound.upper, 0.02 * std::cos(M_PI / 64));
   EXPECT_NEAR(bound.upper, 0.02 * std::cos(M_PI / 64), 2e-5);
   EXPECT_LE(bound.lower, 0.02 * std::cos(M_PI / 64) + 1e-12);
@@ -142,12 +142,12 @@ TEST(Certificate, ReachBoundOfANearlyFlatLoopIsAsTightAsTheFlatOne) {
     flat[i] = rotation * flat[i];
     rough[i] = rotation * (rough[i] + Vec3(0, 0, (i % 3 == 0 ? 1e-12 : -1e-12)));
   }
-  const cage::LoopHull flat_hull(flat), rough_hull(rough);
+  const cagebench::LoopHull flat_hull(flat), rough_hull(rough);
   ASSERT_EQ(rough_hull.dimension(), 3);
-  const cage::ReachBound a =
-      flat_hull.reach_bound(cage::tool_segments(cage::plain_loop(flat)), 1e-4);
-  const cage::ReachBound b =
-      rough_hull.reach_bound(cage::tool_segments(cage::plain_loop(rough)), 1e-4);
+  const cagebench::ReachBound a =
+      flat_hull.reach_bound(cagebench::tool_segments(cagebench::plain_loop(flat)), 1e-4);
+  const cagebench::ReachBound b =
+      rough_hull.reach_bound(cagebench::tool_segments(cagebench::plain_loop(rough)), 1e-4);
   EXPECT_GE(b.upper, std::cos(M_PI / 40) - 1e-9);
   EXPECT_NEAR(b.upper, a.upper, 2e-4);
   EXPECT_LE(b.lower, b.upper);
@@ -155,7 +155,7 @@ TEST(Certificate, ReachBoundOfANearlyFlatLoopIsAsTightAsTheFlatOne) {
 
 TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
   const Certificate c =
-      cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(), 0.03)), bar_neck());
+      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), bar_neck());
   EXPECT_NEAR(c.diam_S, 0.06, 1e-9);
   EXPECT_GT(c.diam_S, c.d);
   EXPECT_NEAR(c.rho, 0.03, 1e-4);
@@ -167,7 +167,7 @@ TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
 
 TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
   const Certificate c =
-      cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
+      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "reach"));
@@ -177,7 +177,7 @@ TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
 
 TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
   const Certificate c =
-      cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
+      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_EQ(c.paths[0].lk, 0);
   EXPECT_FALSE(c.penetrates);
@@ -187,7 +187,7 @@ TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
 
 TEST(Certificate, CircleCuttingTheObjectIsUndecidedForPenetration) {
   const Certificate c =
-      cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
+      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_TRUE(c.penetrates);
   EXPECT_EQ(c.clearance, 0);
@@ -209,8 +209,8 @@ Loop two_tools(double gap_degrees) {
 // curves, so a gap up to twice epsilon keeps the thickened path out.
 TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonButNotItsReachIsCaged) {
   const Loop loop = two_tools(60);  // chord 2 * 0.02 * sin(30 deg) = 0.02 > epsilon = 0.015
-  EXPECT_NEAR(cage::longest_gap(loop), 0.02, 1e-12);
-  const Certificate c = cage::verify_neck(queries(), loop, bar_neck());
+  EXPECT_NEAR(cagebench::longest_gap(loop), 0.02, 1e-12);
+  const Certificate c = cagebench::verify_neck(queries(), loop, bar_neck());
   EXPECT_TRUE(c.augmented);
   EXPECT_NEAR(c.gap, 0.02, 1e-12);
   EXPECT_GT(c.gap, c.epsilon);
@@ -221,22 +221,22 @@ TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonButNotItsReachIsCaged) {
 }
 
 TEST(Certificate, ThePapersGapConditionRefusesAGapAboveEpsilonWhenAskedFor) {
-  cage::CertificateOptions options;
+  cagebench::CertificateOptions options;
   options.paper_gap = true;
-  const Certificate c = cage::verify_neck(queries(), two_tools(60), bar_neck(), options);
+  const Certificate c = cagebench::verify_neck(queries(), two_tools(60), bar_neck(), options);
   EXPECT_TRUE(c.paper_gap);
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
   ASSERT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "as the paper states it"));
-  const Certificate small = cage::verify_neck(queries(), two_tools(20), bar_neck(), options);
+  const Certificate small = cagebench::verify_neck(queries(), two_tools(20), bar_neck(), options);
   EXPECT_EQ(small.verdict, "caged") << (small.reasons.empty() ? "" : small.reasons.front());
   EXPECT_EQ(small.theorem, "Theorem 2 with Corollary 1");
 }
 
 TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
   const Loop loop = two_tools(120);  // chord 0.04 * sin(60 deg) = 0.0346: reach 0.0173 > 0.015
-  const Certificate c = cage::verify_neck(queries(), loop, bar_neck());
+  const Certificate c = cagebench::verify_neck(queries(), loop, bar_neck());
   EXPECT_NEAR(c.gap, 0.04 * std::sin(M_PI / 3), 1e-12);
   EXPECT_NEAR(c.gap_reach, 0.02 * std::sin(M_PI / 3), 1e-9);
   EXPECT_GT(c.gap_reach, c.epsilon);
@@ -247,22 +247,22 @@ TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
 }
 
 TEST(Certificate, GapReachIsHalfTheGapAwayFromOtherTools) {
-  EXPECT_EQ(cage::gap_reach(cage::plain_loop(circle(bar_centre(), 0.02))), 0);
-  EXPECT_NEAR(cage::gap_reach(two_tools(90)), 0.02 * std::sin(M_PI / 4), 1e-9);
+  EXPECT_EQ(cagebench::gap_reach(cagebench::plain_loop(circle(bar_centre(), 0.02))), 0);
+  EXPECT_NEAR(cagebench::gap_reach(two_tools(90)), 0.02 * std::sin(M_PI / 4), 1e-9);
   // A tool running above part of a gap brings that part closer: the gap (0,0)-(2,0) has the
   // tool (2,0.2)-(1,0.2) above its right half, so its farthest point is x = 0.52 (as far from
   // (0,0) as from (1,0.2)), not its middle. The bound is within half a sample spacing above it.
   Loop loop;
   loop.tools.push_back({Vec3(0, 0.2, 0), Vec3(0, 0, 0)});
   loop.tools.push_back({Vec3(2, 0, 0), Vec3(2, 0.2, 0), Vec3(1, 0.2, 0)});
-  EXPECT_NEAR(cage::longest_gap(loop), 2.0, 1e-12);
-  EXPECT_GE(cage::gap_reach(loop), 0.52 - 1e-9);
-  EXPECT_LE(cage::gap_reach(loop), 0.52 + 1.0 / 64 + 1e-9);
+  EXPECT_NEAR(cagebench::longest_gap(loop), 2.0, 1e-12);
+  EXPECT_GE(cagebench::gap_reach(loop), 0.52 - 1e-9);
+  EXPECT_LE(cagebench::gap_reach(loop), 0.52 + 1.0 / 64 + 1e-9);
 }
 
 TEST(Certificate, AugmentedLoopWithASmallGapIsCagedByTheorem2WithCorollary1) {
   const Loop loop = two_tools(20);  // chord 0.04 * sin(10 deg) = 0.0069 < 0.015
-  const Certificate c = cage::verify_neck(queries(), loop, bar_neck());
+  const Certificate c = cagebench::verify_neck(queries(), loop, bar_neck());
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
   // rho is measured to the tools only: the gaps make it larger than for the closed circle.
@@ -273,7 +273,7 @@ TEST(Certificate, EndPointInsideTheHullIsUndecided) {
   // A solid loop around the lower ball whose hull contains the ball centre: a zig-zag in z.
   Polyline zigzag = circle(dumbbell().low, 0.08, 32);
   for (std::size_t i = 0; i < zigzag.size(); ++i) zigzag[i].z() += (i % 2 ? 0.01 : -0.01);
-  const Certificate c = cage::verify_neck(queries(), cage::plain_loop(zigzag), bar_neck());
+  const Certificate c = cagebench::verify_neck(queries(), cagebench::plain_loop(zigzag), bar_neck());
   EXPECT_EQ(c.hull_dimension, 3);
   EXPECT_FALSE(c.ends_outside_S);
   EXPECT_EQ(c.verdict, "undecided");
@@ -292,14 +292,14 @@ TEST(Certificate, BothAugmentationsLieOutsideTheHullAndGiveTheSameLinkingNumber)
                                     saddle, circle(bar_centre(), 0.06, 7)};
   int linked = 0;
   for (const Polyline& l : loops) {
-    const cage::LoopHull hull(l);
+    const cagebench::LoopHull hull(l);
     const auto scaled = hull.scaled_hull_augmentation(path.front(), path.back());
     const auto radial = hull.radial_augmentation(path.front(), path.back());
     ASSERT_TRUE(scaled && radial);
     EXPECT_FALSE(hull.meets_polyline(*scaled));
     EXPECT_FALSE(hull.meets_polyline(*radial));
-    const auto a = cage::linking_number(l, cage::close_with_augmentation(path, *scaled));
-    const auto b = cage::linking_number(l, cage::close_with_augmentation(path, *radial));
+    const auto a = cagebench::linking_number(l, cagebench::close_with_augmentation(path, *scaled));
+    const auto b = cagebench::linking_number(l, cagebench::close_with_augmentation(path, *radial));
     ASSERT_FALSE(a.curves_intersect || b.curves_intersect);
     EXPECT_EQ(a.linking_number, b.linking_number);
     linked += a.linking_number != 0;
@@ -308,11 +308,11 @@ TEST(Certificate, BothAugmentationsLieOutsideTheHullAndGiveTheSameLinkingNumber)
 }
 
 TEST(Certificate, RadialAugmentationIsUsedWhenAskedAndAgrees) {
-  cage::CertificateOptions options;
-  options.augmentation = cage::AugmentationMethod::Radial;
-  const Loop loop = cage::plain_loop(circle(bar_centre(), 0.02));
-  const Certificate radial = cage::verify_neck(queries(), loop, bar_neck(), options);
-  const Certificate scaled = cage::verify_neck(queries(), loop, bar_neck());
+  cagebench::CertificateOptions options;
+  options.augmentation = cagebench::AugmentationMethod::Radial;
+  const Loop loop = cagebench::plain_loop(circle(bar_centre(), 0.02));
+  const Certificate radial = cagebench::verify_neck(queries(), loop, bar_neck(), options);
+  const Certificate scaled = cagebench::verify_neck(queries(), loop, bar_neck());
   EXPECT_EQ(radial.paths[0].augmentation_method, "radial");
   EXPECT_EQ(scaled.paths[0].augmentation_method, "scaled hull");
   EXPECT_EQ(radial.paths[0].lk, scaled.paths[0].lk);
@@ -325,10 +325,10 @@ TEST(Certificate, ReachBoundIsAboveTheDistanceAtEveryPointOfTheHull) {
     const double t = 2 * M_PI * i / 40;
     saddle.push_back(Vec3(std::cos(t), std::sin(t), 0.4 * std::cos(2 * t)));
   }
-  const cage::LoopHull hull(saddle);
+  const cagebench::LoopHull hull(saddle);
   ASSERT_EQ(hull.dimension(), 3);
-  const auto gamma = cage::tool_segments(cage::plain_loop(saddle));
-  const cage::ReachBound bound = hull.reach_bound(gamma, 1e-3);
+  const auto gamma = cagebench::tool_segments(cagebench::plain_loop(saddle));
+  const cagebench::ReachBound bound = hull.reach_bound(gamma, 1e-3);
   EXPECT_LE(bound.lower, bound.upper);
   EXPECT_LE(bound.upper - bound.lower, 1e-3 + 1e-9);
   std::mt19937 rng(3);
@@ -343,14 +343,14 @@ TEST(Certificate, ReachBoundIsAboveTheDistanceAtEveryPointOfTheHull) {
       total += w;
     }
     p /= total;
-    sampled = std::max(sampled, cage::distance_to_segments(p, gamma));
+    sampled = std::max(sampled, cagebench::distance_to_segments(p, gamma));
   }
   EXPECT_LE(sampled, bound.upper);
   EXPECT_GT(sampled, 0.5 * bound.upper);
 }
 
 TEST(Certificate, ExactHullMembershipOfAFlatLoop) {
-  const cage::LoopHull hull(circle(Vec3::Zero(), 1, 4));  // the square |x| + |y| <= 1, z = 0
+  const cagebench::LoopHull hull(circle(Vec3::Zero(), 1, 4));  // the square |x| + |y| <= 1, z = 0
   EXPECT_TRUE(hull.contains(Vec3(0, 0, 0)));
   EXPECT_TRUE(hull.contains(Vec3(0.5, 0.5, 0)));  // on an edge
   EXPECT_FALSE(hull.contains(Vec3(0, 0, 1e-300)));
@@ -362,9 +362,9 @@ TEST(Certificate, ExactHullMembershipOfAFlatLoop) {
 
 // A double fork in the dumbbell: p and p' run from one ball to the other on either side of the
 // axis and cross at the bar's centre, where the loop surrounds them.
-cage::DoubleFork bar_fork() {
+cagebench::DoubleFork bar_fork() {
   const Dumbbell& d = dumbbell();
-  cage::DoubleFork f;
+  cagebench::DoubleFork f;
   const Vec3 side(0.025, 0, 0);
   f.p = {d.low + side, bar_centre(), d.high + side};
   f.p_prime = {d.low - side, bar_centre(), d.high - side};
@@ -373,9 +373,9 @@ cage::DoubleFork bar_fork() {
 }
 
 TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
-  const cage::DoubleFork fork = bar_fork();
+  const cagebench::DoubleFork fork = bar_fork();
   const Certificate c =
-      cage::verify_fork(queries(), cage::plain_loop(circle(bar_centre(), 0.02)), fork);
+      cagebench::verify_fork(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), fork);
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_EQ(c.theorem, "Theorem 1");
   ASSERT_EQ(c.paths.size(), 2u);
@@ -387,14 +387,14 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
   EXPECT_GT(c.epsilon, 0);
   EXPECT_FALSE(c.reach_checked);
 
-  const Certificate wide = cage::verify_fork(queries(), two_tools(120), fork);
+  const Certificate wide = cagebench::verify_fork(queries(), two_tools(120), fork);
   EXPECT_GT(wide.gap_reach, wide.epsilon);
   EXPECT_EQ(wide.verdict, "undecided");
   EXPECT_EQ(wide.theorem, "Proposition 2 (gap reach)");
   EXPECT_TRUE(has_reason(wide, "Proposition 2"));
 
   const Certificate big =
-      cage::verify_fork(queries(), cage::plain_loop(circle(bar_centre(), 0.03)), fork);
+      cagebench::verify_fork(queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), fork);
   EXPECT_EQ(big.verdict, "undecided");  // diam 0.06 > d; no reach condition for forks
   EXPECT_TRUE(has_reason(big, "diam(S(l))"));
 }
@@ -402,14 +402,14 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
 TEST(Certificate, ALoopWithAnEmptyToolCurveIsRefusedAsBadInput) {
   Loop loop = two_tools(20);
   loop.tools.insert(loop.tools.begin() + 1, Polyline{});
-  EXPECT_THROW(cage::verify_neck(queries(), loop, bar_neck()), cage::InputError);
-  EXPECT_THROW(cage::verify_fork(queries(), loop, bar_fork()), cage::InputError);
+  EXPECT_THROW(cagebench::verify_neck(queries(), loop, bar_neck()), cagebench::InputError);
+  EXPECT_THROW(cagebench::verify_fork(queries(), loop, bar_fork()), cagebench::InputError);
 }
 
 TEST(Certificate, JsonHoldsEveryNumber) {
   const Certificate c =
-      cage::verify_neck(queries(), cage::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
-  const nlohmann::json j = cage::to_json(c);
+      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
+  const nlohmann::json j = cagebench::to_json(c);
   for (const char* key : {"verdict", "theorem", "reasons", "lk", "diam_S", "rho", "d", "epsilon",
                           "gap", "gap_reach", "clearance", "ends_outside_S", "paths"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -436,9 +436,9 @@ int run(const std::string& arguments, const std::string& output) {
 TEST(VerifyCommand, PrintsTheCertificateAsJsonAndRefusesBadInput) {
   const std::string mesh = temp_path("dumbbell.off"), loop = temp_path("loop.json");
   const std::string necks = temp_path("necks.json"), out = temp_path("out.json");
-  cage::write_mesh(mesh, dumbbell().mesh);
-  std::ofstream(loop) << cage::to_json(cage::plain_loop(circle(bar_centre(), 0.03))).dump();
-  std::ofstream(necks) << nlohmann::json{{"necks", {cage::to_json(bar_neck())}}}.dump();
+  cagebench::write_mesh(mesh, dumbbell().mesh);
+  std::ofstream(loop) << cagebench::to_json(cagebench::plain_loop(circle(bar_centre(), 0.03))).dump();
+  std::ofstream(necks) << nlohmann::json{{"necks", {cagebench::to_json(bar_neck())}}}.dump();
   ASSERT_EQ(run("verify --mesh " + mesh + " --loop " + loop + " --neck " + necks + " --json", out),
             0);
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(out));

@@ -2,13 +2,13 @@
 // around its bar. Ring inner radius 0.025 (between r and R): a cage, rigid and deformable with the
 // neck's wide parts kept; inner radius 0.06 (> R): an opened gripper the object falls out of.
 
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/procedural.hpp"
-#include "sim/escape.hpp"
-#include "tests/cli_runner.hpp"
-#include "tests/escape_fixture.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/sim/escape.hpp"
+#include "cagebench/tests/cli_runner.hpp"
+#include "cagebench/tests/escape_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include <fstream>
 #include <map>
 
-using namespace cage;
+using namespace cagebench;
 
 namespace {
 
@@ -202,7 +202,7 @@ void write_text(const std::string& path, const std::string& text) {
 }  // namespace
 
 TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
-  const std::string dir = cage::testing::fresh_temp_dir("escape");
+  const std::string dir = cagebench::testing::fresh_temp_dir("escape");
   // The procedural dumbbell stands on z = 0 with its bar's middle at z = 0.15.
   write_mesh(dir + "/dumbbell.off", make_procedural("dumbbell", {}, 24).mesh);
   write_text(dir + "/ring.json", ring_json(kCagingRadius, 0.15).dump());
@@ -210,11 +210,11 @@ TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
   Loop loop = fixture::circle_loop(kCagingRadius);
   for (Vec3& p : loop.tools[0]) p.z() = 0.15;
   write_text(dir + "/loop.json", to_json(loop).dump());
-  const std::string common = cage::testing::shell_quote(dir + "/dumbbell.off") + " --loop " +
-                             cage::testing::shell_quote(dir + "/loop.json") + " --cell-size 0.02";
-  const auto run = cage::testing::run_cagebench(
-      "escape " + common + " --boxes " + cage::testing::shell_quote(dir + "/ring.json") +
-      " --open-boxes " + cage::testing::shell_quote(dir + "/open.json") +
+  const std::string common = cagebench::testing::shell_quote(dir + "/dumbbell.off") + " --loop " +
+                             cagebench::testing::shell_quote(dir + "/loop.json") + " --cell-size 0.02";
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + common + " --boxes " + cagebench::testing::shell_quote(dir + "/ring.json") +
+      " --open-boxes " + cagebench::testing::shell_quote(dir + "/open.json") +
       " --trials 3 --sim-time 1.5 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
@@ -224,22 +224,22 @@ TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
 
   write_text(dir + "/bad.json",
              R"({"boxes": [{"center": [0, 0, 0], "half_extents": [0.1, -1, 0.1]}]})");
-  const auto bad = cage::testing::run_cagebench("escape " + common + " --boxes " +
-                                                cage::testing::shell_quote(dir + "/bad.json"));
+  const auto bad = cagebench::testing::run_cagebench("escape " + common + " --boxes " +
+                                                cagebench::testing::shell_quote(dir + "/bad.json"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("half_extents"), std::string::npos) << bad.err;
 }
 
 TEST(EscapeCli, PR2GripperAroundTheBarCagesAndOpenedLetsGo) {
-  const std::string dir = cage::testing::fresh_temp_dir("escape_gripper");
+  const std::string dir = cagebench::testing::fresh_temp_dir("escape_gripper");
   write_mesh(dir + "/dumbbell.off", make_procedural("dumbbell", {}, 24).mesh);
   // The palm's plane z = 0 holds the caging loop; at phi = 0.15 the fingertip gap (0.027) is
   // narrower than the bar (0.03), the window is wide enough for it.
   write_text(dir + "/grip.json",
              R"({"grippers": [{"palm": {"position": [-0.1435, 0, 0.15]}, "phi": 0.15}]})");
-  const auto run = cage::testing::run_cagebench(
-      "escape " + cage::testing::shell_quote(dir + "/dumbbell.off") + " --grippers " +
-      cage::testing::shell_quote(dir + "/grip.json") +
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(dir + "/dumbbell.off") + " --grippers " +
+      cagebench::testing::shell_quote(dir + "/grip.json") +
       " --open-gripper --cell-size 0.02 --trials 3 --sim-time 1.2 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);

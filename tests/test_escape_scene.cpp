@@ -4,19 +4,19 @@
 // the opened-gripper control lets it go; wide parts too soft to keep their size (outside the
 // neck's deformation class) let the soft dumbbell squeeze through, and the report says so.
 
-#include "caging/scene.hpp"
-#include "caging/tet_mesh.hpp"
-#include "robots/gripper.hpp"
-#include "sim/escape_scene.hpp"
-#include "sim/scene_synthesis.hpp"
-#include "tests/cli_runner.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/bench/escape_scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <string>
 
-using namespace cage;
+using namespace cagebench;
 
 namespace {
 
@@ -167,7 +167,7 @@ TEST(EscapeScene, MonitorTwoHandCageHoldsRigidAndLettingGoReleasesIt) {
 
 TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
-  const auto run = cage::testing::run_cagebench("escape " + cage::testing::shell_quote(scene) +
+  const auto run = cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) +
                                                 " --trials 2 --sim-time 1.5 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
@@ -181,7 +181,7 @@ TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   EXPECT_GT(j["caged"]["sim_time_per_trial"].get<double>(), 0);
 
   const auto bad =
-      cage::testing::run_cagebench("escape " + cage::testing::shell_quote(scene) + " --hands 3");
+      cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
   EXPECT_EQ(bad.exit_code, 2);
 }
 

@@ -2,13 +2,13 @@
 // reports is checked against Definition 12 by an independent brute-force checker, and the
 // largest d is compared with a brute-force enumeration of all leaf quadruples.
 
-#include "caging/data_paths.hpp"
-#include "caging/double_fork.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/procedural.hpp"
-#include "caging/skeleton.hpp"
+#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/features/double_fork.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/features/skeleton.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -489,4 +489,4 @@ TEST(ForksCommand, JsonReportReadsBackAsForks) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

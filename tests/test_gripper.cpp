@@ -1,10 +1,10 @@
 // The gripper description: kinematics against the PR2 numbers, the caging loop read off the
 // box geometry, and load errors that name the wrong field.
 
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/loop.hpp"
-#include "robots/gripper.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/certificate/loop.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,13 +17,13 @@
 
 namespace {
 
-using cage::GripperModel;
-using cage::GripperPose;
-using cage::Vec3;
+using cagebench::GripperModel;
+using cagebench::GripperPose;
+using cagebench::Vec3;
 
 const GripperModel& pr2() {
   static const GripperModel model =
-      cage::load_gripper(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+      cagebench::load_gripper(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
   return model;
 }
 
@@ -36,7 +36,7 @@ GripperPose tilted_pose(double phi) {
 }
 
 // 0 on the surface of the box, negative inside, positive outside (max over the axes).
-double box_signed_offset(const cage::LinkBox& box, const Vec3& p) {
+double box_signed_offset(const cagebench::LinkBox& box, const Vec3& p) {
   const Vec3 q = box.rotation.transpose() * (p - box.center);
   return (q.cwiseAbs() - box.half_extents).maxCoeff();
 }
@@ -45,18 +45,18 @@ TEST(Gripper, GapMatchesTheTransmissionTable) {
   const std::vector<std::pair<double, double>> table = {
       {0.0, 0.0}, {0.1, 0.0178}, {0.3, 0.0531}, {0.5, 0.0858}, {0.548, 0.0931}};
   for (const auto& [phi, expected] : table) {
-    EXPECT_NEAR(cage::gap(pr2(), phi), expected, 1e-3) << "phi " << phi;
-    EXPECT_NEAR(cage::phi_for_gap(pr2(), cage::gap(pr2(), phi)), phi, 1e-9) << "phi " << phi;
+    EXPECT_NEAR(cagebench::gap(pr2(), phi), expected, 1e-3) << "phi " << phi;
+    EXPECT_NEAR(cagebench::phi_for_gap(pr2(), cagebench::gap(pr2(), phi)), phi, 1e-9) << "phi " << phi;
   }
   EXPECT_DOUBLE_EQ(pr2().phi_min, 0.0);
   EXPECT_DOUBLE_EQ(pr2().phi_max, 0.548);
-  EXPECT_DOUBLE_EQ(cage::phi_for_gap(pr2(), 1.0), 0.548);  // clamped to the range
+  EXPECT_DOUBLE_EQ(cagebench::phi_for_gap(pr2(), 1.0), 0.548);  // clamped to the range
 }
 
 TEST(Gripper, TipsFollowTheParallelogramAndStayParallel) {
   for (int i = 0; i <= 10; ++i) {
     const double phi = 0.548 * i / 10;
-    const auto frames = cage::link_frames(pr2(), phi);
+    const auto frames = cagebench::link_frames(pr2(), phi);
     const Eigen::Isometry3d& left = frames.at("l_finger_tip");
     const Eigen::Isometry3d& right = frames.at("r_finger_tip");
     const double x = 0.07691 + 0.091504 * std::cos(phi + 0.054122);
@@ -75,57 +75,57 @@ TEST(Gripper, TipsFollowTheParallelogramAndStayParallel) {
 }
 
 TEST(Gripper, PadsTouchWhenClosedAndTheBoxGapTracksTheTransmission) {
-  EXPECT_NEAR(cage::pad_gap(pr2(), 0.0), 0.0, 1e-9);
+  EXPECT_NEAR(cagebench::pad_gap(pr2(), 0.0), 0.0, 1e-9);
   for (int i = 0; i <= 10; ++i) {
     const double phi = 0.548 * i / 10;
-    EXPECT_NEAR(cage::pad_gap(pr2(), phi), cage::gap(pr2(), phi), 1e-3) << phi;
+    EXPECT_NEAR(cagebench::pad_gap(pr2(), phi), cagebench::gap(pr2(), phi), 1e-3) << phi;
   }
 }
 
 TEST(Gripper, LinkBoxesArePlacedInTheWorld) {
   const GripperPose pose = tilted_pose(0.3);
-  const auto boxes = cage::link_boxes(pr2(), pose);
+  const auto boxes = cagebench::link_boxes(pr2(), pose);
   ASSERT_EQ(boxes.size(), 13u);
   EXPECT_EQ(boxes.front().link, "palm");
   EXPECT_EQ(boxes.front().part, "core");
   EXPECT_LT((boxes.front().center - pose.palm * Vec3(0.07725, 0, 0)).norm(), 1e-12);
   EXPECT_LT((boxes.front().rotation - pose.palm.linear()).norm(), 1e-12);
-  EXPECT_LT((cage::tool_pose(pr2(), pose).translation() - pose.palm * Vec3(0.18, 0, 0)).norm(),
+  EXPECT_LT((cagebench::tool_pose(pr2(), pose).translation() - pose.palm * Vec3(0.18, 0, 0)).norm(),
             1e-12);
 }
 
 TEST(Gripper, NoSelfCollisionOverTheRangeButFingersOverlapThePalm) {
   for (int i = 0; i <= 20; ++i)
-    EXPECT_FALSE(cage::self_collision(pr2(), tilted_pose(0.548 * i / 20)));
+    EXPECT_FALSE(cagebench::self_collision(pr2(), tilted_pose(0.548 * i / 20)));
   // The ignored pairs do overlap: without the list the roots collide with the palm.
   GripperModel strict = pr2();
   strict.ignored_self_pairs.clear();
-  EXPECT_TRUE(cage::self_collision(strict, tilted_pose(0.3)));
+  EXPECT_TRUE(cagebench::self_collision(strict, tilted_pose(0.3)));
   // Overlap needs more than touching.
-  cage::LinkBox a{"a", "a", Vec3::Zero(), Eigen::Matrix3d::Identity(), Vec3(1, 1, 1)};
-  cage::LinkBox b = a;
+  cagebench::LinkBox a{"a", "a", Vec3::Zero(), Eigen::Matrix3d::Identity(), Vec3(1, 1, 1)};
+  cagebench::LinkBox b = a;
   b.center = Vec3(2, 0.5, 0);
-  EXPECT_FALSE(cage::boxes_overlap(a, b));
+  EXPECT_FALSE(cagebench::boxes_overlap(a, b));
   b.center.x() = 1.99;
-  EXPECT_TRUE(cage::boxes_overlap(a, b));
+  EXPECT_TRUE(cagebench::boxes_overlap(a, b));
   b.rotation = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
   b.center = Vec3(1 + std::sqrt(2.0) + 1e-6, 0, 0);
-  EXPECT_FALSE(cage::boxes_overlap(a, b));
+  EXPECT_FALSE(cagebench::boxes_overlap(a, b));
   b.center.x() -= 2e-3;
-  EXPECT_TRUE(cage::boxes_overlap(a, b));
+  EXPECT_TRUE(cagebench::boxes_overlap(a, b));
 }
 
 TEST(Gripper, LoopIsOneToolClosedByThePadGap) {
   for (int i = 0; i <= 10; ++i) {
     const double phi = 0.548 * i / 10;
-    const cage::Loop loop = cage::caging_loop(pr2(), tilted_pose(phi));
+    const cagebench::Loop loop = cagebench::caging_loop(pr2(), tilted_pose(phi));
     ASSERT_EQ(loop.tools.size(), 1u) << phi;
-    const cage::Polyline& tool = loop.tools.front();
+    const cagebench::Polyline& tool = loop.tools.front();
     ASSERT_GE(tool.size(), 5u) << phi;
     const double loop_gap = (tool.front() - tool.back()).norm();
-    EXPECT_NEAR(loop_gap, cage::pad_gap(pr2(), phi), 1e-9) << phi;
-    EXPECT_NEAR(loop_gap, cage::gap(pr2(), phi), 1e-3) << phi;
-    const nlohmann::json j = cage::to_json(loop);
+    EXPECT_NEAR(loop_gap, cagebench::pad_gap(pr2(), phi), 1e-9) << phi;
+    EXPECT_NEAR(loop_gap, cagebench::gap(pr2(), phi), 1e-3) << phi;
+    const nlohmann::json j = cagebench::to_json(loop);
     EXPECT_EQ(j["gaps"].size(), phi > 0 ? 1u : 0u) << phi;
   }
 }
@@ -134,8 +134,8 @@ TEST(Gripper, LoopRunsAlongTheWindowSurfacesInTheMidPlane) {
   for (int i = 0; i <= 10; ++i) {
     const double phi = 0.548 * i / 10;
     const GripperPose pose = tilted_pose(phi);
-    const auto boxes = cage::link_boxes(pr2(), pose);
-    const cage::Polyline tool = cage::caging_loop(pr2(), pose).tools.front();
+    const auto boxes = cagebench::link_boxes(pr2(), pose);
+    const cagebench::Polyline tool = cagebench::caging_loop(pr2(), pose).tools.front();
     const Eigen::Isometry3d to_palm = pose.palm.inverse();
     // Sample the tool curve densely: on some box surface, strictly inside none, in z = 0.
     bool touches_palm_face = false;
@@ -144,7 +144,7 @@ TEST(Gripper, LoopRunsAlongTheWindowSurfacesInTheMidPlane) {
         const Vec3 p = tool[k] + (tool[k + 1] - tool[k]) * (s / 8.0);
         EXPECT_NEAR((to_palm * p).z(), 0.0, 1e-12);
         double nearest = std::numeric_limits<double>::infinity();
-        for (const cage::LinkBox& box : boxes) {
+        for (const cagebench::LinkBox& box : boxes) {
           const double off = box_signed_offset(box, p);
           EXPECT_GT(off, -1e-9) << "inside " << box.link << "/" << box.part << " at phi " << phi;
           nearest = std::min(nearest, std::abs(off));
@@ -155,7 +155,7 @@ TEST(Gripper, LoopRunsAlongTheWindowSurfacesInTheMidPlane) {
       }
     EXPECT_TRUE(touches_palm_face) << phi;
     // The closed loop winds once, counter-clockwise about z, around the window point.
-    const Vec3 c = to_palm * cage::window_point(pr2(), pose);
+    const Vec3 c = to_palm * cagebench::window_point(pr2(), pose);
     double winding = 0;
     for (std::size_t k = 0; k < tool.size(); ++k) {
       const Vec3 a = to_palm * tool[k] - c, b = to_palm * tool[(k + 1) % tool.size()] - c;
@@ -163,31 +163,31 @@ TEST(Gripper, LoopRunsAlongTheWindowSurfacesInTheMidPlane) {
     }
     EXPECT_NEAR(winding, 2 * M_PI, 1e-9) << phi;
     // The window point is free.
-    for (const cage::LinkBox& box : boxes)
-      EXPECT_GT(box_signed_offset(box, cage::window_point(pr2(), pose)), 1e-3) << phi;
+    for (const cagebench::LinkBox& box : boxes)
+      EXPECT_GT(box_signed_offset(box, cagebench::window_point(pr2(), pose)), 1e-3) << phi;
   }
 }
 
 TEST(Gripper, PoseJsonRoundTrips) {
   const GripperPose pose = tilted_pose(0.2);
-  const nlohmann::json j = cage::pose_to_json(pr2(), pose);
-  EXPECT_NEAR(j["gap"].get<double>(), cage::gap(pr2(), 0.2), 1e-15);
-  const GripperPose back = cage::pose_from_json(j, "pose");
+  const nlohmann::json j = cagebench::pose_to_json(pr2(), pose);
+  EXPECT_NEAR(j["gap"].get<double>(), cagebench::gap(pr2(), 0.2), 1e-15);
+  const GripperPose back = cagebench::pose_from_json(j, "pose");
   EXPECT_LT((back.palm.matrix() - pose.palm.matrix()).norm(), 1e-15);
   EXPECT_EQ(back.phi, 0.2);
   nlohmann::json q = j;
   q.erase("rotation");
-  EXPECT_LT((cage::pose_from_json(q, "pose").palm.matrix() - pose.palm.matrix()).norm(), 1e-12);
+  EXPECT_LT((cagebench::pose_from_json(q, "pose").palm.matrix() - pose.palm.matrix()).norm(), 1e-12);
   q["quaternion"] = {1, 0};
   try {
-    cage::pose_from_json(q, "pose");
+    cagebench::pose_from_json(q, "pose");
     ADD_FAILURE() << "no error";
-  } catch (const cage::InputError& e) {
+  } catch (const cagebench::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pose.quaternion"), std::string::npos) << e.what();
   }
   nlohmann::json skew = j;
   skew["rotation"][0] = {2, 0, 0};
-  EXPECT_THROW(cage::pose_from_json(skew, "pose"), cage::InputError);
+  EXPECT_THROW(cagebench::pose_from_json(skew, "pose"), cagebench::InputError);
 }
 
 TEST(Gripper, TwoHandLoopJoinsFacingPads) {
@@ -195,16 +195,16 @@ TEST(Gripper, TwoHandLoopJoinsFacingPads) {
   a.phi = b.phi = 0.5;
   // Hand B faces hand A along -x, 0.40 m away: their pads face each other.
   b.palm = Eigen::Translation3d(0.40, 0, 0) * Eigen::AngleAxisd(M_PI, Vec3::UnitZ());
-  const cage::Loop loop = cage::two_hand_loop(pr2(), a, b);
+  const cagebench::Loop loop = cagebench::two_hand_loop(pr2(), a, b);
   ASSERT_EQ(loop.tools.size(), 2u);
   const auto& ta = loop.tools[0];
   const auto& tb = loop.tools[1];
   const double gap1 = (tb.front() - ta.back()).norm();
   const double gap2 = (ta.front() - tb.back()).norm();
-  EXPECT_EQ(cage::to_json(loop)["gaps"].size(), 2u);
+  EXPECT_EQ(cagebench::to_json(loop)["gaps"].size(), 2u);
   // Each gap joins the pads' front corners on the same side (y of one sign): length = 0.40 - 2 *
   // front x, and the front corner lies a pad length (0.033) ahead of the gap corner.
-  const double gap_corner_x = cage::caging_loop(pr2(), a).tools.front().front().x();
+  const double gap_corner_x = cagebench::caging_loop(pr2(), a).tools.front().front().x();
   const double front_x = ta.front().x();
   EXPECT_NEAR(front_x, gap_corner_x + 0.033, 1e-9);
   EXPECT_NEAR(gap1, 0.40 - 2 * front_x, 1e-9);
@@ -218,8 +218,8 @@ TEST(Gripper, TwoHandLoopJoinsCrossingPadsWithoutGap) {
   // 0.36 m apart the pads' front corners (0.185 m ahead of each palm) pass each other: the
   // closest points of the hands touch, so both gaps vanish.
   b.palm = Eigen::Translation3d(0.36, 0, 0) * Eigen::AngleAxisd(M_PI, Vec3::UnitZ());
-  const cage::Loop loop = cage::two_hand_loop(pr2(), a, b);
-  EXPECT_LT(cage::longest_gap(loop), 1e-12);
+  const cagebench::Loop loop = cagebench::two_hand_loop(pr2(), a, b);
+  EXPECT_LT(cagebench::longest_gap(loop), 1e-12);
   EXPECT_GT(loop.tools[0].size(), 3u);
   EXPECT_GT(loop.tools[1].size(), 3u);
 }
@@ -227,7 +227,7 @@ TEST(Gripper, TwoHandLoopJoinsCrossingPadsWithoutGap) {
 class GripperJsonErrors : public ::testing::Test {
  protected:
   nlohmann::json base() {
-    return cage::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+    return cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
   }
   std::string error_of(const nlohmann::json& j) {
     const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_gripper";
@@ -235,8 +235,8 @@ class GripperJsonErrors : public ::testing::Test {
     const std::string path = (dir / "gripper.json").string();
     std::ofstream(path) << j.dump();
     try {
-      cage::load_gripper(path);
-    } catch (const cage::InputError& e) {
+      cagebench::load_gripper(path);
+    } catch (const cagebench::InputError& e) {
       return e.what();
     }
     return "no error";
@@ -279,7 +279,7 @@ TEST_F(GripperJsonErrors, MessagesNameTheField) {
   j["caging_loop"]["pad_corners"][0]["corner"] = {1, -1};  // a front corner: not on the window
   EXPECT_NE(error_of(j).find("caging_loop: "), std::string::npos) << error_of(j);
 
-  EXPECT_THROW(cage::load_gripper("/nonexistent/gripper.json"), cage::InputError);
+  EXPECT_THROW(cagebench::load_gripper("/nonexistent/gripper.json"), cagebench::InputError);
 }
 
 // Runs the program with `args`; returns its exit code and standard output.
@@ -296,7 +296,7 @@ TEST(GripperCommand, ShowsTheLoopAtAGapAndRefusesBadAngles) {
   const auto [code, out] = run_cagebench("gripper --gap 0.05 --json");
   ASSERT_EQ(code, 0);
   const nlohmann::json j = nlohmann::json::parse(out);
-  EXPECT_NEAR(j["phi"].get<double>(), cage::phi_for_gap(pr2(), 0.05), 1e-12);
+  EXPECT_NEAR(j["phi"].get<double>(), cagebench::phi_for_gap(pr2(), 0.05), 1e-12);
   EXPECT_NEAR(j["gap"].get<double>(), 0.05, 1e-12);
   EXPECT_EQ(j["boxes"].size(), 13u);
   EXPECT_EQ(j["loop"]["tools"].size(), 1u);

@@ -1,7 +1,7 @@
 // `cagebench info` end to end: every supported format is read, and every kind of bad input gets
 // one clear line on stderr and exit code 2, never a crash, a hang or a partial output file.
 
-#include "caging/mesh_io.hpp"
+#include "cagebench/mesh/io.hpp"
 #include "cli_runner.hpp"
 
 #include <assimp/scene.h>
@@ -15,11 +15,11 @@
 
 namespace {
 
-using cage::testing::run_cagebench;
-using cage::testing::shell_quote;
+using cagebench::testing::run_cagebench;
+using cagebench::testing::shell_quote;
 
 const std::string& dir() {
-  static const std::string d = cage::testing::fresh_temp_dir("intake");
+  static const std::string d = cagebench::testing::fresh_temp_dir("intake");
   return d;
 }
 
@@ -59,7 +59,7 @@ TEST(IntakeCli, ReportsASolidCubeAsJson) {
 
 TEST(IntakeCli, ReadsEveryFormatAssimpCanWrite) {
   // A unit cube exported by assimp as binary and ASCII STL, PLY, OBJ, COLLADA, glTF and GLB.
-  const auto cube = cage::read_mesh(write_text("cube_src.off", kCubeOff));
+  const auto cube = cagebench::read_mesh(write_text("cube_src.off", kCubeOff));
   aiScene scene;
   scene.mRootNode = new aiNode();
   scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
@@ -180,14 +180,14 @@ TEST(IntakeCli, TooManyFacesIsRefusedAtOnce) {
 TEST(IntakeCli, TwoMillionFacesWork) {
   // A closed grid torus with 2,000,000 triangles, written as binary STL.
   const int n = 1000, m = 1000;
-  std::vector<cage::Vec3> v;
+  std::vector<cagebench::Vec3> v;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < m; ++j) {
       const double u = 2 * M_PI * i / n, w = 2 * M_PI * j / m;
       v.emplace_back((1 + 0.3 * std::cos(w)) * std::cos(u), (1 + 0.3 * std::cos(w)) * std::sin(u),
                      0.3 * std::sin(w));
     }
-  cage::SurfaceMesh torus;
+  cagebench::SurfaceMesh torus;
   torus.vertices = v;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < m; ++j) {
@@ -197,7 +197,7 @@ TEST(IntakeCli, TwoMillionFacesWork) {
       torus.faces.push_back({a, c, d});
     }
   const std::string path = dir() + "/big_torus.stl";
-  cage::write_mesh(path, torus);
+  cagebench::write_mesh(path, torus);
   const auto r = run_cagebench("info --json " + shell_quote(path), 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

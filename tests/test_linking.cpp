@@ -1,7 +1,7 @@
 // Exact linking numbers: known links, orientation, invariance, agreement with the Gauss integral,
 // and curves that meet.
 
-#include "caging/linking.hpp"
+#include "cagebench/geometry/linking.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 
 namespace {
 
-using cage::Polyline;
-using cage::Vec3;
+using cagebench::Polyline;
+using cagebench::Vec3;
 
 Polyline circle(const Vec3& centre, const Vec3& e1, const Vec3& e2, double radius, int n) {
   Polyline c;
@@ -104,7 +104,7 @@ double gauss_quadrature(const Polyline& a, const Polyline& b) {
 }
 
 int lk(const Polyline& a, const Polyline& b) {
-  const cage::LinkingResult r = cage::linking_number(a, b);
+  const cagebench::LinkingResult r = cagebench::linking_number(a, b);
   EXPECT_FALSE(r.curves_intersect);
   return r.linking_number;
 }
@@ -143,11 +143,11 @@ TEST(Linking, UnlinkedCirclesHaveLinkingNumberZero) {
 
 TEST(Linking, WhiteheadLinkHasLinkingNumberZeroThoughItsDiagramCrosses) {
   const auto [a, b] = whitehead();
-  const cage::LinkingResult r = cage::linking_number(a, b);
+  const cagebench::LinkingResult r = cagebench::linking_number(a, b);
   EXPECT_FALSE(r.curves_intersect);
   EXPECT_EQ(r.linking_number, 0);
   EXPECT_GE(r.crossings, 4u);
-  EXPECT_TRUE(cage::is_simple_closed(b));
+  EXPECT_TRUE(cagebench::is_simple_closed(b));
 }
 
 TEST(Linking, UnchangedByAThousandSmallPerturbationsAndRigidMotions) {
@@ -182,7 +182,7 @@ TEST(Linking, AgreesWithTheGaussIntegralOnRandomPolygons) {
     const int n = 5 + trial % 20, m = 5 + (trial * 7) % 23;
     for (int i = 0; i < n; ++i) a.push_back(Vec3(uniform(rng), uniform(rng), uniform(rng)));
     for (int i = 0; i < m; ++i) b.push_back(Vec3(uniform(rng), uniform(rng), uniform(rng)));
-    const cage::LinkingResult r = cage::linking_number(a, b);
+    const cagebench::LinkingResult r = cagebench::linking_number(a, b);
     ASSERT_FALSE(r.curves_intersect);
     EXPECT_NEAR(gauss_segment_pairs(a, b), r.linking_number, 1e-6) << "trial " << trial;
     nonzero += r.linking_number != 0;
@@ -194,19 +194,19 @@ TEST(Linking, CurvesThatTouchOrCrossAreReportedNeverCounted) {
   // Crossing inside two segments: a square's edge through (1, 0, 0) and a vertical segment.
   const Polyline square{{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
   const Polyline through{{1, 0, -1}, {1, 0, 1}, {1, -3, 0}};
-  EXPECT_TRUE(cage::linking_number(square, through).curves_intersect);
+  EXPECT_TRUE(cagebench::linking_number(square, through).curves_intersect);
   // Touching at a shared vertex.
   const Polyline touching{{2, 2, 0}, {3, 3, 1}, {3, 2, 2}};
-  EXPECT_TRUE(cage::linking_number(square, touching).curves_intersect);
+  EXPECT_TRUE(cagebench::linking_number(square, touching).curves_intersect);
   // A vertex lying on the other curve's edge.
   const Polyline on_edge{{1, 2, 0}, {1, 3, 1}, {1, 3, -1}};
-  EXPECT_TRUE(cage::linking_number(square, on_edge).curves_intersect);
+  EXPECT_TRUE(cagebench::linking_number(square, on_edge).curves_intersect);
   // Overlapping collinear edges.
   const Polyline overlap{{0.5, 0, 0}, {1.5, 0, 0}, {1, -1, 1}};
-  EXPECT_TRUE(cage::linking_number(square, overlap).curves_intersect);
+  EXPECT_TRUE(cagebench::linking_number(square, overlap).curves_intersect);
   // Missing by 1e-12 still gives an integer: the vertical segment passes beside the edge.
   const Polyline near{{1, 1e-12, -1}, {1, 1e-12, 1}, {1, -3, 0}};
-  const cage::LinkingResult r = cage::linking_number(square, near);
+  const cagebench::LinkingResult r = cagebench::linking_number(square, near);
   EXPECT_FALSE(r.curves_intersect);
   EXPECT_EQ(std::abs(r.linking_number), 1);
   EXPECT_NEAR(gauss_segment_pairs(square, near), r.linking_number, 1e-6);
@@ -218,7 +218,7 @@ TEST(Linking, ADegenerateProjectionIsRejectedAndAnotherDirectionCounted) {
   const Vec3 w(0.2672612419124244, 0.5345224838248488, 0.8017837257372732);
   const Polyline a{{-5, 0, 0}, {5, 0, 0}, {0, 5, 0}};
   const Polyline b{2 * w, 4 * w, {1, 2, 5}, {1, 2, -5}, {0, -3, -3}};
-  const cage::LinkingResult r = cage::linking_number(a, b);
+  const cagebench::LinkingResult r = cagebench::linking_number(a, b);
   EXPECT_FALSE(r.curves_intersect);
   EXPECT_EQ(std::abs(r.linking_number), 1);
   EXPECT_NEAR(gauss_segment_pairs(a, b), r.linking_number, 1e-6);
@@ -226,12 +226,12 @@ TEST(Linking, ADegenerateProjectionIsRejectedAndAnotherDirectionCounted) {
 }
 
 TEST(Linking, SimplicityAndMeetingOfPolylines) {
-  EXPECT_TRUE(cage::is_simple_closed(hopf().first));
-  EXPECT_FALSE(cage::is_simple_closed({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}));  // bow tie
-  EXPECT_TRUE(cage::is_simple_path({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}));
-  EXPECT_FALSE(cage::is_simple_path({{0, 0, 0}, {2, 0, 0}, {1, 0, 0}}));  // doubles back
-  EXPECT_TRUE(cage::polylines_meet({{0, 0, 0}, {2, 0, 0}}, {{1, -1, 0}, {1, 1, 0}}));
-  EXPECT_FALSE(cage::polylines_meet({{0, 0, 0}, {2, 0, 0}}, {{1, -1, 1e-9}, {1, 1, 1e-9}}));
+  EXPECT_TRUE(cagebench::is_simple_closed(hopf().first));
+  EXPECT_FALSE(cagebench::is_simple_closed({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}));  // bow tie
+  EXPECT_TRUE(cagebench::is_simple_path({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}));
+  EXPECT_FALSE(cagebench::is_simple_path({{0, 0, 0}, {2, 0, 0}, {1, 0, 0}}));  // doubles back
+  EXPECT_TRUE(cagebench::polylines_meet({{0, 0, 0}, {2, 0, 0}}, {{1, -1, 0}, {1, 1, 0}}));
+  EXPECT_FALSE(cagebench::polylines_meet({{0, 0, 0}, {2, 0, 0}}, {{1, -1, 1e-9}, {1, 1, 1e-9}}));
 }
 
 }  // namespace

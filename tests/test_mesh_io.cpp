@@ -1,8 +1,8 @@
 // Mesh intake: formats round-trip, and every kind of bad input gives an InputError.
 
-#include "caging/error.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 namespace {
 
-using cage::SurfaceMesh;
+using cagebench::SurfaceMesh;
 
 SurfaceMesh unit_cube() {
   SurfaceMesh m;
@@ -30,21 +30,21 @@ std::string temp_path(const std::string& name) {
 TEST(MeshIo, CubeIsASolidWithUnitVolumeInEveryWrittenFormat) {
   for (const std::string ext : {"off", "obj", "stl"}) {
     const std::string path = temp_path("cube." + ext);
-    cage::write_mesh(path, unit_cube());
-    const SurfaceMesh m = cage::read_mesh(path);
-    const cage::MeshReport r = cage::analyze_mesh(m);
+    cagebench::write_mesh(path, unit_cube());
+    const SurfaceMesh m = cagebench::read_mesh(path);
+    const cagebench::MeshReport r = cagebench::analyze_mesh(m);
     EXPECT_EQ(r.vertices, 8u) << ext;
     EXPECT_EQ(r.faces, 12u) << ext;
-    EXPECT_TRUE(cage::is_solid_surface(r)) << ext;
+    EXPECT_TRUE(cagebench::is_solid_surface(r)) << ext;
     EXPECT_NEAR(r.volume, 1.0, 1e-6) << ext;
   }
 }
 
 TEST(MeshIo, MissingFileAndUnknownFormatAreInputErrors) {
-  EXPECT_THROW(cage::read_mesh(temp_path("does-not-exist.off")), cage::InputError);
+  EXPECT_THROW(cagebench::read_mesh(temp_path("does-not-exist.off")), cagebench::InputError);
   const std::string odd = temp_path("cube.xyz");
   std::ofstream(odd) << "1 2 3\n";
-  EXPECT_THROW(cage::read_mesh(odd), cage::InputError);
+  EXPECT_THROW(cagebench::read_mesh(odd), cagebench::InputError);
 }
 
 }  // namespace

@@ -1,15 +1,15 @@
 // Neck detection: tetrahedralisation, distance field, the superlevel filtration against GUDHI, and
 // the necks of objects whose narrow parts are known analytically.
 
-#include "caging/data_paths.hpp"
-#include "caging/distance_field.hpp"
-#include "caging/error.hpp"
-#include "caging/feature_json.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/necks.hpp"
-#include "caging/procedural.hpp"
-#include "caging/tet_mesh.hpp"
+#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/features/distance_field.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
 
 #include <gtest/gtest.h>
 #include <gudhi/Persistent_cohomology.h>
@@ -25,7 +25,7 @@
 #include <numbers>
 #include <string>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -435,4 +435,4 @@ TEST(NecksCommand, OpenMeshIsBadInput) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

@@ -1,11 +1,11 @@
 // Distances to a surface for neck detection: the bounding volume hierarchy against CGAL's exact
 // point-triangle distances, with and without hints, and SurfaceDistance against CGAL's AABB tree.
 
-#include "caging/data_paths.hpp"
-#include "caging/distance_field.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/triangle_bvh.hpp"
+#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/features/distance_field.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/geometry/triangle_bvh.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -19,7 +19,7 @@
 #include <random>
 #include <vector>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -161,4 +161,4 @@ TEST(SurfaceDistance, AgreesWithCgalAabbTreeOnTheBear) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

@@ -1,8 +1,8 @@
 // `cagebench object`: writes the procedural mesh and reports sizes and volume; bad input exits 2
 // with one line and leaves no file behind.
 
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 using testing::fresh_temp_dir;
@@ -89,4 +89,4 @@ TEST(ObjectCommand, BadInputIsOneLineAndExitTwo) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

@@ -1,7 +1,7 @@
 // `cagebench info` over every packaged libcgal-demo mesh: each gets a report or one clear error
 // line, none crashes; the meshes the scenes use are solid.
 
-#include "caging/data_paths.hpp"
+#include "cagebench/mesh/packaged.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -12,16 +12,16 @@
 
 namespace {
 
-using cage::testing::run_cagebench;
-using cage::testing::shell_quote;
+using cagebench::testing::run_cagebench;
+using cagebench::testing::shell_quote;
 
 TEST(PackagedMeshes, EveryFileGetsAReportOrAClearError) {
   std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(cage::mesh_cache_dir()))
+  for (const auto& entry : std::filesystem::directory_iterator(cagebench::mesh_cache_dir()))
     if (entry.is_regular_file() && entry.path().filename().string()[0] != '.')
       files.push_back(entry.path().string());
   std::sort(files.begin(), files.end());
-  ASSERT_GT(files.size(), 100u) << "mesh cache " << cage::mesh_cache_dir() << " is incomplete";
+  ASSERT_GT(files.size(), 100u) << "mesh cache " << cagebench::mesh_cache_dir() << " is incomplete";
   std::size_t reported = 0;
   for (const auto& file : files) {
     const auto r = run_cagebench("info --json " + shell_quote(file));
@@ -41,7 +41,7 @@ TEST(PackagedMeshes, EveryFileGetsAReportOrAClearError) {
 
 TEST(PackagedMeshes, SceneMeshesAreSolids) {
   for (const std::string name : {"bear.off", "elephant.off", "sphere.off"}) {
-    const auto r = run_cagebench("info --json " + shell_quote(cage::packaged_mesh(name)));
+    const auto r = run_cagebench("info --json " + shell_quote(cagebench::packaged_mesh(name)));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(nlohmann::json::parse(r.out)["report"]["solid"]) << name;
   }

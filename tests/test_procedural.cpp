@@ -1,9 +1,9 @@
 // Procedural recipes: every recipe gives one solid surface (closed, manifold, outward, free of
 // self-intersections, checked with CGAL exact predicates) whose volume matches the analytic one.
 
-#include "caging/error.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/procedural.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/procedural.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <numbers>
 #include <set>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -252,4 +252,4 @@ TEST(Procedural, MugHandleMakesAHole) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

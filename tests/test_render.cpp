@@ -1,12 +1,12 @@
 // Off-screen rendering: the pixels show the scene where the exposed cameras say they should, the
 // image is deterministic, and the PNG decodes to the same pixels.
 
-#include "caging/error.hpp"
-#include "caging/procedural.hpp"
-#include "caging/scene.hpp"
-#include "robots/gripper.hpp"
-#include "sim/render.hpp"
-#include "sim/scene_synthesis.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/render/render.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,10 +27,10 @@
 
 namespace {
 
-using cage::Polyline;
-using cage::SurfaceMesh;
-using cage::Vec3;
-namespace render = cage::render;
+using cagebench::Polyline;
+using cagebench::SurfaceMesh;
+using cagebench::Vec3;
+namespace render = cagebench::render;
 
 // The procedural dumbbell stands on z = 0 with its axis along z: balls of radius kBall centred
 // at z = kBall and z = kBall + 2 kBall + kLength, joined by a bar of radius kBar.
@@ -38,8 +38,8 @@ constexpr double kBall = 0.05, kBar = 0.015, kLength = 0.1;
 constexpr double kLowCentre = kBall, kBarMiddle = 2 * kBall + kLength / 2;
 
 SurfaceMesh dumbbell() {
-  const cage::ProceduralObject o =
-      cage::make_procedural("dumbbell", {{"R", kBall}, {"r", kBar}, {"L", kLength}});
+  const cagebench::ProceduralObject o =
+      cagebench::make_procedural("dumbbell", {{"R", kBall}, {"r", kBar}, {"L", kLength}});
   EXPECT_NEAR(o.sizes.at("neck_radius"), kBar, 1e-12);
   return o.mesh;
 }
@@ -378,14 +378,14 @@ TEST(Render, BadOptionsAndEmptyScenesAreInputErrors) {
   const render::RenderScene scene = dumbbell_scene();
   render::RenderOptions o = small_options(1);
   o.views = 5;
-  EXPECT_THROW(render::render_scene(scene, o), cage::InputError);
+  EXPECT_THROW(render::render_scene(scene, o), cagebench::InputError);
   o = small_options(1);
   o.width = 4;
-  EXPECT_THROW(render::render_scene(scene, o), cage::InputError);
+  EXPECT_THROW(render::render_scene(scene, o), cagebench::InputError);
   o = small_options(1);
   o.up = Vec3::Zero();
-  EXPECT_THROW(render::render_scene(scene, o), cage::InputError);
-  EXPECT_THROW(render::render_scene(render::RenderScene{}, small_options(1)), cage::InputError);
+  EXPECT_THROW(render::render_scene(scene, o), cagebench::InputError);
+  EXPECT_THROW(render::render_scene(render::RenderScene{}, small_options(1)), cagebench::InputError);
   // A scene of a single point still renders, the point in the middle of the view.
   render::RenderScene point;
   point.paths.push_back({{Vec3(1, 2, 3)}, kPathColour, 3, true});
@@ -410,28 +410,28 @@ bool green(const Pixel& p) {
 }
 
 TEST(Render, SynthesisedGripperAndItsCagingLoopShowWhereTheyProject) {
-  const cage::Scene scene_file =
-      cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json");
-  const SurfaceMesh mesh = cage::scene_object_mesh(scene_file);
-  const cage::GripperModel model = cage::load_gripper(cage::default_gripper_path());
-  const cage::SceneSynthesis s = cage::synthesize_scene(scene_file, mesh, model, {});
+  const cagebench::Scene scene_file =
+      cagebench::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json");
+  const SurfaceMesh mesh = cagebench::scene_object_mesh(scene_file);
+  const cagebench::GripperModel model = cagebench::load_gripper(cagebench::default_gripper_path());
+  const cagebench::SceneSynthesis s = cagebench::synthesize_scene(scene_file, mesh, model, {});
   ASSERT_TRUE(s.synthesis.result.caged);
   ASSERT_EQ(s.synthesis.result.poses.size(), 1u);
-  const cage::GripperPose pose = s.synthesis.result.poses[0];
+  const cagebench::GripperPose pose = s.synthesis.result.poses[0];
 
   render::RenderScene scene;
   scene.object = mesh;
   render::add_gripper(scene, model, pose);
   render::add_loop(scene, s.synthesis.result.loop, render::LoopKind::caging);
   // The same gripper opened: its loop has a gap segment between the pads, drawn dashed green.
-  cage::GripperPose open = pose;
+  cagebench::GripperPose open = pose;
   open.phi = model.phi_max;
-  const cage::Loop open_loop = cage::caging_loop(model, open);
+  const cagebench::Loop open_loop = cagebench::caging_loop(model, open);
   ASSERT_EQ(open_loop.tools.size(), 1u);
   const Vec3 gap_a = open_loop.tools[0].back(), gap_b = open_loop.tools[0].front();
   ASSERT_GT((gap_a - gap_b).norm(), 0.02);
   render::add_loop(scene, open_loop, render::LoopKind::caging);
-  ASSERT_EQ(scene.boxes.size(), cage::link_boxes(model, pose).size());
+  ASSERT_EQ(scene.boxes.size(), cagebench::link_boxes(model, pose).size());
 
   render::RenderOptions options;
   options.width = 400;

@@ -1,11 +1,11 @@
 // Scene and suite files: the packaged ones load; every kind of mistake is reported with the exact
 // field path; the object mesh comes out in metres, scaled and posed.
 
-#include "caging/error.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/procedural.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <numbers>
 #include <sstream>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -383,4 +383,4 @@ TEST(SceneFiles, InvalidRecipeValuesNameTheSceneFile) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

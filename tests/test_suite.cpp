@@ -1,7 +1,7 @@
 // The suite runner: same seed, same tables (timings aside); sharded-and-merged equals unsharded;
 // an interrupted run resumed gives the same tables as an uninterrupted one.
 
-#include "caging/atomic_file.hpp"
+#include "cagebench/base/atomic_file.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using cage::testing::run_cagebench;
+using cagebench::testing::run_cagebench;
 
 const std::string kSuite = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/quick.suite.json";
 
@@ -25,7 +25,7 @@ std::string tables_without_timings(const std::string& dir) {
     if (e.path().extension() == ".csv") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const auto& file : files) {
-    std::istringstream in(cage::read_file(file.string()));
+    std::istringstream in(cagebench::read_file(file.string()));
     std::string line;
     std::vector<bool> keep;
     all += file.filename().string() + "\n";
@@ -54,7 +54,7 @@ std::string run(const std::string& args, const std::string& dir) {
 class Suite : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new std::string(cage::testing::fresh_temp_dir("suite"));
+    root_ = new std::string(cagebench::testing::fresh_temp_dir("suite"));
     reference_ = new std::string(run("", *root_ + "/a"));
   }
   static void TearDownTestSuite() {
@@ -73,7 +73,7 @@ TEST_F(Suite, WritesTablesImagesAndResults) {
   EXPECT_TRUE(fs::exists(dir + "/tables.md"));
   EXPECT_TRUE(fs::exists(dir + "/necks.csv"));
   EXPECT_TRUE(fs::exists(dir + "/images/dumbbell.png"));
-  const auto results = nlohmann::json::parse(cage::read_file(dir + "/results.json"));
+  const auto results = nlohmann::json::parse(cagebench::read_file(dir + "/results.json"));
   ASSERT_EQ(results["scenes"].size(), 2u);
   EXPECT_FALSE(results["machine"]["cpu"].get<std::string>().empty());
   EXPECT_TRUE(results["versions"].contains("CGAL"));
@@ -106,7 +106,7 @@ TEST_F(Suite, WritesTablesImagesAndResults) {
   EXPECT_FALSE(queen.contains("escape"));
   EXPECT_FALSE(queen["images"]["grippers"].get<bool>());
   // The synthesis table has one row per method, the escape table one row.
-  const std::string synthesis = cage::read_file(dir + "/cage_synthesis_pr2.csv");
+  const std::string synthesis = cagebench::read_file(dir + "/cage_synthesis_pr2.csv");
   EXPECT_EQ(std::count(synthesis.begin(), synthesis.end(), '\n'), 3);
   EXPECT_NE(synthesis.find("dumbbell,region,1,neck,1,1,"), std::string::npos) << synthesis;
 }
@@ -132,7 +132,7 @@ TEST_F(Suite, InterruptedRunResumesToTheSameTables) {
   EXPECT_EQ(run("--resume", dir), *reference_);
   EXPECT_EQ(fs::last_write_time(dir + "/scenes/dumbbell.json"), before);  // kept, not rerun
   // A half-written result (no "complete") is run again.
-  cage::write_file_atomic(dir + "/scenes/queen.json", "{\"scene\": \"queen\"}");
+  cagebench::write_file_atomic(dir + "/scenes/queen.json", "{\"scene\": \"queen\"}");
   EXPECT_EQ(run("--resume", dir), *reference_);
 }
 
@@ -147,12 +147,12 @@ TEST_F(Suite, CompareAndBadInput) {
   // Stage options are checked: a scene name the suite does not have, an unknown method.
   const std::string scenes = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/";
   const std::string bad = *root_ + "/bad.suite.json";
-  cage::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
+  cagebench::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
                                    "\"synthesis\": {\"scenes\": [\"queen\"]}}");
   auto r2 = run_cagebench("suite " + bad + " --out " + *root_ + "/x");
   EXPECT_EQ(r2.exit_code, 2);
   EXPECT_NE(r2.err.find("synthesis.scenes[0]"), std::string::npos) << r2.err;
-  cage::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
+  cagebench::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
                                    "\"synthesis\": {\"methods\": [\"grasp\"]}}");
   EXPECT_EQ(run_cagebench("suite " + bad + " --out " + *root_ + "/x").exit_code, 2);
 }

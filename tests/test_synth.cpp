@@ -4,19 +4,19 @@
 // link penetrates the object by more than 1 mm, and the same seed gives the same configuration
 // bit for bit. Bad input to the command exits 2.
 
-#include "caging/certificate.hpp"
-#include "caging/scene.hpp"
-#include "robots/gripper.hpp"
-#include "sim/scene_synthesis.hpp"
-#include "sim/world.hpp"
-#include "tests/cli_runner.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/sim/world.hpp"
+#include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <string>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 const GripperModel& pr2() {
@@ -166,4 +166,4 @@ TEST(SynthCommand, BadInputExitsTwo) {
 }
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench

@@ -3,9 +3,10 @@
 // and bit-for-bit determinism. A geometric stand-in verifies the loops: it accepts a loop that
 // winds once around the neck's axis with every gap narrower than the neck.
 
-#include "robots/gripper.hpp"
-#include "sim/synthesis.hpp"
-#include "sim/world.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/synthesis.hpp"
+#include "cagebench/sim/world.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -15,13 +16,13 @@
 
 namespace {
 
-using cage::GripperModel;
-using cage::SurfaceMesh;
-using cage::Vec3;
+using cagebench::GripperModel;
+using cagebench::SurfaceMesh;
+using cagebench::Vec3;
 
 const GripperModel& pr2() {
   static const GripperModel model =
-      cage::load_gripper(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+      cagebench::load_gripper(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
   return model;
 }
 
@@ -66,9 +67,9 @@ SurfaceMesh spool(double neck, double wide) {
 
 // The stand-in certificate: the closed loop winds once around the z axis and no gap is as wide
 // as `max_gap` (the neck's diameter for one hand).
-cage::LoopVerifier winds_around_neck(double max_gap) {
-  return [max_gap](const cage::Loop& loop) {
-    cage::Polyline closed;
+cagebench::LoopVerifier winds_around_neck(double max_gap) {
+  return [max_gap](const cagebench::Loop& loop) {
+    cagebench::Polyline closed;
     for (std::size_t t = 0; t < loop.tools.size(); ++t) {
       closed.insert(closed.end(), loop.tools[t].begin(), loop.tools[t].end());
       const Vec3& next = loop.tools[(t + 1) % loop.tools.size()].front();
@@ -84,12 +85,12 @@ cage::LoopVerifier winds_around_neck(double max_gap) {
   };
 }
 
-const cage::Polyline kNeckPath = {Vec3(0, 0, -0.05), Vec3(0, 0, 0), Vec3(0, 0, 0.05)};
+const cagebench::Polyline kNeckPath = {Vec3(0, 0, -0.05), Vec3(0, 0, 0), Vec3(0, 0, 0.05)};
 
 TEST(Synthesis, CageableEdgesOfNecksAndForks) {
-  EXPECT_EQ(cage::cageable_edges(kNeckPath, {}).size(), 2u);
+  EXPECT_EQ(cagebench::cageable_edges(kNeckPath, {}).size(), 2u);
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(2, 0, 0), d(3, 0, 0), x(1, 1, 0), y(2, 1, 0);
-  const auto edges = cage::cageable_edges({a, b, c, d}, {x, b, c, y});
+  const auto edges = cagebench::cageable_edges({a, b, c, d}, {x, b, c, y});
   // The shared edge (b, c) and the four edges leaving it.
   ASSERT_EQ(edges.size(), 5u);
   EXPECT_EQ(edges[0].first, b);
@@ -98,96 +99,96 @@ TEST(Synthesis, CageableEdgesOfNecksAndForks) {
 
 TEST(Synthesis, RegionBasedCagesASpoolNeckWithOneHand) {
   const double neck = 0.015;
-  cage::GripperWorld world(spool(neck, 0.08), pr2());
-  cage::SynthesisOptions options;
+  cagebench::GripperWorld world(spool(neck, 0.08), pr2());
+  cagebench::SynthesisOptions options;
   options.seed = 7;
-  const cage::SynthesisResult r =
-      cage::region_based_synthesis(world, kNeckPath, {}, winds_around_neck(2 * neck), options);
+  const cagebench::SynthesisResult r =
+      cagebench::region_based_synthesis(world, kNeckPath, {}, winds_around_neck(2 * neck), options);
   ASSERT_TRUE(r.caged);
   ASSERT_EQ(r.poses.size(), 1u);
   ASSERT_FALSE(r.attempts.empty());
-  EXPECT_EQ(r.attempts.back().outcome, cage::AttemptOutcome::kCaged);
-  EXPECT_LE(cage::penetration_depth(world, r.poses[0]), 1e-3);
-  EXPECT_FALSE(cage::in_collision(world, r.poses[0]));
+  EXPECT_EQ(r.attempts.back().outcome, cagebench::AttemptOutcome::kCaged);
+  EXPECT_LE(cagebench::penetration_depth(world, r.poses[0]), 1e-3);
+  EXPECT_FALSE(cagebench::in_collision(world, r.poses[0]));
   // The approach direction is orthogonal to the edge (z), the fingers close along e x V1.
   const Eigen::Matrix3d frame = r.poses[0].palm.linear();
   EXPECT_NEAR(frame.col(0).z(), 0, 1e-12);
   EXPECT_NEAR(std::abs(frame.col(2).z()), 1, 1e-12);
   EXPECT_TRUE(winds_around_neck(2 * neck)(r.loop));
-  EXPECT_TRUE(winds_around_neck(2 * neck)(cage::caging_loop(pr2(), r.poses[0])));
+  EXPECT_TRUE(winds_around_neck(2 * neck)(cagebench::caging_loop(pr2(), r.poses[0])));
 }
 
 TEST(Synthesis, ResultJsonListsPosesLoopAndAttempts) {
-  cage::GripperWorld world(spool(0.015, 0.08), pr2());
-  const cage::SynthesisResult r = cage::region_based_synthesis(
-      world, kNeckPath, {}, winds_around_neck(0.03), cage::SynthesisOptions{});
+  cagebench::GripperWorld world(spool(0.015, 0.08), pr2());
+  const cagebench::SynthesisResult r = cagebench::region_based_synthesis(
+      world, kNeckPath, {}, winds_around_neck(0.03), cagebench::SynthesisOptions{});
   ASSERT_TRUE(r.caged);
-  const nlohmann::json j = cage::to_json(pr2(), r);
+  const nlohmann::json j = cagebench::to_json(pr2(), r);
   EXPECT_TRUE(j["caged"].get<bool>());
   EXPECT_EQ(j["poses"].size(), 1u);
   EXPECT_EQ(j["loop"]["tools"].size(), 1u);
   ASSERT_EQ(j["attempts"].size(), r.attempts.size());
   EXPECT_EQ(j["attempts"].back()["outcome"], "caged");
-  EXPECT_EQ(cage::pose_from_json(j["poses"][0], "pose").phi, r.poses[0].phi);
+  EXPECT_EQ(cagebench::pose_from_json(j["poses"][0], "pose").phi, r.poses[0].phi);
 }
 
 TEST(Synthesis, RefusedLoopsUseAllTriesPerEdge) {
-  cage::GripperWorld world(spool(0.015, 0.08), pr2());
-  cage::SynthesisOptions options;
+  cagebench::GripperWorld world(spool(0.015, 0.08), pr2());
+  cagebench::SynthesisOptions options;
   options.tries_per_edge = 6;
-  const cage::SynthesisResult r = cage::region_based_synthesis(
-      world, kNeckPath, {}, [](const cage::Loop&) { return false; }, options);
+  const cagebench::SynthesisResult r = cagebench::region_based_synthesis(
+      world, kNeckPath, {}, [](const cagebench::Loop&) { return false; }, options);
   EXPECT_FALSE(r.caged);
   ASSERT_EQ(r.attempts.size(), 12u);  // 2 edges x 6 tries
   EXPECT_EQ(r.attempts[5].site, 0u);
   EXPECT_EQ(r.attempts[6].site, 1u);
-  for (const cage::Attempt& a : r.attempts) {
-    EXPECT_EQ(a.outcome, cage::AttemptOutcome::kNotVerified) << cage::outcome_name(a.outcome);
+  for (const cagebench::Attempt& a : r.attempts) {
+    EXPECT_EQ(a.outcome, cagebench::AttemptOutcome::kNotVerified) << cagebench::outcome_name(a.outcome);
     EXPECT_NEAR(a.v1[0].dot(Vec3::UnitZ()), 0, 1e-12);
   }
 }
 
 TEST(Synthesis, TwoHandsApproachInOpposition) {
   const double neck = 0.06;
-  cage::GripperWorld world(spool(neck, 0.15), pr2());
-  cage::SynthesisOptions options;
+  cagebench::GripperWorld world(spool(neck, 0.15), pr2());
+  cagebench::SynthesisOptions options;
   options.hands = 2;
   options.seed = 3;
   // The fingertips rest on the thick neck; the two gaps between the hands are augmentation
   // segments, so the stand-in only asks that the loop through both hands winds around the neck.
-  const cage::SynthesisResult r = cage::region_based_synthesis(
+  const cagebench::SynthesisResult r = cagebench::region_based_synthesis(
       world, kNeckPath, {}, winds_around_neck(std::numeric_limits<double>::infinity()), options);
   ASSERT_TRUE(r.caged);
   ASSERT_EQ(r.poses.size(), 2u);
   ASSERT_EQ(r.loop.tools.size(), 2u);
   const Vec3 d0 = r.poses[0].palm.linear().col(0), d1 = r.poses[1].palm.linear().col(0);
   EXPECT_GE(std::acos(std::clamp(d0.dot(d1), -1.0, 1.0)), 0.75 * M_PI - 1e-9);
-  EXPECT_FALSE(cage::grippers_overlap(pr2(), r.poses[0], r.poses[1]));
-  for (const auto& pose : r.poses) EXPECT_LE(cage::penetration_depth(world, pose), 1e-3);
+  EXPECT_FALSE(cagebench::grippers_overlap(pr2(), r.poses[0], r.poses[1]));
+  for (const auto& pose : r.poses) EXPECT_LE(cagebench::penetration_depth(world, pose), 1e-3);
 }
 
 TEST(Synthesis, LoopBasedFitsTheGripperToAnApproximateLoop) {
   const double neck = 0.015;
-  cage::GripperWorld world(spool(neck, 0.08), pr2());
-  cage::Polyline ring;
+  cagebench::GripperWorld world(spool(neck, 0.08), pr2());
+  cagebench::Polyline ring;
   for (int k = 0; k < 12; ++k)
     ring.emplace_back(neck * std::cos(2 * M_PI * k / 12), neck * std::sin(2 * M_PI * k / 12), 0.01);
-  const cage::SynthesisResult r = cage::loop_based_synthesis(
-      world, ring, winds_around_neck(2 * neck), cage::SynthesisOptions{});
+  const cagebench::SynthesisResult r = cagebench::loop_based_synthesis(
+      world, ring, winds_around_neck(2 * neck), cagebench::SynthesisOptions{});
   ASSERT_TRUE(r.caged);
   // V1 at vertex 0 points from the vertex to the ring's centre: the palm's x is -x.
   EXPECT_LT((r.poses[0].palm.linear().col(0) - Vec3(-1, 0, 0)).norm(), 1e-9);
-  EXPECT_LE(cage::penetration_depth(world, r.poses[0]), 1e-3);
+  EXPECT_LE(cagebench::penetration_depth(world, r.poses[0]), 1e-3);
 }
 
 TEST(Synthesis, SameSeedSameConfigurationBitForBit) {
   auto run = [](std::uint64_t seed) {
-    cage::GripperWorld world(spool(0.015, 0.08), pr2());
-    cage::SynthesisOptions options;
+    cagebench::GripperWorld world(spool(0.015, 0.08), pr2());
+    cagebench::SynthesisOptions options;
     options.seed = seed;
-    return cage::region_based_synthesis(world, kNeckPath, {}, winds_around_neck(0.03), options);
+    return cagebench::region_based_synthesis(world, kNeckPath, {}, winds_around_neck(0.03), options);
   };
-  const cage::SynthesisResult a = run(11), b = run(11);
+  const cagebench::SynthesisResult a = run(11), b = run(11);
   ASSERT_TRUE(a.caged);
   ASSERT_EQ(a.attempts.size(), b.attempts.size());
   EXPECT_EQ(a.poses[0].phi, b.poses[0].phi);

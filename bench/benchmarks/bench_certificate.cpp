@@ -2,13 +2,13 @@
 // neck path on the procedural dumbbell (surface queries prebuilt), the linking number of
 // 100 x 100 segments, and of two 10k-segment polylines. Medians are reported.
 
-#include "caging/certificate.hpp"
-#include "caging/linking.hpp"
-#include "caging/loop.hpp"
-#include "caging/loop_hull.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/procedural.hpp"
-#include "caging/surface_queries.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/geometry/linking.hpp"
+#include "cagebench/certificate/loop.hpp"
+#include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/geometry/surface_queries.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -16,19 +16,19 @@
 
 namespace {
 
-using cage::Polyline;
-using cage::Vec3;
+using cagebench::Polyline;
+using cagebench::Vec3;
 
 struct Scene {
-  cage::SurfaceMesh mesh;
+  cagebench::SurfaceMesh mesh;
   Vec3 low, high, middle;
 };
 
 const Scene& scene() {
   static const Scene s = [] {
     Scene out;
-    out.mesh = cage::make_procedural("dumbbell").mesh;
-    const cage::Box box = cage::bounding_box(out.mesh);
+    out.mesh = cagebench::make_procedural("dumbbell").mesh;
+    const cagebench::Box box = cagebench::bounding_box(out.mesh);
     const Vec3 c = box.center();
     out.low = Vec3(c.x(), c.y(), box.min.z() + 0.05);
     out.high = Vec3(c.x(), c.y(), box.max.z() - 0.05);
@@ -47,8 +47,8 @@ Polyline circle(const Vec3& centre, double radius, int n) {
   return c;
 }
 
-cage::Neck neck_path(int segments, double d, double epsilon) {
-  cage::Neck neck;
+cagebench::Neck neck_path(int segments, double d, double epsilon) {
+  cagebench::Neck neck;
   for (int i = 0; i <= segments; ++i)
     neck.path.push_back(scene().low + (scene().high - scene().low) * (double(i) / segments));
   neck.d = d;
@@ -60,12 +60,12 @@ cage::Neck neck_path(int segments, double d, double epsilon) {
 // the mesh (inscribed in that solid) has, so the first ball tests fail near the surface before a
 // fraction is proven; 1 claims 0.9 R and 0.75 r, proven at once.
 void BM_CertificateNeck100x100(benchmark::State& state) {
-  const cage::SurfaceQueries queries(scene().mesh);
-  const cage::Loop loop = cage::plain_loop(circle(scene().middle, 0.02, 100));
-  const cage::Neck neck =
+  const cagebench::SurfaceQueries queries(scene().mesh);
+  const cagebench::Loop loop = cagebench::plain_loop(circle(scene().middle, 0.02, 100));
+  const cagebench::Neck neck =
       state.range(0) == 0 ? neck_path(100, 0.05, 0.015) : neck_path(100, 0.045, 0.01125);
   for (auto _ : state) {
-    const cage::Certificate c = cage::verify_neck(queries, loop, neck);
+    const cagebench::Certificate c = cagebench::verify_neck(queries, loop, neck);
     if (!c.caged()) state.SkipWithError("expected a cage");
     benchmark::DoNotOptimize(c);
   }
@@ -76,7 +76,7 @@ void BM_LinkingNumber100x100(benchmark::State& state) {
   const Polyline a = circle(Vec3::Zero(), 1, 100);
   Polyline b;
   for (const Vec3& p : circle(Vec3::Zero(), 1, 100)) b.push_back(Vec3(p.x() + 1, 0, p.y()));
-  for (auto _ : state) benchmark::DoNotOptimize(cage::linking_number(a, b));
+  for (auto _ : state) benchmark::DoNotOptimize(cagebench::linking_number(a, b));
 }
 BENCHMARK(BM_LinkingNumber100x100)->Unit(benchmark::kMicrosecond);
 
@@ -93,7 +93,7 @@ void BM_LinkingNumber10kx10k(benchmark::State& state) {
     }
   }
   for (auto _ : state) {
-    const cage::LinkingResult r = cage::linking_number(a, b);
+    const cagebench::LinkingResult r = cagebench::linking_number(a, b);
     if (r.linking_number != q) state.SkipWithError("wrong linking number");
   }
 }
@@ -101,21 +101,21 @@ BENCHMARK(BM_LinkingNumber10kx10k)->Unit(benchmark::kMillisecond);
 
 // The parts of a certificate, for reading the total.
 void BM_ReachBound100(benchmark::State& state) {
-  const cage::Loop loop = cage::plain_loop(circle(scene().middle, 0.02, 100));
-  const cage::LoopHull hull(cage::loop_points(loop));
-  const auto gamma = cage::tool_segments(loop);
+  const cagebench::Loop loop = cagebench::plain_loop(circle(scene().middle, 0.02, 100));
+  const cagebench::LoopHull hull(cagebench::loop_points(loop));
+  const auto gamma = cagebench::tool_segments(loop);
   for (auto _ : state) benchmark::DoNotOptimize(hull.reach_bound(gamma, 4e-6));
 }
 BENCHMARK(BM_ReachBound100)->Unit(benchmark::kMicrosecond);
 
 void BM_SurfaceDistanceQuery(benchmark::State& state) {
-  const cage::SurfaceQueries queries(scene().mesh);
+  const cagebench::SurfaceQueries queries(scene().mesh);
   for (auto _ : state) benchmark::DoNotOptimize(queries.distance(scene().middle));
 }
 BENCHMARK(BM_SurfaceDistanceQuery)->Unit(benchmark::kMicrosecond);
 
 void BM_SegmentMeetsSurface(benchmark::State& state) {
-  const cage::SurfaceQueries queries(scene().mesh);
+  const cagebench::SurfaceQueries queries(scene().mesh);
   const Vec3 a = scene().middle + Vec3(0.02, 0, 0), b = scene().middle + Vec3(0.02, 0.001, 0);
   for (auto _ : state) benchmark::DoNotOptimize(queries.segment_meets_surface(a, b));
 }

@@ -8,11 +8,11 @@
 // runs, so the soft runs at 1000 take many hours; pass a smaller count for a quick look, and
 // --benchmark_filter=rigid for the rigid runs only.
 
-#include "caging/scene.hpp"
-#include "caging/tet_mesh.hpp"
-#include "robots/gripper.hpp"
-#include "sim/escape_scene.hpp"
-#include "sim/scene_synthesis.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/bench/escape_scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -30,10 +30,10 @@ int trials_per_run() {
 }
 
 struct SceneCage {
-  cage::SurfaceMesh mesh;
-  cage::GripperModel model;
-  cage::SceneSynthesis synthesis;
-  std::map<bool, cage::TetData> tets;  // by deformable
+  cagebench::SurfaceMesh mesh;
+  cagebench::GripperModel model;
+  cagebench::SceneSynthesis synthesis;
+  std::map<bool, cagebench::TetData> tets;  // by deformable
 };
 
 // The scene's synthesis and tet meshes, computed once per scene.
@@ -41,18 +41,18 @@ const SceneCage& scene_cage(const std::string& name) {
   static std::map<std::string, std::unique_ptr<SceneCage>> cache;
   auto& entry = cache[name];
   if (!entry) {
-    const cage::Scene scene =
-        cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
+    const cagebench::Scene scene =
+        cagebench::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
     entry = std::make_unique<SceneCage>();
-    entry->mesh = cage::scene_object_mesh(scene);
-    entry->model = cage::load_gripper(cage::default_gripper_path());
+    entry->mesh = cagebench::scene_object_mesh(scene);
+    entry->model = cagebench::load_gripper(cagebench::default_gripper_path());
     entry->synthesis =
-        cage::synthesize_scene(scene, entry->mesh, entry->model, cage::SceneSynthesisOptions{});
+        cagebench::synthesize_scene(scene, entry->mesh, entry->model, cagebench::SceneSynthesisOptions{});
     for (bool deformable : {false, true}) {
-      cage::TetOptions options;
-      options.cell_size = (deformable ? 3 : 1) * cage::default_cell_size(entry->mesh);
-      const cage::TetMesh tets = cage::tetrahedralize(entry->mesh, options);
-      entry->tets[deformable] = cage::TetData{tets.vertices, tets.tets};
+      cagebench::TetOptions options;
+      options.cell_size = (deformable ? 3 : 1) * cagebench::default_cell_size(entry->mesh);
+      const cagebench::TetMesh tets = cagebench::tetrahedralize(entry->mesh, options);
+      entry->tets[deformable] = cagebench::TetData{tets.vertices, tets.tets};
     }
   }
   return *entry;
@@ -60,21 +60,21 @@ const SceneCage& scene_cage(const std::string& name) {
 
 void run(benchmark::State& state, const std::string& name, bool deformable, bool opened) {
   const SceneCage& s = scene_cage(name);
-  const cage::EscapeConfiguration config = cage::escape_configuration(s.synthesis);
+  const cagebench::EscapeConfiguration config = cagebench::escape_configuration(s.synthesis);
   if (config.poses.empty()) {
     state.SkipWithError("no configuration to test");
     return;
   }
-  const cage::EscapeSetup setup =
-      cage::synthesis_escape_setup(s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
-  cage::EscapeOptions options;
+  const cagebench::EscapeSetup setup =
+      cagebench::synthesis_escape_setup(s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
+  cagebench::EscapeOptions options;
   options.trials = trials_per_run();
   options.seed = s.synthesis.seed;
   options.deformable = deformable;
   std::vector<double> ratios;
   int escapes = 0, trials = 0, deformed = 0, overlap = 0;
   for (auto _ : state) {
-    const cage::EscapeReport report = cage::run_escape_trials(setup, options);
+    const cagebench::EscapeReport report = cagebench::run_escape_trials(setup, options);
     for (const auto& r : report.results)
       if (r.wall_time > 0) ratios.push_back(r.sim_time / r.wall_time);
     escapes += report.escapes;

@@ -12,9 +12,9 @@
 // Run: build/bench/bench_forks --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true
 
-#include "caging/double_fork.hpp"
-#include "caging/procedural.hpp"
-#include "caging/skeleton.hpp"
+#include "cagebench/features/double_fork.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/features/skeleton.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -23,7 +23,7 @@
 
 namespace {
 
-using namespace cage;
+using namespace cagebench;
 
 constexpr int kTableResolution = 120;
 constexpr double kMinEdgeLength = 0.00022;

@@ -2,24 +2,24 @@
 // neck (the bear scene: 0.4 m tall, 13,826 surface vertices), certificate included, with the
 // surface graph and queries prebuilt; and their preparation timed apart. Medians are reported.
 
-#include "caging/caging_loops.hpp"
-#include "caging/necks.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/features/necks.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <benchmark/benchmark.h>
 
 namespace {
 
 struct BearNeck {
-  cage::SurfaceMesh mesh;
-  cage::Neck neck;
+  cagebench::SurfaceMesh mesh;
+  cagebench::Neck neck;
 };
 
 const BearNeck& bear() {
   static const BearNeck b = [] {
     BearNeck out;
-    out.mesh = cage::scene_object_mesh(cage::load_scene(CAGEBENCH_SOURCE_DIR "/scenes/bear.json"));
-    out.neck = cage::find_necks(out.mesh).necks.at(0);
+    out.mesh = cagebench::scene_object_mesh(cagebench::load_scene(CAGEBENCH_SOURCE_DIR "/scenes/bear.json"));
+    out.neck = cagebench::find_necks(out.mesh).necks.at(0);
     return out;
   }();
   return b;
@@ -27,13 +27,13 @@ const BearNeck& bear() {
 
 void BM_BearNeckLoop(benchmark::State& state) {
   const BearNeck& b = bear();
-  const cage::SurfaceGraph graph(b.mesh);
-  const cage::SurfaceQueries surface(b.mesh);
-  cage::CagingLoopOptions options;
+  const cagebench::SurfaceGraph graph(b.mesh);
+  const cagebench::SurfaceQueries surface(b.mesh);
+  cagebench::CagingLoopOptions options;
   options.shorten = state.range(0) != 0;
   bool found = false;
   for (auto _ : state) {
-    const cage::FeatureLoop loop = cage::neck_caging_loop(graph, surface, b.neck, options);
+    const cagebench::FeatureLoop loop = cagebench::neck_caging_loop(graph, surface, b.neck, options);
     found = loop.found;
     benchmark::DoNotOptimize(loop.length);
   }
@@ -50,8 +50,8 @@ BENCHMARK(BM_BearNeckLoop)
 void BM_BearSurfacePreparation(benchmark::State& state) {
   const BearNeck& b = bear();
   for (auto _ : state) {
-    const cage::SurfaceGraph graph(b.mesh);
-    const cage::SurfaceQueries surface(b.mesh);
+    const cagebench::SurfaceGraph graph(b.mesh);
+    const cagebench::SurfaceQueries surface(b.mesh);
     benchmark::DoNotOptimize(&graph);
   }
 }

@@ -5,12 +5,12 @@
 // wall time also counts waiting for a core).
 // Distances are to the tet mesh's boundary, as find_necks computes them.
 
-#include "caging/data_paths.hpp"
-#include "caging/distance_field.hpp"
-#include "caging/mesh_check.hpp"
-#include "caging/mesh_io.hpp"
-#include "caging/necks.hpp"
-#include "caging/tet_mesh.hpp"
+#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/features/distance_field.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -19,7 +19,7 @@
 #include <map>
 #include <memory>
 
-namespace cage {
+namespace cagebench {
 namespace {
 
 // The bear, 0.4 m tall (its up axis is y).
@@ -231,6 +231,6 @@ BENCHMARK(BM_LargeBearNeckDetection)
     ->UseRealTime();
 
 }  // namespace
-}  // namespace cage
+}  // namespace cagebench
 
 BENCHMARK_MAIN();

@@ -1,7 +1,7 @@
 // Building the procedural objects at their default resolution, and loading a scene's object.
 
-#include "caging/procedural.hpp"
-#include "caging/scene.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/bench/scene.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -10,7 +10,7 @@ namespace {
 void BM_MakeProcedural(benchmark::State& state, const std::string& recipe) {
   std::size_t faces = 0;
   for (auto _ : state) {
-    const cage::ProceduralObject object = cage::make_procedural(recipe);
+    const cagebench::ProceduralObject object = cagebench::make_procedural(recipe);
     faces = object.mesh.faces.size();
     benchmark::DoNotOptimize(object.analytic_volume);
   }
@@ -18,13 +18,13 @@ void BM_MakeProcedural(benchmark::State& state, const std::string& recipe) {
 }
 
 void BM_SceneObjectMesh(benchmark::State& state, const std::string& scene_name) {
-  const cage::Scene scene =
-      cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + scene_name + ".json");
-  for (auto _ : state) benchmark::DoNotOptimize(cage::scene_object_mesh(scene).vertices.data());
+  const cagebench::Scene scene =
+      cagebench::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + scene_name + ".json");
+  for (auto _ : state) benchmark::DoNotOptimize(cagebench::scene_object_mesh(scene).vertices.data());
 }
 
 const bool registered = [] {
-  for (const auto& recipe : cage::procedural_recipes())
+  for (const auto& recipe : cagebench::procedural_recipes())
     benchmark::RegisterBenchmark(("make_procedural/" + recipe).c_str(), BM_MakeProcedural, recipe)
         ->Unit(benchmark::kMillisecond);
   for (const char* scene : {"dumbbell", "bear"})

@@ -1,7 +1,7 @@
 // Off-screen rendering speed: a 1024x768 image of a 30,000-triangle scene (an object with a path
 // inside, a loop with gaps and gripper boxes), with 1 and 4 views and 2x2 supersampling.
 
-#include "sim/render.hpp"
+#include "cagebench/render/render.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -9,12 +9,12 @@
 
 namespace {
 
-using cage::Vec3;
-namespace render = cage::render;
+using cagebench::Vec3;
+namespace render = cagebench::render;
 
 // A torus with `around` x `tube` quads: 2 * around * tube triangles.
-cage::SurfaceMesh torus(double big, double small, int around, int tube) {
-  cage::SurfaceMesh m;
+cagebench::SurfaceMesh torus(double big, double small, int around, int tube) {
+  cagebench::SurfaceMesh m;
   for (int i = 0; i < around; ++i)
     for (int j = 0; j < tube; ++j) {
       const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / tube;
@@ -33,12 +33,12 @@ cage::SurfaceMesh torus(double big, double small, int around, int tube) {
 render::RenderScene scene_30k() {
   render::RenderScene scene;
   scene.object = torus(0.1, 0.03, 150, 100);  // 30,000 triangles
-  cage::Polyline core;
+  cagebench::Polyline core;
   for (int i = 0; i <= 100; ++i)
     core.emplace_back(0.1 * std::cos(M_PI * i / 100), 0.1 * std::sin(M_PI * i / 100), 0);
   scene.paths.push_back({core, {0.85f, 0.1f, 0.1f, 1}, 3, true});
   render::LoopDrawing loop;
-  cage::Polyline a, b;
+  cagebench::Polyline a, b;
   for (int i = 0; i <= 20; ++i) {
     const double v = M_PI * (0.1 + 0.8 * i / 20);
     a.emplace_back(0.1 + 0.04 * std::cos(v), 0, 0.04 * std::sin(v));

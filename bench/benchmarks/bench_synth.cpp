@@ -4,9 +4,9 @@
 // cage (seconds, successful seeds only: approach, close and certify, every attempt), the success
 // rate over the 20 seeds and the median number of attempts.
 
-#include "caging/scene.hpp"
-#include "robots/gripper.hpp"
-#include "sim/scene_synthesis.hpp"
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -27,14 +27,14 @@ double median(std::vector<double> v) {
 }
 
 struct PreparedScene {
-  cage::Scene scene;
-  cage::SurfaceMesh mesh;
-  std::vector<cage::CagingFeature> features;
+  cagebench::Scene scene;
+  cagebench::SurfaceMesh mesh;
+  std::vector<cagebench::CagingFeature> features;
   double features_ms = 0;
 };
 
-const cage::GripperModel& pr2() {
-  static const cage::GripperModel model = cage::load_gripper(cage::default_gripper_path());
+const cagebench::GripperModel& pr2() {
+  static const cagebench::GripperModel model = cagebench::load_gripper(cagebench::default_gripper_path());
   return model;
 }
 
@@ -43,10 +43,10 @@ const PreparedScene& prepared(const std::string& name) {
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
   PreparedScene p;
-  p.scene = cage::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
-  p.mesh = cage::scene_object_mesh(p.scene);
+  p.scene = cagebench::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
+  p.mesh = cagebench::scene_object_mesh(p.scene);
   const auto t0 = std::chrono::steady_clock::now();
-  p.features = cage::detect_caging_features(p.mesh, cage::scene_feature_search(p.scene, pr2()));
+  p.features = cagebench::detect_caging_features(p.mesh, cagebench::scene_feature_search(p.scene, pr2()));
   p.features_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return cache.emplace(name, std::move(p)).first->second;
@@ -65,11 +65,11 @@ void BM_Synthesis(benchmark::State& state, const std::string& scene_name,
     seconds.clear();
     attempts.clear();
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      cage::SceneSynthesisOptions options;
+      cagebench::SceneSynthesisOptions options;
       options.method = method;
       options.seed = seed;
-      const cage::SceneSynthesis s =
-          cage::synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
+      const cagebench::SceneSynthesis s =
+          cagebench::synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
       if (s.synthesis.result.caged) {
         seconds.push_back(s.synthesis_ms / 1000);
         attempts.push_back(static_cast<double>(s.synthesis.result.attempts.size()));

@@ -1,0 +1,2 @@
+# cagebench::base: errors, files that appear whole, JSON files.
+cagebench_library(base PUBLIC_DEPS nlohmann_json::nlohmann_json)

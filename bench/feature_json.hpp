@@ -1,0 +1,48 @@
+#pragma once
+// JSON forms of the values that commands print and read back: necks, double forks, loops.
+// Points are [x, y, z] arrays in metres.
+
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/synthesis.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace cagebench {
+
+nlohmann::json to_json(const Vec3& p);
+nlohmann::json to_json(const Polyline& points);
+
+// {"path": [...], "d", "epsilon", "persistence", "ends": [first, last]}
+nlohmann::json to_json(const Neck& neck);
+
+// {"p": [...], "p_prime": [...], "d", "epsilon", "central": [...],
+//  "u", "v", "u_prime", "v_prime"}
+nlohmann::json to_json(const DoubleFork& fork);
+
+// {"tools": [[points], ...], "gaps": [[a, b], ...], "gap": longest gap}. A plain loop may also
+// be read from {"points": [...]} (closed implicitly).
+nlohmann::json to_json(const Loop& loop);
+
+// Readers accept the object itself, or a command's report holding a list ("necks", "forks",
+// "loops") from which entry `index` is taken. They throw InputError naming `what` and the field
+// that is wrong.
+Vec3 vec3_from_json(const nlohmann::json& j, const std::string& what);
+Polyline polyline_from_json(const nlohmann::json& j, const std::string& what);
+Neck neck_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
+DoubleFork fork_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
+Loop loop_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
+
+
+// Every number of the certificate (keys documented in docs/cli.md, section verify).
+nlohmann::json to_json(const Certificate& certificate);
+
+// {"caged", "poses": [pose_to_json], "loop" (when caged), "attempts": [{"site", "trial",
+// "outcome" (outcome_name), "v1": [...], "v2": [...], "penetration", "poses": [...]}]}.
+nlohmann::json to_json(const GripperModel& model, const SynthesisResult& result);
+
+}  // namespace cagebench

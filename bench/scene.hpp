@@ -1,0 +1,108 @@
+#pragma once
+// Scene and suite files (JSON, documented in scenes/README.md): which object, in which size and
+// pose, handled by which grippers, searched for which features, with which seed; a suite lists
+// scenes and the stages to run on them.
+
+#include "cagebench/geometry/types.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+// The object of a scene: a procedural recipe with parameters, or a mesh file.
+struct SceneObject {
+  std::string recipe;                    // procedural recipe name; empty for a mesh file
+  std::map<std::string, double> params;  // recipe parameters given in the file (others default)
+  int resolution = 0;                    // recipe resolution; 0 = the recipe's default
+  std::string mesh;       // the "mesh" value as written ("packaged:bear.off", a path)
+  std::string mesh_path;  // the mesh file it names, resolved (absolute or cwd-relative)
+  double scale = 1;       // multiplies the object's coordinates to give metres
+  // Placement after scaling: "none" keeps the coordinates; "base" moves the rotated object so its
+  // bounding box is centred on the z axis with its lowest point at z = 0; "center" moves the
+  // bounding-box centre to the origin. Applied after the rotation, before the translation.
+  std::string align = "none";
+  // Alpha wrapping (caging/mesh_wrap.hpp) after scaling and rotating, before aligning, in metres;
+  // 0 = no wrapping. Turns a flawed mesh (self-intersecting, open) into a solid surface.
+  double wrap_alpha = 0;
+  double wrap_offset = 0;
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // unit quaternion
+  Vec3 translation = Vec3::Zero();                               // metres
+};
+
+// A gripper taking part in the scene.
+struct SceneGripper {
+  std::string kind = "pr2";
+  int hands = 1;  // 1 or 2
+};
+
+// Which features to look for and with which thresholds.
+struct SceneFeatures {
+  bool necks = true;
+  bool forks = true;
+  std::optional<double> d;          // distance threshold d (metres); unset: the detector's default
+  std::optional<double> cell_size;  // grid cell size (metres); unset: the detector's default
+};
+
+struct Scene {
+  std::string name;  // "name" in the file, else the file's stem
+  std::string file;  // the file it was read from (empty for a scene built in code)
+  SceneObject object;
+  std::vector<SceneGripper> grippers{SceneGripper{}};
+  SceneFeatures features;
+  std::uint64_t seed = 0;
+};
+
+// The stages a suite may run, in their fixed order.
+const std::vector<std::string>& suite_stages();
+
+// Options of a suite's "synthesis" stage (suite key "synthesis").
+struct SuiteSynthesisOptions {
+  std::vector<std::string> methods{"region"};  // "region" and/or "loop"; one table row each
+  int seeds = 1;            // runs with seeds scene.seed, scene.seed + 1, ...: the success rate
+  int tries_per_edge = 50;  // Algorithm 6
+  std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
+};
+
+// Options of a suite's "escape" stage (suite key "escape").
+struct SuiteEscapeOptions {
+  int trials = 8;             // rigid trials per run
+  int deformable_trials = 2;  // deformable trials per run; 0: none
+  bool control = true;        // also run them with the grippers opened (phi max)
+  double sim_time = 1.0;      // simulated seconds per trial
+  // Cell size of the object's tetrahedral mesh (metres); 0: twice default_cell_size, since a
+  // soft body's cost grows fast with its node count.
+  double cell_size = 0;
+  std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
+};
+
+struct Suite {
+  std::string name;  // "name" in the file, else the file name without ".suite.json"
+  std::string file;
+  std::vector<Scene> scenes;        // scene files and inline scenes, in the file's order
+  std::vector<std::string> stages;  // a subset of suite_stages(), in the file's order
+  SuiteSynthesisOptions synthesis;
+  SuiteEscapeOptions escape;
+};
+
+// True when the stage whose scene list is `scenes` (empty: every scene) runs on scene `name`.
+bool stage_runs_on(const std::vector<std::string>& scenes, const std::string& name);
+
+// Reads and validates a scene file. Throws InputError "<file>: <field path>: <problem>" for a
+// missing or malformed file, a wrong type or value, a missing required key or an unknown key,
+// e.g. "scenes/x.json: object.scale: expected a positive number".
+Scene load_scene(const std::string& path);
+
+// Reads and validates a suite file; scene paths are relative to the suite file. Errors as for
+// load_scene, with paths like "scenes[2].object.scale" for inline scenes.
+Suite load_suite(const std::string& path);
+
+// The scene's object as a triangle mesh in metres: the recipe built (or the mesh file read),
+// scaled, rotated, wrapped (when asked), aligned and translated. Throws InputError naming the scene
+// file for invalid recipe parameters or an unreadable mesh.
+SurfaceMesh scene_object_mesh(const Scene& scene);
+
+}  // namespace cagebench

@@ -1,0 +1,109 @@
+#include "cagebench/bench/scene_synthesis.hpp"
+
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/sim/world.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+
+namespace cagebench {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+const CagingFeature* SceneSynthesis::feature() const {
+  if (features.empty()) return nullptr;
+  return synthesis.result.caged ? &features[synthesis.feature] : &features.front();
+}
+
+FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model) {
+  FeatureSearch search;
+  search.necks = scene.features.necks;
+  search.forks = scene.features.forks;
+  if (scene.features.d) search.min_d = *scene.features.d;
+  search.fork_min_d = closed_loop_diameter(model);
+  return search;
+}
+
+SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
+                                   const GripperModel& model, std::vector<CagingFeature> features,
+                                   const SceneSynthesisOptions& options) {
+  if (options.method != "region" && options.method != "loop")
+    throw InputError("synthesis: method must be region or loop, not " + options.method);
+  SceneSynthesis s;
+  s.features = std::move(features);
+  s.method = options.method;
+  s.hands = options.hands > 0 ? options.hands
+                              : (scene.grippers.empty() ? 1 : scene.grippers.front().hands);
+  if (s.hands != 1 && s.hands != 2) throw InputError("synthesis: hands must be 1 or 2");
+  s.seed = options.seed >= 0 ? static_cast<std::uint64_t>(options.seed) : scene.seed;
+  if (s.features.empty()) return s;
+  SynthesisOptions synthesis;
+  synthesis.seed = s.seed;
+  synthesis.hands = s.hands;
+  synthesis.tries_per_edge = options.tries_per_edge;
+  synthesis.paper_gap = options.paper_gap;
+  const auto t0 = std::chrono::steady_clock::now();
+  GripperWorld world(mesh, model);
+  const SurfaceQueries queries(mesh);
+  s.synthesis = s.method == "region"
+                    ? region_certified_synthesis(world, queries, s.features, synthesis)
+                    : loop_certified_synthesis(world, mesh, queries, s.features, synthesis);
+  s.synthesis_ms = ms_since(t0);
+  return s;
+}
+
+SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
+                                const GripperModel& model, const SceneSynthesisOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<CagingFeature> features =
+      detect_caging_features(mesh, scene_feature_search(scene, model));
+  const double features_ms = ms_since(t0);
+  SceneSynthesis s = synthesize_features(scene, mesh, model, std::move(features), options);
+  s.features_ms = features_ms;
+  return s;
+}
+
+nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
+  using nlohmann::json;
+  const CertifiedSynthesis& c = s.synthesis;
+  const CagingFeature* feature = s.feature();
+  json j;
+  j["method"] = s.method;
+  j["hands"] = s.hands;
+  j["seed"] = s.seed;
+  j["candidates"] = s.features.size();
+  j["feature"] = feature ? feature->kind : "none";
+  if (feature)
+    j["feature_value"] = feature->kind == "neck" ? to_json(feature->neck) : to_json(feature->fork);
+  j["caged"] = c.result.caged;
+  const json result = to_json(model, c.result);
+  j["poses"] = result["poses"];
+  if (c.result.caged) {
+    j["loop"] = result["loop"];
+    j["certificate"] = to_json(c.certificate);
+  }
+  j["attempts"] = json::array();
+  for (std::size_t i = 0; i < c.result.attempts.size(); ++i) {
+    json a = result["attempts"][i];
+    const std::size_t site = c.result.attempts[i].site;
+    if (site < c.site_feature.size()) a["feature"] = c.site_feature[site];
+    const int k = i < c.certificate_of.size() ? c.certificate_of[i] : -1;
+    if (k >= 0) {
+      a["verdict"] = c.certificates[k].verdict;
+      a["reasons"] = c.certificates[k].reasons;
+    }
+    j["attempts"].push_back(a);
+  }
+  j["timing_ms"] = {{"features", s.features_ms}, {"synthesis", s.synthesis_ms}};
+  return j;
+}
+
+}  // namespace cagebench

@@ -1,0 +1,58 @@
+#pragma once
+// Certified cage synthesis for a scene, as the `synth` command, the suite's synthesis stage and
+// the escape trials run it: the scene's candidate features are detected, then the region-based
+// (Algorithms 5, 6) or loop-based (Algorithm 4) method searches a certified configuration for
+// the scene's number of hands, each stage timed.
+
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/certified_synthesis.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+struct SceneSynthesisOptions {
+  std::string method = "region";  // "region" or "loop"
+  int hands = 0;                  // 1 or 2; 0: the scene's
+  std::int64_t seed = -1;         // negative: the scene's
+  int tries_per_edge = 50;        // Algorithm 6
+  bool paper_gap = false;         // gaps held to the paper's epsilon' < epsilon
+};
+
+struct SceneSynthesis {
+  std::vector<CagingFeature> features;  // the candidates, in search order
+  CertifiedSynthesis synthesis;
+  std::string method;
+  int hands = 1;
+  std::uint64_t seed = 0;
+  double features_ms = 0;   // feature detection
+  double synthesis_ms = 0;  // approach, close and certify, every attempt
+  // The feature caged (when caged), else the first candidate; nullptr when there is none.
+  const CagingFeature* feature() const;
+};
+
+// The feature search a scene asks for: its necks / forks switches and threshold d; forks wider
+// than the gripper's closed loop (closed_loop_diameter), since narrower ones cannot be caged.
+FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model);
+
+// Detects the features of `mesh` (the scene's object) and runs the synthesis. InputError for a
+// bad method or hand count.
+SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
+                                const GripperModel& model, const SceneSynthesisOptions& options);
+
+// The synthesis for a scene whose features are already known (features_ms is left 0).
+SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
+                                   const GripperModel& model, std::vector<CagingFeature> features,
+                                   const SceneSynthesisOptions& options);
+
+// {"method", "hands", "seed", "feature", "feature_value", "caged", "poses", "loop" and
+// "certificate" (when caged), "attempts" (each with its verdict and reasons when certified),
+// "candidates", "timing_ms": {"features", "synthesis"}}.
+nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s);
+
+}  // namespace cagebench

@@ -1,0 +1,318 @@
+#include "cagebench/certificate/certificate.hpp"
+
+#include "cagebench/base/error.hpp"
+#include "cagebench/geometry/linking.hpp"
+#include "cagebench/certificate/loop.hpp"
+#include "cagebench/certificate/loop_hull.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+namespace cagebench {
+namespace {
+
+std::string number(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// What the loop contributes to either theorem.
+struct LoopFacts {
+  Polyline polygon;              // the closed curve l (tools and gaps)
+  std::vector<Segment> gamma;    // the tool curves as segments (single points as zero-length)
+  std::optional<LoopHull> hull;  // S(l); empty when the loop spans no plane
+};
+
+LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate& c) {
+  LoopFacts facts;
+  facts.polygon = loop_polygon(loop);
+  facts.gamma = gamma_segments(loop);
+  c.gap = longest_gap(loop);
+  c.gap_reach = gap_reach(loop);
+  c.augmented = c.gap > 0;
+  c.loop_simple = is_simple_closed(facts.polygon);
+  if (!c.loop_simple)
+    c.reasons.push_back("the loop is not a simple closed curve (it meets itself)");
+  try {
+    facts.hull.emplace(loop_points(loop));
+    c.hull_dimension = facts.hull->dimension();
+    c.diam_S = facts.hull->diameter();
+  } catch (const InputError&) {
+    c.reasons.push_back("the loop's points are collinear: S(l) spans no plane");
+  }
+  // O n Gamma = empty: no tool segment meets the surface, and no tool lies wholly inside.
+  c.clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t < loop.tools.size(); ++t) {
+    const Polyline& tool = loop.tools[t];
+    if (tool.empty()) continue;
+    bool meets = false;
+    double clearance = std::numeric_limits<double>::infinity();
+    double previous = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i == 0 || i + 1 < tool.size(); ++i) {
+      const Vec3& a = tool[i];
+      const Vec3& b = tool[std::min(i + 1, tool.size() - 1)];
+      // The vertex shared with the previous segment bounds this one's distance.
+      const double hint = i == 0 ? previous : previous + (tool[i] - tool[i - 1]).norm();
+      const double distance = object.segment_distance(a, b, hint);
+      previous = distance;
+      if (distance == 0 && object.segment_meets_surface(a, b)) meets = true;
+      clearance = std::min(clearance, distance);
+    }
+    if (meets) {
+      c.reasons.push_back("tool curve " + std::to_string(t) +
+                          " meets the object's surface (O n Gamma is not empty)");
+    } else if (object.inside(tool.front())) {
+      meets = true;
+      clearance = 0;
+      c.reasons.push_back("tool curve " + std::to_string(t) +
+                          " lies inside the object (O n Gamma is not empty)");
+    }
+    c.penetrates = c.penetrates || meets;
+    c.clearance = std::min(c.clearance, clearance);
+  }
+  if (!std::isfinite(c.clearance)) c.clearance = 0;
+  return facts;
+}
+
+std::optional<Polyline> augment(const LoopHull& hull, const Vec3& u, const Vec3& v,
+                                AugmentationMethod method, std::string& name) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool scaled = (method == AugmentationMethod::ScaledHull) == (attempt == 0);
+    std::optional<Polyline> path =
+        scaled ? hull.scaled_hull_augmentation(u, v) : hull.radial_augmentation(u, v);
+    if (path) {
+      name = scaled ? "scaled hull" : "radial";
+      return path;
+    }
+  }
+  return std::nullopt;
+}
+
+PathLinking check_path(const SurfaceQueries& object, const LoopFacts& loop, const std::string& name,
+                       const Polyline& path, const CertificateOptions& options, Certificate& c) {
+  PathLinking link;
+  link.name = name;
+  link.simple = is_simple_path(path);
+  if (!link.simple) c.reasons.push_back("path " + name + " is not an embedding (it meets itself)");
+  bool crosses = false;
+  for (std::size_t i = 0; i + 1 < path.size() && !crosses; ++i)
+    crosses = object.segment_meets_surface(path[i], path[i + 1]);
+  link.inside_object = !crosses && object.inside(path.front());
+  if (!link.inside_object)
+    c.reasons.push_back("path " + name +
+                        (crosses ? " meets the object's surface" : " lies outside the object"));
+  if (!loop.hull) return link;
+  const LoopHull& hull = *loop.hull;
+  link.u_outside_S = !hull.contains(path.front());
+  link.v_outside_S = !hull.contains(path.back());
+  if (!link.u_outside_S) c.reasons.push_back("the first end point of " + name + " lies in S(l)");
+  if (!link.v_outside_S) c.reasons.push_back("the last end point of " + name + " lies in S(l)");
+  if (!link.u_outside_S || !link.v_outside_S) return link;
+  std::optional<Polyline> aug =
+      augment(hull, path.front(), path.back(), options.augmentation, link.augmentation_method);
+  if (!aug) {
+    c.reasons.push_back("no S(l)-avoiding augmentation of " + name + " was found");
+    return link;
+  }
+  link.augmentation = *aug;
+  const LinkingResult lk = linking_number(loop.polygon, close_with_augmentation(path, *aug));
+  link.curves_intersect = lk.curves_intersect;
+  link.lk = lk.linking_number;
+  if (lk.curves_intersect)
+    c.reasons.push_back("the loop meets " + name +
+                        " o -p_aug (curves intersect): no linking number");
+  else if (lk.linking_number == 0)
+    c.reasons.push_back("lk(l, " + name + " o -p_aug) = 0: " + name + " is not linkable to l");
+  return link;
+}
+
+double distance_to_polyline(const Vec3& p, const Polyline& path) {
+  std::vector<Segment> segments;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) segments.push_back({path[i], path[i + 1]});
+  if (path.size() == 1) segments.push_back({path[0], path[0]});
+  return distance_to_segments(p, segments);
+}
+
+// A proven lower bound on the distance from the path to the surface. Ball tests try the
+// feature's claim and a few fractions of it (cheap when the margin is clear); only when none is
+// proven is the distance computed from the triangles near each segment.
+double path_epsilon(const SurfaceQueries& object, const PathLinking& link, const Polyline& path,
+                    double claimed, const CertificateOptions& options, std::size_t index) {
+  if (!link.inside_object) return 0;
+  if (index < options.path_epsilons.size()) return options.path_epsilons[index];
+  return proven_path_epsilon(object, path, claimed);
+}
+
+// The distance from an end point inside the object to the surface, capped at the claimed d:
+// the claim when a ball test proves it, otherwise the distance itself.
+double end_distance(const SurfaceQueries& object, const Vec3& p, double claimed) {
+  if (claimed > 0 && object.ball_is_clear(p, claimed)) return claimed;
+  return object.distance(p);
+}
+
+// d and epsilon used by the conditions: the smaller of the feature's claim (when given) and
+// what the mesh shows.
+double used(double claimed, double measured) {
+  return claimed > 0 ? std::min(claimed, measured) : measured;
+}
+
+// Corollary 1 as the paper states it (epsilon' < epsilon), or in its sharp form when only that
+// holds: every gap point is within gap_reach < epsilon of the tool curves.
+std::string corollary_1_name(const Certificate& c) {
+  return c.paper_gap || c.gap < c.epsilon ? "Corollary 1" : "Corollary 1 (gap reach)";
+}
+
+// The gap condition of Corollary 1 / Proposition 2: in its sharp form (docs/conditions.md), or
+// as the paper states it when the certificate was asked to.
+void check_gap(Certificate& c, const std::string& result) {
+  if (c.paper_gap) {
+    if (!(c.gap < c.epsilon))
+      c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " is not below epsilon = " +
+                          number(c.epsilon) + " (" + result + " as the paper states it)");
+    return;
+  }
+  if (!(c.gap_reach < c.epsilon))
+    c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " reaches " + number(c.gap_reach) +
+                        " from the tool curves, not below epsilon = " + number(c.epsilon) + " (" +
+                        result + ")");
+}
+
+void finish(Certificate& c) {
+  c.verdict = c.reasons.empty() ? "caged" : "undecided";
+}
+
+}  // namespace
+
+double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed) {
+  if (claimed > 0 && polyline_clear_of_surface(object, path, claimed, 6)) return claimed;
+  const double measured = polyline_surface_distance(object, path);
+  if (claimed > 0) {
+    for (double fraction : {0.98, 0.95, 0.9, 0.75, 0.5, 0.25}) {
+      if (fraction * claimed <= measured) break;
+      if (polyline_clear_of_surface(object, path, fraction * claimed, 6)) return fraction * claimed;
+    }
+  }
+  return measured;
+}
+
+Polyline close_with_augmentation(const Polyline& path, const Polyline& augmentation) {
+  Polyline closed = path;
+  for (std::size_t i = augmentation.size() - 1; i-- > 1;) closed.push_back(augmentation[i]);
+  return closed;
+}
+
+Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Neck& neck,
+                        const CertificateOptions& options) {
+  if (neck.path.size() < 2) throw InputError("neck: the path needs at least two points");
+  if (loop.tools.empty()) throw InputError("loop: no tool curves");
+  for (const Polyline& tool : loop.tools)
+    if (tool.empty()) throw InputError("loop: a tool curve has no points");
+  Certificate c;
+  c.feature = "neck";
+  c.paper_gap = options.paper_gap;
+  const LoopFacts facts = check_loop(object, loop, c);
+  c.paths.push_back(check_path(object, facts, "p", neck.path, options, c));
+  PathLinking& p = c.paths.front();
+  p.epsilon = path_epsilon(object, p, neck.path, neck.epsilon, options, 0);
+  c.ends_outside_S = p.u_outside_S && p.v_outside_S;
+
+  const Vec3& u = neck.path.front();
+  const Vec3& v = neck.path.back();
+  const bool ends_inside = object.inside(u) && object.inside(v);
+  c.d_measured = ends_inside
+                     ? std::min(end_distance(object, u, neck.d), end_distance(object, v, neck.d))
+                     : 0.0;
+  c.d_feature = neck.d;
+  c.d = used(neck.d, c.d_measured);
+  c.epsilon_feature = neck.epsilon;
+  c.epsilon_measured = p.epsilon;
+  c.epsilon = used(neck.epsilon, c.epsilon_measured);
+  if (c.d <= 0) c.reasons.push_back("d = 0: an end of the neck path is not inside the object");
+  if (c.epsilon <= 0 && p.inside_object)
+    c.reasons.push_back("epsilon = 0: the neck path touches the surface");
+
+  bool theorem_2 = false, reach = false;
+  if (facts.hull) {
+    theorem_2 = c.diam_S < c.d;
+    const double tolerance =
+        options.reach_tolerance > 0 ? options.reach_tolerance : 1e-3 * c.diam_S;
+    const ReachBound bound = facts.hull->reach_bound(facts.gamma, tolerance, c.d);
+    c.reach_checked = true;
+    c.rho = bound.upper;
+    c.rho_lower = bound.lower;
+    c.rho_farthest = bound.farthest;
+    reach = c.rho < c.d;
+    if (!theorem_2 && !reach)
+      c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
+                          " (Theorem 2), nor is the reach bound rho(l) <= " + number(c.rho) +
+                          " (reach condition)");
+  }
+  c.theorem = theorem_2 ? "Theorem 2" : reach ? "Theorem 2 (reach)" : "Theorem 2";
+  if (c.augmented) {
+    c.theorem += " with " + corollary_1_name(c);
+    check_gap(c, "Corollary 1");
+  }
+  finish(c);
+  return c;
+}
+
+Certificate verify_neck(const SurfaceMesh& object, const Loop& loop, const Neck& neck,
+                        const CertificateOptions& options) {
+  return verify_neck(SurfaceQueries(object), loop, neck, options);
+}
+
+Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const DoubleFork& fork,
+                        const CertificateOptions& options) {
+  if (fork.p.size() < 2 || fork.p_prime.size() < 2)
+    throw InputError("double fork: p and p_prime need at least two points each");
+  if (loop.tools.empty()) throw InputError("loop: no tool curves");
+  for (const Polyline& tool : loop.tools)
+    if (tool.empty()) throw InputError("loop: a tool curve has no points");
+  Certificate c;
+  c.feature = "double fork";
+  c.paper_gap = options.paper_gap;
+  const LoopFacts facts = check_loop(object, loop, c);
+  c.paths.push_back(check_path(object, facts, "p", fork.p, options, c));
+  c.paths.push_back(check_path(object, facts, "p_prime", fork.p_prime, options, c));
+  c.paths[0].epsilon = path_epsilon(object, c.paths[0], fork.p, fork.epsilon, options, 0);
+  c.paths[1].epsilon = path_epsilon(object, c.paths[1], fork.p_prime, fork.epsilon, options, 1);
+  c.ends_outside_S = true;
+  for (const PathLinking& link : c.paths)
+    c.ends_outside_S = c.ends_outside_S && link.u_outside_S && link.v_outside_S;
+
+  c.paths_meet = polylines_meet(fork.p, fork.p_prime);
+  if (!c.paths_meet) c.reasons.push_back("p and p_prime do not meet (Definition 12)");
+  c.d_measured = std::min({distance_to_polyline(fork.p_prime.front(), fork.p),
+                           distance_to_polyline(fork.p_prime.back(), fork.p),
+                           distance_to_polyline(fork.p.front(), fork.p_prime),
+                           distance_to_polyline(fork.p.back(), fork.p_prime)});
+  c.d_feature = fork.d;
+  c.d = used(fork.d, c.d_measured);
+  c.epsilon_feature = fork.epsilon;
+  c.epsilon_measured = std::min(c.paths[0].epsilon, c.paths[1].epsilon);
+  c.epsilon = used(fork.epsilon, c.epsilon_measured);
+  if (c.d <= 0) c.reasons.push_back("d = 0: an end of one path lies on the other path");
+  if (c.epsilon <= 0 && c.paths[0].inside_object && c.paths[1].inside_object)
+    c.reasons.push_back("epsilon = 0: a fork path touches the surface");
+  c.theorem = c.augmented ? "Proposition 2" : "Theorem 1";
+  if (c.augmented && !c.paper_gap && !(c.gap < c.epsilon)) c.theorem += " (gap reach)";
+  if (facts.hull && !(c.diam_S < c.d))
+    c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
+                        " (" + c.theorem + ")");
+  if (c.augmented) check_gap(c, "Proposition 2");
+  finish(c);
+  return c;
+}
+
+Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const DoubleFork& fork,
+                        const CertificateOptions& options) {
+  return verify_fork(SurfaceQueries(object), loop, fork, options);
+}
+
+
+}  // namespace cagebench

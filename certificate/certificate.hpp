@@ -1,0 +1,119 @@
+#pragma once
+// Certificates that a loop cages an object (Algorithm 7, checked against every hypothesis of
+// Theorems 1 and 2, Proposition 2 and Corollary 1, plus the reach condition rho(l) < d for
+// necks and Corollary 1's gap condition in the sharp form gap_reach < epsilon; both are proved
+// in docs/conditions.md).
+
+#include "cagebench/geometry/surface_queries.hpp"
+#include "cagebench/geometry/types.hpp"
+
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+// How p_aug, the path from u to v outside S(l), is built.
+enum class AugmentationMethod {
+  ScaledHull,  // Algorithm 7: over the edges of the hull scaled by 2
+  Radial,      // out from the hull's centroid, around a far sphere, back in
+};
+
+struct CertificateOptions {
+  AugmentationMethod augmentation = AugmentationMethod::ScaledHull;  // the other is the fallback
+  // rho(l) is bounded to within this (metres); 0 = 1e-3 * diam(S(l)). Refinement also stops
+  // as soon as rho(l) < d or rho(l) >= d is settled.
+  double reach_tolerance = 0;
+  // The paths' epsilon as proven_path_epsilon gave them for this feature (neck: {p}; fork:
+  // {p, p_prime}), to skip recomputing them for every loop; empty: computed.
+  std::vector<double> path_epsilons;
+  // Corollary 1 / Proposition 2 as the paper states them, epsilon' < epsilon, instead of the
+  // sharp form gap_reach < epsilon (docs/conditions.md).
+  bool paper_gap = false;
+};
+
+// One path of the feature (p, or p' of a double fork) and its linking with the loop.
+struct PathLinking {
+  std::string name;                 // "p" or "p_prime"
+  bool simple = false;              // the path is an embedding (no self-intersection)
+  bool inside_object = false;       // starts inside the object and never meets its surface
+  double epsilon = 0;               // proven lower bound on the path's distance to the surface:
+                                    // the feature's epsilon or 3/4, 1/2, 1/4 of it, whichever
+                                    // ball tests prove first, else the distance itself (0 when
+                                    // the path leaves the object)
+  bool u_outside_S = false;         // first end point outside S(l)
+  bool v_outside_S = false;         // last end point outside S(l)
+  std::string augmentation_method;  // "scaled hull", "radial" or "" when none was found
+  Polyline augmentation;            // p_aug from u to v, outside S(l)
+  bool curves_intersect = false;    // l meets p o -p_aug: no linking number
+  int lk = 0;                       // lk(l, p o -p_aug)
+};
+
+struct Certificate {
+  std::string feature;                // "neck" or "double fork"
+  std::string verdict = "undecided";  // "caged" only when every condition of `theorem` holds
+  std::string theorem;                // e.g. "Theorem 2 (reach)"; for undecided, the one tried
+  std::vector<std::string> reasons;   // every condition that fails, named (empty when caged)
+
+  std::vector<PathLinking> paths;  // p (and p_prime)
+
+  // The loop.
+  bool loop_simple = false;  // the loop is a simple closed curve
+  bool augmented = false;    // some gap segment has positive length
+  double gap = 0;            // epsilon': the longest gap segment
+  double gap_reach = 0;      // sound upper bound on max over gap points of dist(., Gamma),
+                             // at most gap / 2: Corollary 1 needs it below epsilon
+  bool paper_gap = false;    // the gap was held to the paper's epsilon' < epsilon instead
+  int hull_dimension = 0;    // 3, or 2 for a planar loop
+  double diam_S = 0;         // diam(S(l))
+  double clearance = 0;      // least distance between the tool curves and the object
+  bool penetrates = false;   // a tool curve meets the object (O n Gamma != empty)
+
+  // The reach rho(l) = max over S(l) of dist(., Gamma) (necks only).
+  bool reach_checked = false;
+  double rho = 0;        // sound upper bound
+  double rho_lower = 0;  // a value attained at rho_farthest (rho >= rho_lower)
+  Vec3 rho_farthest = Vec3::Zero();
+
+  // The feature's sizes: `d` and `epsilon` are those the conditions use, the smaller of the
+  // feature's claim and what the mesh shows.
+  double d = 0;
+  double d_feature = 0;
+  double d_measured = 0;  // neck: the end points' distance to the surface, capped at the
+                          // claimed d when a ball test proves that; fork: least of
+                          // dist(p, {u', v'}) and dist(p', {u, v})
+  double epsilon = 0;
+  double epsilon_feature = 0;
+  double epsilon_measured = 0;  // least PathLinking::epsilon of the path(s)
+  bool paths_meet = true;       // double fork: p and p' share a point (Definition 12)
+  bool ends_outside_S = false;  // every end point of every path lies outside S(l)
+
+  bool caged() const { return verdict == "caged"; }
+};
+
+// The epsilon a certificate uses for `path` when the path lies inside the object: `claimed` when
+// ball tests (pieces halved up to 6 times) prove the path that clear of the surface; otherwise
+// the larger of the path's measured distance to the surface and the largest of 0.98, 0.95, 0.9,
+// 3/4, 1/2, 1/4 times `claimed` that ball tests prove. It depends on the path alone, not on the
+// loop.
+double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed);
+
+// Certifies a neck caged by a loop (Theorem 2 for diam(S(l)) < d or the reach condition
+// rho(l) < d; with Corollary 1 for an augmented loop, which also needs every gap point closer
+// than epsilon to the tool curves: gap_reach < epsilon, implied by epsilon' < epsilon).
+// `object` must be a closed surface. Every failing condition is listed in `reasons`.
+Certificate verify_neck(const SurfaceMesh& object, const Loop& loop, const Neck& neck,
+                        const CertificateOptions& options = {});
+Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Neck& neck,
+                        const CertificateOptions& options = {});
+
+// Certifies a double fork caged by a loop (Theorem 1; Proposition 2 for an augmented loop).
+Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const DoubleFork& fork,
+                        const CertificateOptions& options = {});
+Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const DoubleFork& fork,
+                        const CertificateOptions& options = {});
+
+// The closed curve p o -p_aug: the path from u to v, then the augmentation back from v to u.
+Polyline close_with_augmentation(const Polyline& path, const Polyline& augmentation);
+
+
+}  // namespace cagebench

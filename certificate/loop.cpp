@@ -1,0 +1,91 @@
+#include "cagebench/certificate/loop.hpp"
+
+#include "cagebench/base/error.hpp"
+#include "cagebench/certificate/loop_hull.hpp"
+
+#include <algorithm>
+
+namespace cagebench {
+
+Loop plain_loop(const Polyline& closed_points) {
+  if (closed_points.size() < 3) throw InputError("a loop needs at least three points");
+  Loop loop;
+  loop.tools.push_back(closed_points);
+  if (closed_points.front() != closed_points.back()) loop.tools[0].push_back(closed_points.front());
+  return loop;
+}
+
+Polyline loop_polygon(const Loop& loop) {
+  Polyline polygon;
+  for (const Polyline& tool : loop.tools)
+    for (const Vec3& p : tool)
+      if (polygon.empty() || polygon.back() != p) polygon.push_back(p);
+  while (polygon.size() > 1 && polygon.back() == polygon.front()) polygon.pop_back();
+  return polygon;
+}
+
+Polyline loop_points(const Loop& loop) {
+  Polyline points;
+  for (const Polyline& tool : loop.tools) points.insert(points.end(), tool.begin(), tool.end());
+  return points;
+}
+
+std::vector<Segment> tool_segments(const Loop& loop) {
+  std::vector<Segment> segments;
+  for (const Polyline& tool : loop.tools)
+    for (std::size_t i = 0; i + 1 < tool.size(); ++i)
+      if (tool[i] != tool[i + 1]) segments.push_back({tool[i], tool[i + 1]});
+  return segments;
+}
+
+std::vector<Segment> gamma_segments(const Loop& loop) {
+  std::vector<Segment> gamma;
+  for (const Polyline& tool : loop.tools) {
+    const std::vector<Segment> own = tool_segments(Loop{{tool}});
+    if (own.empty() && !tool.empty()) gamma.push_back({tool[0], tool[0]});
+    gamma.insert(gamma.end(), own.begin(), own.end());
+  }
+  return gamma;
+}
+
+std::vector<Segment> gap_segments(const Loop& loop) {
+  std::vector<Segment> gaps;
+  const std::size_t n = loop.tools.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Polyline& tool = loop.tools[i];
+    const Polyline& next = loop.tools[(i + 1) % n];
+    if (tool.empty() || next.empty()) continue;
+    if (tool.back() != next.front()) gaps.push_back({tool.back(), next.front()});
+  }
+  return gaps;
+}
+
+double longest_gap(const Loop& loop) {
+  double longest = 0;
+  for (const Segment& gap : gap_segments(loop)) longest = std::max(longest, gap.length());
+  return longest;
+}
+
+double gap_reach(const Loop& loop) {
+  constexpr int kSamples = 64;
+  const std::vector<Segment> gamma = gamma_segments(loop);
+  double reach = 0;
+  for (const Segment& gap : gap_segments(loop)) {
+    const double length = gap.length();
+    double farthest = 0;
+    for (int i = 0; i <= kSamples; ++i) {
+      const double t = static_cast<double>(i) / kSamples;
+      farthest = std::max(farthest, distance_to_segments(gap.a + t * (gap.b - gap.a), gamma));
+    }
+    // Half a sample spacing, and a margin for rounding in the distances.
+    const double bound = std::min(length / 2, farthest + length / (2 * kSamples));
+    reach = std::max(reach, bound + 1e-9 * length);
+  }
+  return reach;
+}
+
+bool is_augmented(const Loop& loop) {
+  return !gap_segments(loop).empty();
+}
+
+}  // namespace cagebench

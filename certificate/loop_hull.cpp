@@ -1,0 +1,531 @@
+#include "cagebench/certificate/loop_hull.hpp"
+
+#include "cagebench/base/error.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Projection_traits_xy_3.h>
+#include <CGAL/Projection_traits_xz_3.h>
+#include <CGAL/Projection_traits_yz_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/convex_hull_3.h>
+#include <CGAL/intersections.h>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <queue>
+#include <stdexcept>
+
+namespace cagebench {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+
+namespace {
+
+Point to_point(const Vec3& v) {
+  return Point(v.x(), v.y(), v.z());
+}
+Vec3 to_vec(const Point& p) {
+  return Vec3(p.x(), p.y(), p.z());
+}
+
+// The 2D convex hull, counter-clockwise in the projection that drops coordinate `axis`.
+template <class Traits>
+std::vector<Point> hull_2(const std::vector<Point>& points) {
+  std::vector<Point> out;
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(out), Traits());
+  return out;
+}
+
+}  // namespace
+
+struct LoopHull::Impl {
+  int dimension = 3;
+  std::vector<Point> corners;  // hull corners (exact)
+  std::vector<Vec3> vertices;  // the same as Vec3
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::pair<int, int>> edges;  // boundary edges (3D) or polygon edges (2D)
+  std::vector<CGAL::Bbox_3> triangle_boxes;
+  CGAL::Bbox_3 box;
+  // Flat hull: three corners spanning the plane, and the coordinate dropped by the projection.
+  Point plane_a, plane_b, plane_c;
+  int drop_axis = 2;
+  // Bounding planes (unit outward normal n, offset o: n.x - o <= 0 inside), floating point.
+  std::vector<Vec3> normals;
+  std::vector<double> offsets;
+  // In-plane frame of a flat hull.
+  Vec3 origin = Vec3::Zero(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();
+
+  K::Point_2 project(const Point& p) const {
+    if (drop_axis == 2) return K::Point_2(p.x(), p.y());
+    if (drop_axis == 1) return K::Point_2(p.x(), p.z());
+    return K::Point_2(p.y(), p.z());
+  }
+
+  bool contains(const Point& p) const {
+    if (dimension == 3) {
+      for (const auto& t : triangles)
+        if (CGAL::orientation(corners[t[0]], corners[t[1]], corners[t[2]], p) == CGAL::POSITIVE)
+          return false;
+      return true;
+    }
+    if (!CGAL::coplanar(plane_a, plane_b, plane_c, p)) return false;
+    const K::Point_2 q = project(p);
+    const std::size_t n = corners.size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (CGAL::orientation(project(corners[i]), project(corners[(i + 1) % n]), q) ==
+          CGAL::RIGHT_TURN)
+        return false;
+    return true;
+  }
+
+  bool meets_segment(const Point& a, const Point& b) const {
+    if (contains(a) || contains(b)) return true;
+    if (a == b) return false;
+    const CGAL::Bbox_3 sbox = a.bbox() + b.bbox();
+    if (!CGAL::do_overlap(sbox, box)) return false;
+    if (dimension == 2) {
+      const auto oa = CGAL::orientation(plane_a, plane_b, plane_c, a);
+      const auto ob = CGAL::orientation(plane_a, plane_b, plane_c, b);
+      if (oa == ob && oa != CGAL::COPLANAR) return false;
+    }
+    // Both ends outside: the segment meets the closed solid only through its boundary; a flat
+    // hull is the union of its triangles.
+    const K::Segment_3 s(a, b);
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      if (!CGAL::do_overlap(sbox, triangle_boxes[i])) continue;
+      const auto& t = triangles[i];
+      if (CGAL::do_intersect(s, K::Triangle_3(corners[t[0]], corners[t[1]], corners[t[2]])))
+        return true;
+    }
+    return false;
+  }
+};
+
+LoopHull::LoopHull(const Polyline& input) : impl_(std::make_unique<Impl>()) {
+  Impl& h = *impl_;
+  std::vector<Point> points;
+  points.reserve(input.size());
+  for (const Vec3& p : input) points.push_back(to_point(p));
+  // Find three corners spanning a plane and a fourth off it (exact predicates).
+  std::size_t i1 = 0, i2 = 0, i3 = 0;
+  for (std::size_t i = 1; i < points.size() && !i1; ++i)
+    if (points[i] != points[0]) i1 = i;
+  for (std::size_t i = 1; i < points.size() && i1 && !i2; ++i)
+    if (!CGAL::collinear(points[0], points[i1], points[i])) i2 = i;
+  if (!i2) throw InputError("loop: its points do not span a plane (collinear or fewer than three)");
+  for (std::size_t i = 1; i < points.size() && !i3; ++i)
+    if (!CGAL::coplanar(points[0], points[i1], points[i2], points[i])) i3 = i;
+  h.dimension = i3 ? 3 : 2;
+
+  if (h.dimension == 3) {
+    CGAL::Surface_mesh<Point> mesh;
+    CGAL::convex_hull_3(points.begin(), points.end(), mesh);
+    std::map<CGAL::Surface_mesh<Point>::Vertex_index, int> index;
+    for (auto v : mesh.vertices()) {
+      index[v] = static_cast<int>(h.corners.size());
+      h.corners.push_back(mesh.point(v));
+    }
+    for (auto f : mesh.faces()) {
+      std::array<int, 3> t{};
+      int k = 0;
+      for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+        if (k < 3) t[k] = index[v];
+        ++k;
+      }
+      if (k != 3) throw std::logic_error("convex hull: a face is not a triangle");
+      h.triangles.push_back(t);
+    }
+    for (auto e : mesh.edges())
+      h.edges.emplace_back(index[mesh.source(mesh.halfedge(e))],
+                           index[mesh.target(mesh.halfedge(e))]);
+    // Outward orientation: every corner lies on the non-positive side of every face.
+    const auto& t0 = h.triangles.front();
+    for (const Point& c : h.corners)
+      if (CGAL::orientation(h.corners[t0[0]], h.corners[t0[1]], h.corners[t0[2]], c) ==
+          CGAL::POSITIVE)
+        throw std::logic_error("convex hull: faces are not oriented outward");
+    for (const auto& t : h.triangles) {
+      const Vec3 a = to_vec(h.corners[t[0]]), b = to_vec(h.corners[t[1]]),
+                 c = to_vec(h.corners[t[2]]);
+      Vec3 n = (b - a).cross(c - a);
+      if (n.norm() == 0)
+        continue;  // a sliver too thin for a floating-point plane: the others bound
+      n.normalize();
+      h.normals.push_back(n);
+      h.offsets.push_back(std::max({n.dot(a), n.dot(b), n.dot(c)}));
+    }
+  } else {
+    h.plane_a = points[0];
+    h.plane_b = points[i1];
+    h.plane_c = points[i2];
+    // A coordinate projection in which the plane does not collapse (exact test).
+    for (int axis : {2, 1, 0}) {
+      h.drop_axis = axis;
+      if (!CGAL::collinear(h.project(h.plane_a), h.project(h.plane_b), h.project(h.plane_c))) break;
+    }
+    if (h.drop_axis == 2)
+      h.corners = hull_2<CGAL::Projection_traits_xy_3<K>>(points);
+    else if (h.drop_axis == 1)
+      h.corners = hull_2<CGAL::Projection_traits_xz_3<K>>(points);
+    else
+      h.corners = hull_2<CGAL::Projection_traits_yz_3<K>>(points);
+    const int n = static_cast<int>(h.corners.size());
+    // Make the polygon counter-clockwise in the projection (orientation test on a corner triple).
+    if (n >= 3 && CGAL::orientation(h.project(h.corners[0]), h.project(h.corners[1]),
+                                    h.project(h.corners[2])) == CGAL::RIGHT_TURN)
+      std::reverse(h.corners.begin(), h.corners.end());
+    for (int i = 1; i + 1 < n; ++i) h.triangles.push_back({0, i, i + 1});
+    for (int i = 0; i < n; ++i) h.edges.emplace_back(i, (i + 1) % n);
+    const Vec3 a = to_vec(h.plane_a), b = to_vec(h.plane_b), c = to_vec(h.plane_c);
+    const Vec3 normal = (b - a).cross(c - a).normalized();
+    h.origin = a;
+    h.e1 = (b - a).normalized();
+    h.e2 = normal.cross(h.e1).normalized();
+    for (int i = 0; i < n; ++i) {
+      const Vec3 p = to_vec(h.corners[i]), q = to_vec(h.corners[(i + 1) % n]);
+      // Outward in-plane normal of edge pq of a polygon that is counter-clockwise about `normal`
+      // or clockwise: pick the side away from the other corners.
+      Vec3 out = (q - p).cross(normal).normalized();
+      const Vec3 other = to_vec(h.corners[(i + 2) % n]);
+      if (out.dot(other - p) > 0) out = -out;
+      h.normals.push_back(out);
+      h.offsets.push_back(std::max(out.dot(p), out.dot(q)));
+    }
+  }
+  for (const Point& c : h.corners) h.vertices.push_back(to_vec(c));
+  h.box = h.corners.front().bbox();
+  for (const Point& c : h.corners) h.box += c.bbox();
+  for (const auto& t : h.triangles)
+    h.triangle_boxes.push_back(h.corners[t[0]].bbox() + h.corners[t[1]].bbox() +
+                               h.corners[t[2]].bbox());
+}
+
+LoopHull::~LoopHull() = default;
+LoopHull::LoopHull(LoopHull&&) noexcept = default;
+LoopHull& LoopHull::operator=(LoopHull&&) noexcept = default;
+
+int LoopHull::dimension() const {
+  return impl_->dimension;
+}
+const std::vector<Vec3>& LoopHull::vertices() const {
+  return impl_->vertices;
+}
+const std::vector<std::array<int, 3>>& LoopHull::triangles() const {
+  return impl_->triangles;
+}
+bool LoopHull::contains(const Vec3& p) const {
+  return impl_->contains(to_point(p));
+}
+
+bool LoopHull::meets_segment(const Vec3& a, const Vec3& b) const {
+  return impl_->meets_segment(to_point(a), to_point(b));
+}
+
+bool LoopHull::meets_polyline(const Polyline& path) const {
+  if (path.size() == 1) return contains(path.front());
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    if (meets_segment(path[i], path[i + 1])) return true;
+  return false;
+}
+
+double LoopHull::diameter() const {
+  const auto& v = impl_->vertices;
+  double best = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t j = i + 1; j < v.size(); ++j)
+      best = std::max(best, (v[i] - v[j]).squaredNorm());
+  return std::sqrt(best);
+}
+
+Vec3 LoopHull::centroid() const {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& v : impl_->vertices) c += v;
+  return c / static_cast<double>(impl_->vertices.size());
+}
+
+double LoopHull::distance_lower_bound(const Vec3& p) const {
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < impl_->normals.size(); ++i)
+    best = std::max(best, impl_->normals[i].dot(p) - impl_->offsets[i]);
+  return best;
+}
+
+std::optional<Polyline> LoopHull::scaled_hull_augmentation(const Vec3& u, const Vec3& v) const {
+  if (contains(u) || contains(v)) return std::nullopt;
+  const Vec3 c = centroid();
+  std::vector<Vec3> m;
+  for (const Vec3& x : impl_->vertices) m.push_back(c + 2.0 * (x - c));
+  const auto closest = [&m](const Vec3& p) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < m.size(); ++i)
+      if ((m[i] - p).squaredNorm() < (m[best] - p).squaredNorm()) best = i;
+    return best;
+  };
+  const std::size_t us = closest(u), vs = closest(v);
+  std::vector<std::vector<int>> adjacent(m.size());
+  for (const auto& [a, b] : impl_->edges) {
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  std::vector<int> parent(m.size(), -1);
+  std::queue<int> queue;
+  parent[us] = static_cast<int>(us);
+  queue.push(static_cast<int>(us));
+  while (!queue.empty()) {
+    const int x = queue.front();
+    queue.pop();
+    for (int y : adjacent[x])
+      if (parent[y] < 0) {
+        parent[y] = x;
+        queue.push(y);
+      }
+  }
+  if (parent[vs] < 0) return std::nullopt;
+  Polyline walk;  // from v' back to u'
+  for (int x = static_cast<int>(vs);; x = parent[x]) {
+    walk.push_back(m[x]);
+    if (x == static_cast<int>(us)) break;
+  }
+  Polyline path{u};
+  path.insert(path.end(), walk.rbegin(), walk.rend());
+  path.push_back(v);
+  if (meets_polyline(path)) return std::nullopt;
+  return path;
+}
+
+std::optional<Polyline> LoopHull::radial_augmentation(const Vec3& u, const Vec3& v) const {
+  if (contains(u) || contains(v)) return std::nullopt;
+  const Vec3 c = centroid();
+  double r_max = 0;
+  for (const Vec3& x : impl_->vertices) r_max = std::max(r_max, (x - c).norm());
+  const Vec3 du = (u - c).normalized(), dv = (v - c).normalized();
+  const double radius = std::max((u - c).norm(), (v - c).norm()) + 3.0 * r_max;
+  Polyline path{u, c + radius * du};
+  // Great circle from du to dv in steps of at most 30 degrees: each chord stays at least
+  // radius * cos(15 deg) > r_max from the centroid, outside the hull.
+  Vec3 axis = du.cross(dv);
+  double angle = std::atan2(axis.norm(), du.dot(dv));
+  if (axis.norm() < 1e-9)
+    axis = du.unitOrthogonal();  // equal or opposite directions
+  else
+    axis.normalize();
+  if (du.dot(dv) < 0 && angle < 1e-6) angle = M_PI;
+  const int steps = static_cast<int>(std::ceil(angle / (M_PI / 6)));
+  for (int k = 1; k <= steps; ++k) {
+    const double t = angle * k / steps;
+    const Vec3 d =
+        du * std::cos(t) + axis.cross(du) * std::sin(t) + axis * axis.dot(du) * (1 - std::cos(t));
+    path.push_back(c + radius * d);
+  }
+  path.push_back(v);
+  if (meets_polyline(path)) return std::nullopt;
+  return path;
+}
+
+namespace {
+
+double point_segment_squared_distance(const Vec3& p, const Segment& s) {
+  const Vec3 ab = s.b - s.a;
+  const double len2 = ab.squaredNorm();
+  double t = len2 > 0 ? (p - s.a).dot(ab) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (s.a + t * ab - p).squaredNorm();
+}
+
+double point_segment_distance(const Vec3& p, const Segment& s) {
+  return std::sqrt(point_segment_squared_distance(p, s));
+}
+
+// The convex hull of 2D points, counter-clockwise (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> convex_polygon(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (points.size() < 3) return points;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+}  // namespace
+
+double distance_to_segments(const Vec3& p, const std::vector<Segment>& segments) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Segment& s : segments) best = std::min(best, point_segment_squared_distance(p, s));
+  return std::sqrt(best);
+}
+
+ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double tolerance,
+                                 double decide) const {
+  if (gamma.empty()) throw std::invalid_argument("reach_bound: no tool segments");
+  const Impl& h = *impl_;
+  // A 3D hull thinner than `thin` (rounding off a flat loop, as two coplanar hands give) is
+  // refined with squares in its mean plane: every point of S(l) is within `thickness` of its
+  // projection, which lies in the projected hull, so a square is pruned only when its centre is
+  // farther than half-diagonal + thickness from S(l), and the bound grows by the thickness
+  // (dist(., Gamma) is 1-Lipschitz).
+  Vec3 origin = h.origin, e1 = h.e1, e2 = h.e2;
+  double thickness = 0;
+  int dim = h.dimension;
+  if (dim == 3) {
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& x : h.vertices) centre += x;
+    centre /= static_cast<double>(h.vertices.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    double size = 0;
+    for (const Vec3& x : h.vertices) {
+      scatter += (x - centre) * (x - centre).transpose();
+      size = std::max(size, (x - centre).norm());
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+    const Vec3 normal = solver.eigenvectors().col(0).normalized();
+    for (const Vec3& x : h.vertices)
+      thickness = std::max(thickness, std::abs((x - centre).dot(normal)));
+    if (thickness <= 1e-7 * size) {
+      dim = 2;
+      origin = centre;
+      e1 = solver.eigenvectors().col(2).normalized();
+      e2 = normal.cross(e1).normalized();
+    } else {
+      thickness = 0;
+    }
+  }
+  // The projected hull (counter-clockwise) when refining a thin hull in its plane.
+  std::vector<Eigen::Vector2d> projected_hull;
+  if (thickness > 0) {
+    std::vector<Eigen::Vector2d> q;
+    for (const Vec3& x : h.vertices) q.emplace_back((x - origin).dot(e1), (x - origin).dot(e2));
+    projected_hull = convex_polygon(q);
+  }
+  // Outward unit normals and offsets of the projected hull's edges.
+  std::vector<Eigen::Vector2d> edge_normals;
+  std::vector<double> edge_offsets;
+  for (std::size_t i = 0; i < projected_hull.size(); ++i) {
+    const Eigen::Vector2d a = projected_hull[i],
+                          b = projected_hull[(i + 1) % projected_hull.size()];
+    const Eigen::Vector2d n = Eigen::Vector2d(b.y() - a.y(), a.x() - b.x()).normalized();
+    edge_normals.push_back(n);
+    edge_offsets.push_back(n.dot(a));
+  }
+  // A lower bound on the distance from a cell centre to S(l) (3D), or to the projected hull.
+  const auto outside_of = [&](const Vec3& centre, const Vec3& p) {
+    if (thickness == 0) return distance_lower_bound(p);
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < edge_normals.size(); ++i)
+      best = std::max(
+          best, edge_normals[i].dot(Eigen::Vector2d(centre.x(), centre.y())) - edge_offsets[i]);
+    return best;
+  };
+  // Cells in frame coordinates: 3D uses the world axes, a flat hull its in-plane frame.
+  const auto world = [&](const Vec3& q) -> Vec3 {
+    return dim == 3 ? q : Vec3(origin + q.x() * e1 + q.y() * e2);
+  };
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& x : h.vertices) {
+    const Vec3 q = dim == 3 ? x : Vec3((x - origin).dot(e1), (x - origin).dot(e2), 0.0);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  double half = 0.5 * (hi - lo).maxCoeff();
+  half *= 1 + 1e-9;
+  const double diag_factor = std::sqrt(static_cast<double>(dim));
+  // Slack for floating-point rounding in frames, planes and distances (relative to the size).
+  const double slack = 1e-9 * std::max(half, 1e-300);
+  struct Cell {
+    Vec3 centre;             // frame coordinates
+    double half;             // half side
+    double bound;            // dist(centre) + half-diagonal
+    std::size_t first, end;  // its range in `candidates`: the segments that can be nearest in it
+  };
+  auto worse = [](const Cell& a, const Cell& b) { return a.bound < b.bound; };
+  std::priority_queue<Cell, std::vector<Cell>, decltype(worse)> queue(worse);
+  // For a point x of a cell with centre c and half-diagonal r, the nearest segment s* has
+  // d(c, s*) <= d(x, s*) + r <= d(c) + 2r: only those segments are kept for its sub-cells.
+  std::vector<std::uint32_t> candidates;
+  for (std::uint32_t i = 0; i < gamma.size(); ++i) candidates.push_back(i);
+  ReachBound result;
+  result.lower = -1;
+  std::vector<double> distances;
+  auto visit = [&](const Vec3& centre, double cell_half, std::size_t first, std::size_t end) {
+    const Vec3 p = world(centre);
+    const double r = cell_half * diag_factor;
+    const double outside = outside_of(centre, p);
+    if (outside > r + slack) return;  // the cell cannot meet S(l) (or its projection)
+    distances.clear();
+    double dist = std::numeric_limits<double>::infinity();
+    for (std::size_t k = first; k < end; ++k) {
+      distances.push_back(point_segment_distance(p, gamma[candidates[k]]));
+      dist = std::min(dist, distances.back());
+    }
+    ++result.samples;
+    // A centre in the projected hull is within `thickness` of a point of S(l).
+    const double attained = outside > 0 ? -1 : dist - thickness;
+    if (attained > result.lower) {
+      result.lower = attained;
+      result.farthest = p;
+    }
+    const double keep = dist + 2 * r + slack;
+    std::size_t count = 0;
+    for (double distance : distances) count += distance <= keep ? 1 : 0;
+    if (count == end - first) {  // nothing pruned: the sub-cells share the parent's range
+      queue.push({centre, cell_half, dist + r, first, end});
+      return;
+    }
+    const std::size_t kept = candidates.size();
+    for (std::size_t k = first; k < end; ++k)
+      if (distances[k - first] <= keep) candidates.push_back(candidates[k]);
+    queue.push({centre, cell_half, dist + r, kept, candidates.size()});
+  };
+  Vec3 start = 0.5 * (lo + hi);
+  if (dim == 2) start.z() = 0;
+  visit(start, half, 0, gamma.size());
+  // Corners always lie in S(l): they seed the lower bound.
+  for (const Vec3& x : h.vertices) {
+    const double dist = distance_to_segments(x, gamma);
+    if (dist > result.lower) {
+      result.lower = dist;
+      result.farthest = x;
+    }
+  }
+  const double tol = std::max(tolerance, 1e-12 * half);
+  constexpr std::size_t kMaxSamples = 500000;  // the bound stays sound if refinement stops early
+  while (!queue.empty() && result.samples < kMaxSamples) {
+    const Cell cell = queue.top();
+    // In a thin hull the upper bound exceeds a cell's by the thickness and the lower bound is
+    // the distance less the thickness.
+    if (cell.bound <= result.lower + tol + 2 * thickness) break;
+    if (decide > 0 && (cell.bound + thickness + slack < decide || result.lower >= decide)) break;
+    queue.pop();
+    const double child = 0.5 * cell.half;
+    const int children = dim == 3 ? 8 : 4;
+    for (int k = 0; k < children; ++k) {
+      Vec3 offset((k & 1) ? child : -child, (k & 2) ? child : -child, (k & 4) ? child : -child);
+      if (dim == 2) offset.z() = 0;
+      visit(cell.centre + offset, child, cell.first, cell.end);
+    }
+  }
+  const double top = queue.empty() ? result.lower : queue.top().bound;
+  result.upper = std::max(top, result.lower) + thickness + slack;
+  return result;
+}
+
+}  // namespace cagebench

@@ -1,0 +1,105 @@
+#pragma once
+// Neck detection (section VI-A, Algorithm 1): the superlevel filtration of the distance to the
+// surface over a tetrahedral mesh, read with 0-dimensional persistence.
+
+#include "cagebench/features/distance_field.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/geometry/types.hpp"
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace cagebench {
+
+// A 0-dimensional persistence pair of the superlevel filtration: the component born at vertex
+// `birth_vertex` (a local maximum of the distance, value `birth`) dies at vertex `death_vertex`
+// (value `death`, the merge level), where it merges into the older component whose deepest vertex
+// is `elder_vertex`. Essential components never die: death_vertex = elder_vertex = -1, death = 0.
+struct PersistencePair {
+  int birth_vertex = -1;
+  int death_vertex = -1;
+  int elder_vertex = -1;
+  double birth = 0;
+  double death = 0;
+};
+
+// The superlevel filtration's result: its persistence pairs and the maximum spanning forest that
+// the union-find pass builds (edges joining components, in merge order), in which the path
+// between two vertices maximises the smallest value along it.
+struct SuperlevelFiltration {
+  std::vector<PersistencePair> pairs;      // positive-persistence pairs, in merge order
+  std::vector<PersistencePair> essential;  // one per connected component of the mesh
+  std::vector<std::array<int, 2>> forest;  // maximum spanning forest edges
+};
+
+// The 0-dimensional persistence of the superlevel filtration of `value` on the vertex-edge graph of
+// the tetrahedra (lower-star filtration of -value): vertices enter in decreasing value (ties by
+// index), an edge enters with its lower end. One union-find pass (path compression, union by
+// rank); at a merge the younger component (later birth) dies (elder rule). Pairs whose birth
+// equals their death are left out. Requires value.size() == vertex_count.
+SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
+                                           const std::vector<std::array<int, 4>>& tets,
+                                           const std::vector<double>& value);
+
+struct NeckOptions {
+  // Smallest d (metres) of a reported neck. Negative: the default, a quarter of the largest
+  // distance to the surface found in the object (the radius of its largest inscribed ball).
+  double min_d = -1;
+  // Smallest persistence relative to d: a candidate is kept when birth - merge level is at least
+  // this fraction of its birth value. Smaller dips are sampling noise of the distance on the mesh
+  // (a ball or a torus has many such local maxima), not a narrow part between wide ones.
+  double min_relative_persistence = 0.2;
+  // Tetrahedralisation options (used by the surface entry point).
+  TetOptions tet;
+  // Climb each end to a local maximum of the distance to the surface, off the mesh vertices, so
+  // that d does not depend on where the mesh happens to put vertices (needs the surface).
+  bool refine_ends = true;
+};
+
+// What is known of each reported neck beyond Definition 14's values.
+struct NeckDetail {
+  double merge_level = 0;  // distance at the vertex where the two components merge
+  Vec3 merge_point = Vec3::Zero();
+  int birth_vertex = -1;  // tet-mesh vertices: the younger component's deepest, the elder's
+  int elder_vertex = -1;
+  int death_vertex = -1;
+};
+
+struct NeckTimings {
+  double tetrahedralisation_ms = 0;
+  double distance_field_ms = 0;
+  double filtration_ms = 0;  // filtration and paths
+};
+
+struct NeckReport {
+  std::vector<Neck> necks;          // most cageable first: larger d, then larger d - epsilon
+  std::vector<NeckDetail> details;  // details[i] belongs to necks[i]
+  std::size_t tet_vertices = 0;
+  std::size_t tets = 0;
+  std::size_t surface_vertices = 0;
+  double cell_size = 0;               // of the tetrahedralisation (0 when a mesh was given)
+  double max_distance = 0;            // largest distance to the surface over the vertices
+  double min_d = 0;                   // the threshold applied
+  std::size_t persistence_pairs = 0;  // positive-persistence pairs of the filtration
+  std::size_t candidates = 0;         // pairs passing the thresholds, before merging duplicates
+  NeckTimings timing;
+};
+
+// Finds the necks of the solid bounded by `surface` (closed, outward, not self-intersecting;
+// InputError otherwise): tetrahedralises it, computes the distance of every vertex to the surface,
+// runs superlevel_filtration and turns each pair with birth >= min_d and enough persistence into a
+// neck: the path joins the deepest vertices of the two merging components through the maximum
+// spanning forest (a maximin path: its smallest vertex distance is the merge level); d is the
+// smaller distance of its ends and epsilon the certified minimum distance along the polyline.
+// Necks with d <= epsilon are dropped; of near-duplicates (merge points within epsilon of each
+// other and ends within d) the more cageable is kept.
+NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options = {});
+
+// The same from a tetrahedral mesh and the distance of its vertices. With `surface`, the ends are
+// refined (options.refine_ends) and epsilon is certified along the segments; without it, d and
+// epsilon are the vertex values (birth and merge level). Timings of the filtration only.
+NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
+                      const NeckOptions& options = {}, const SurfaceDistance* surface = nullptr);
+
+}  // namespace cagebench

@@ -1,0 +1,320 @@
+#include "cagebench/geometry/triangle_bvh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace cagebench {
+namespace {
+
+constexpr int kLeafSize = 4;
+constexpr int kMaxSahDepth = 48;
+constexpr int kStackSize = kMaxSahDepth + 34;  // median splits halve: 2^32 triangles at most
+
+// The nearest point of the segment [a, b] to p.
+Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  if (!(length2 > 0)) return a;
+  const double t = std::clamp((p - a).dot(ab) / length2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+// The nearest point of the triangle abc to p, by the Voronoi regions of its corners, edges and
+// face (Ericson, Real-Time Collision Detection, 5.1.5). Degenerate triangles fall back to the
+// nearest point of their edges.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double sum = va + vb + vc;
+  if (!(sum > 0)) {  // zero area: the nearest of the three edges
+    const Vec3 candidates[3] = {closest_on_segment(p, a, b), closest_on_segment(p, b, c),
+                                closest_on_segment(p, c, a)};
+    const Vec3* best = &candidates[0];
+    for (const Vec3& x : candidates)
+      if ((x - p).squaredNorm() < (*best - p).squaredNorm()) best = &x;
+    return *best;
+  }
+  return a + (vb / sum) * ab + (vc / sum) * ac;
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(const SurfaceMesh& surface) {
+  const int n = static_cast<int>(surface.faces.size());
+  if (n == 0) return;
+  std::vector<std::array<double, 3>> centroid(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& f = surface.faces[i];
+    const Vec3 m = (surface.vertices[f[0]] + surface.vertices[f[1]] + surface.vertices[f[2]]) / 3;
+    centroid[i] = {m.x(), m.y(), m.z()};
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  corners_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& f = surface.faces[i];
+    corners_[i] = {surface.vertices[f[0]], surface.vertices[f[1]], surface.vertices[f[2]]};
+  }
+  nodes_.reserve(2 * static_cast<std::size_t>(n));
+  nodes_.push_back({});
+  std::vector<std::array<double, 6>> boxes_of_faces(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& t = corners_[i];
+    for (int k = 0; k < 3; ++k) {
+      boxes_of_faces[i][k] = std::min({t[0][k], t[1][k], t[2][k]});
+      boxes_of_faces[i][3 + k] = std::max({t[0][k], t[1][k], t[2][k]});
+    }
+  }
+  build(0, 0, n, 0, centroid, order, boxes_of_faces);
+  // Triangles in leaf order, so that a leaf's triangles are contiguous.
+  std::vector<std::array<Vec3, 3>> sorted(n);
+  for (int slot = 0; slot < n; ++slot) sorted[slot] = corners_[order[slot]];
+  corners_ = std::move(sorted);
+  triangle_index_ = std::move(order);
+  slot_of_triangle_.assign(n, 0);
+  for (int slot = 0; slot < n; ++slot) slot_of_triangle_[triangle_index_[slot]] = slot;
+}
+
+void TriangleBvh::build(int node, int begin, int end, int depth,
+                        std::vector<std::array<double, 3>>& centroid, std::vector<int>& order,
+                        const std::vector<std::array<double, 6>>& boxes_of_faces) {
+  // corners_ is still in face order here; order[begin, end) are the node's faces.
+  double lo[3], hi[3], clo[3], chi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = clo[k] = std::numeric_limits<double>::infinity();
+    hi[k] = chi[k] = -std::numeric_limits<double>::infinity();
+  }
+  for (int i = begin; i < end; ++i) {
+    const auto& box = boxes_of_faces[order[i]];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], box[k]);
+      hi[k] = std::max(hi[k], box[3 + k]);
+    }
+    for (int k = 0; k < 3; ++k) {
+      clo[k] = std::min(clo[k], centroid[order[i]][k]);
+      chi[k] = std::max(chi[k], centroid[order[i]][k]);
+    }
+  }
+  Node& self = nodes_[node];
+  std::copy(lo, lo + 3, self.lo);
+  std::copy(hi, hi + 3, self.hi);
+  {
+    Vec3 normal = Vec3::Zero();
+    for (int i = begin; i < end; ++i) {
+      const auto& t = corners_[order[i]];
+      normal += (t[1] - t[0]).cross(t[2] - t[0]);
+    }
+    normal = normal.norm() > 0 ? Vec3(normal.normalized()) : Vec3::UnitZ();
+    const Vec3 centre(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]));
+    double slab_min = std::numeric_limits<double>::infinity();
+    double slab_max = -slab_min, radius2 = 0;
+    for (int i = begin; i < end; ++i) {
+      for (const Vec3& v : corners_[order[i]]) {
+        const double s = normal.dot(v);
+        slab_min = std::min(slab_min, s);
+        slab_max = std::max(slab_max, s);
+        const Vec3 w = v - centre;
+        radius2 = std::max(radius2, (w - normal.dot(w) * normal).squaredNorm());
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      self.normal[k] = normal[k];
+      self.centre[k] = centre[k];
+    }
+    self.slab_min = slab_min;
+    self.slab_max = slab_max;
+    self.radius = std::sqrt(radius2);
+  }
+  if (end - begin <= kLeafSize) {
+    self.first = begin;
+    self.count = end - begin;
+    return;
+  }
+  // Binned surface-area heuristic: the split plane (among kBins - 1 per axis) that minimises
+  // the children's box areas weighted by their triangle counts; the median when all centroids
+  // fall in one bin.
+  constexpr int kBins = 16;
+  struct Bin {
+    double lo[3], hi[3];
+    int count;
+  };
+  auto empty_bin = [] {
+    Bin b{};
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::numeric_limits<double>::infinity();
+      b.hi[k] = -std::numeric_limits<double>::infinity();
+    }
+    return b;
+  };
+  auto merge = [](Bin& into, const Bin& b) {
+    for (int k = 0; k < 3; ++k) {
+      into.lo[k] = std::min(into.lo[k], b.lo[k]);
+      into.hi[k] = std::max(into.hi[k], b.hi[k]);
+    }
+    into.count += b.count;
+  };
+  auto area = [](const Bin& b) {
+    if (b.count == 0) return 0.0;
+    const double x = b.hi[0] - b.lo[0], y = b.hi[1] - b.lo[1], z = b.hi[2] - b.lo[2];
+    return x * y + y * z + z * x;
+  };
+  auto bin_of = [&](int face, int axis) {
+    const double extent = chi[axis] - clo[axis];
+    const int b = static_cast<int>(kBins * (centroid[face][axis] - clo[axis]) / extent);
+    return std::clamp(b, 0, kBins - 1);
+  };
+  double best_cost = std::numeric_limits<double>::infinity();
+  int best_axis = -1, best_split = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(chi[axis] > clo[axis])) continue;
+    Bin bins[kBins];
+    for (Bin& b : bins) b = empty_bin();
+    for (int i = begin; i < end; ++i) {
+      Bin& b = bins[bin_of(order[i], axis)];
+      const auto& box = boxes_of_faces[order[i]];
+      for (int k = 0; k < 3; ++k) {
+        b.lo[k] = std::min(b.lo[k], box[k]);
+        b.hi[k] = std::max(b.hi[k], box[3 + k]);
+      }
+      ++b.count;
+    }
+    double right_area[kBins];
+    int right_count[kBins];
+    Bin right = empty_bin();
+    for (int b = kBins - 1; b > 0; --b) {
+      merge(right, bins[b]);
+      right_area[b] = area(right);
+      right_count[b] = right.count;
+    }
+    Bin left = empty_bin();
+    for (int split = 1; split < kBins; ++split) {
+      merge(left, bins[split - 1]);
+      if (left.count == 0 || right_count[split] == 0) continue;
+      const double cost = area(left) * left.count + right_area[split] * right_count[split];
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = axis;
+        best_split = split;
+      }
+    }
+  }
+  int middle;
+  // From depth kMaxSahDepth on only median splits, so that the depth (and the query stack) stays
+  // below kMaxSahDepth + log2(triangles) whatever the input.
+  if (best_axis >= 0 && depth < kMaxSahDepth) {
+    middle = static_cast<int>(
+        std::stable_partition(order.begin() + begin, order.begin() + end,
+                              [&](int face) { return bin_of(face, best_axis) < best_split; }) -
+        order.begin());
+  } else {
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+    middle = begin + (end - begin) / 2;
+    // Ties by face index, so that the hierarchy does not depend on the standard library.
+    std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
+                     [&](int a, int b) {
+                       return centroid[a][axis] < centroid[b][axis] ||
+                              (centroid[a][axis] == centroid[b][axis] && a < b);
+                     });
+  }
+  const int left = static_cast<int>(nodes_.size());
+  nodes_[node].first = left;
+  nodes_[node].count = 0;
+  nodes_.push_back({});
+  nodes_.push_back({});
+  build(left, begin, middle, depth + 1, centroid, order, boxes_of_faces);
+  build(left + 1, middle, end, depth + 1, centroid, order, boxes_of_faces);
+}
+
+TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q) const {
+  return nearest(q, -1);
+}
+
+TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
+  Nearest best;
+  best.squared_distance = std::numeric_limits<double>::infinity();
+  if (nodes_.empty()) return best;
+  int best_slot = -1;
+  auto visit = [&](int slot) {
+    const auto& t = corners_[slot];
+    const Vec3 c = closest_on_triangle(q, t[0], t[1], t[2]);
+    const double d2 = (c - q).squaredNorm();
+    if (d2 < best.squared_distance) {
+      best.point = c;
+      best.squared_distance = d2;
+      best_slot = slot;
+    }
+  };
+  const double qx = q.x(), qy = q.y(), qz = q.z();
+  auto box_d2 = [&](const Node& node) {
+    const double gx = std::max({node.lo[0] - qx, qx - node.hi[0], 0.0});
+    const double gy = std::max({node.lo[1] - qy, qy - node.hi[1], 0.0});
+    const double gz = std::max({node.lo[2] - qz, qz - node.hi[2], 0.0});
+    return gx * gx + gy * gy + gz * gz;
+  };
+  // The larger of the box and the puck distances (the puck only when the box does not prune),
+  // shrunk by a relative 1e-12 so that rounding never prunes a nearer triangle.
+  auto bound = [&](const Node& node) {
+    const double box = box_d2(node);
+    if (!(box < best.squared_distance)) return box;
+    const double s = node.normal[0] * qx + node.normal[1] * qy + node.normal[2] * qz;
+    const double axial = std::max({node.slab_min - s, s - node.slab_max, 0.0});
+    const double vx = qx - node.centre[0], vy = qy - node.centre[1], vz = qz - node.centre[2];
+    const double a = node.normal[0] * vx + node.normal[1] * vy + node.normal[2] * vz;
+    const double wx = vx - a * node.normal[0], wy = vy - a * node.normal[1],
+                 wz = vz - a * node.normal[2];
+    const double lateral = std::max(std::sqrt(wx * wx + wy * wy + wz * wz) - node.radius, 0.0);
+    return std::max(box, (1 - 1e-12) * (axial * axial + lateral * lateral));
+  };
+  if (hint >= 0 && hint < static_cast<int>(slot_of_triangle_.size()))
+    visit(slot_of_triangle_[hint]);
+  // Depth-first, nearer child first; a box is skipped once it is no nearer than the best.
+  struct Entry {
+    int node;
+    double d2;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  stack[top++] = {0, bound(nodes_[0])};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (!(e.d2 < best.squared_distance)) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count > 0) {
+      for (int slot = node.first; slot < node.first + node.count; ++slot) visit(slot);
+      continue;
+    }
+    const int left = node.first;
+    const double dl = bound(nodes_[left]);
+    const double dr = bound(nodes_[left + 1]);
+    // The nearer child goes on top of the stack.
+    if (dl <= dr) {
+      if (dr < best.squared_distance) stack[top++] = {left + 1, dr};
+      if (dl < best.squared_distance) stack[top++] = {left, dl};
+    } else {
+      if (dl < best.squared_distance) stack[top++] = {left, dl};
+      if (dr < best.squared_distance) stack[top++] = {left + 1, dr};
+    }
+  }
+  best.triangle = best_slot >= 0 ? triangle_index_[best_slot] : -1;
+  return best;
+}
+
+}  // namespace cagebench

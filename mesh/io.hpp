@@ -1,0 +1,35 @@
+#pragma once
+// Reading and writing surface meshes.
+
+#include "cagebench/geometry/types.hpp"
+
+#include <cstddef>
+#include <string>
+
+namespace cagebench {
+
+// The largest mesh read_mesh accepts; larger files are refused with an InputError.
+constexpr std::size_t kMaxMeshFaces = 20'000'000;
+
+// What read_mesh saw besides the mesh itself.
+struct MeshReadInfo {
+  std::string format;               // "off", "obj", "stl", "ply", "gltf", "dae", ...
+  std::size_t polygons_split = 0;   // faces with more than three corners, fanned into triangles
+  std::size_t welded_vertices = 0;  // corners merged (identical positions; not for OFF)
+};
+
+// Reads OBJ, STL (ASCII and binary), PLY, OFF, glTF/GLB or COLLADA into one triangle mesh (all
+// meshes of a scene file, node transforms applied). Throws InputError with one line naming the
+// file and what is wrong: missing, unknown format, unreadable, empty, NaN/Inf coordinates,
+// face indices out of range, or more than kMaxMeshFaces faces.
+SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info = nullptr);
+
+// Writes the mesh as OFF, OBJ or STL (binary), chosen by the file's extension. The file appears
+// complete or not at all (written to a temporary file, then renamed). Throws InputError for an
+// unknown extension or an unwritable folder.
+void write_mesh(const std::string& path, const SurfaceMesh& mesh);
+
+// Throws InputError unless every coordinate is finite and every face index names a vertex.
+void validate_mesh(const SurfaceMesh& mesh, const std::string& what);
+
+}  // namespace cagebench

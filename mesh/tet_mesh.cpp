@@ -1,0 +1,198 @@
+#include "cagebench/mesh/tet_mesh.hpp"
+
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/geometry/surface_distance.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/mesh/check.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polyhedral_mesh_domain_3.h>
+#include <CGAL/Random.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/make_mesh_3.h>
+
+#include <iomanip>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+namespace cagebench {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using Domain = CGAL::Polyhedral_mesh_domain_3<CgalMesh, Kernel>;
+using Triangulation = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation>;
+using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
+
+CgalMesh to_cgal(const SurfaceMesh& surface) {
+  CgalMesh mesh;
+  std::vector<CgalMesh::Vertex_index> index;
+  index.reserve(surface.vertices.size());
+  for (const Vec3& p : surface.vertices) index.push_back(mesh.add_vertex({p.x(), p.y(), p.z()}));
+  for (const auto& f : surface.faces) {
+    if (mesh.add_face(index[f[0]], index[f[1]], index[f[2]]) == CgalMesh::null_face())
+      throw InputError("tetrahedralize: the surface is not a manifold triangle mesh");
+  }
+  return mesh;
+}
+
+// Splits the surface into its vertex-connected components (each with its own vertex numbering).
+std::vector<SurfaceMesh> components(const SurfaceMesh& surface) {
+  std::vector<int> parent(surface.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& f : surface.faces) {
+    parent[find(f[1])] = find(f[0]);
+    parent[find(f[2])] = find(f[0]);
+  }
+  std::map<int, int> component_of_root;
+  std::vector<SurfaceMesh> parts;
+  std::vector<int> local(surface.vertices.size(), -1);
+  for (const auto& f : surface.faces) {
+    const int root = find(f[0]);
+    auto [it, inserted] = component_of_root.emplace(root, static_cast<int>(parts.size()));
+    if (inserted) parts.emplace_back();
+    SurfaceMesh& part = parts[it->second];
+    std::array<int, 3> face{};
+    for (int k = 0; k < 3; ++k) {
+      if (local[f[k]] < 0) {
+        local[f[k]] = static_cast<int>(part.vertices.size());
+        part.vertices.push_back(surface.vertices[f[k]]);
+      }
+      face[k] = local[f[k]];
+    }
+    part.faces.push_back(face);
+  }
+  return parts;
+}
+
+// True when some component lies inside another one (a cavity or a nested shell).
+bool nested(const std::vector<SurfaceMesh>& parts) {
+  std::vector<Box> boxes;
+  for (const SurfaceMesh& part : parts) boxes.push_back(bounding_box(part));
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    for (std::size_t j = 0; j < parts.size(); ++j) {
+      if (i == j) continue;
+      const Vec3& p = parts[i].vertices.front();
+      if ((p.array() < boxes[j].min.array()).any() || (p.array() > boxes[j].max.array()).any())
+        continue;
+      if (SurfaceDistance(parts[j]).contains(p)) return true;
+    }
+  }
+  return false;
+}
+
+// Meshes one domain bounded by `surface` (all its components at once).
+TetMesh mesh_domain(const SurfaceMesh& surface, double cell_size, double facet_distance,
+                    unsigned int seed) {
+  // Mesh_3 draws from CGAL's default generator and the domain's own one: seed both.
+  CGAL::get_default_random() = CGAL::Random(seed);
+  CGAL::Random domain_random(seed);
+  const CgalMesh cgal_surface = to_cgal(surface);
+  Domain domain(cgal_surface, &domain_random);
+
+  namespace params = CGAL::parameters;
+  const Criteria criteria(params::facet_angle = 25, params::facet_size = cell_size,
+                          params::facet_distance = facet_distance,
+                          params::cell_radius_edge_ratio = 3, params::cell_size = cell_size);
+  const Complex complex =
+      CGAL::make_mesh_3<Complex>(domain, criteria, params::no_perturb(), params::no_exude());
+
+  TetMesh result;
+  std::unordered_map<Triangulation::Vertex_handle, int, CGAL::Handle_hash_function> index;
+  auto vertex_index = [&](Triangulation::Vertex_handle v) {
+    auto [it, inserted] = index.emplace(v, static_cast<int>(result.vertices.size()));
+    if (inserted) {
+      const auto& p = v->point().point();
+      result.vertices.emplace_back(p.x(), p.y(), p.z());
+      result.on_boundary.push_back(v->in_dimension() < 3 ? 1 : 0);
+    }
+    return it->second;
+  };
+  for (auto c = complex.cells_in_complex_begin(); c != complex.cells_in_complex_end(); ++c) {
+    result.tets.push_back({vertex_index(c->vertex(0)), vertex_index(c->vertex(1)),
+                           vertex_index(c->vertex(2)), vertex_index(c->vertex(3))});
+  }
+  // Facet s of cell c has vertices (s+1, s+2, s+3) mod 4; the order is flipped as in CGAL's
+  // facets_in_complex_3_to_triangle_soup so that the normal points out of the solid.
+  for (auto f = complex.facets_in_complex_begin(); f != complex.facets_in_complex_end(); ++f) {
+    const auto cell = f->first;
+    const int s = f->second;
+    std::array<int, 3> face{};
+    for (int i = 1; i < 4; ++i) face[i - 1] = vertex_index(cell->vertex((s + i) & 3));
+    if (complex.is_in_complex(cell) == (s % 2 == 1)) std::swap(face[0], face[1]);
+    result.boundary_faces.push_back(face);
+  }
+  return result;
+}
+
+}  // namespace
+
+double default_cell_size(const SurfaceMesh& surface) {
+  return bounding_box(surface).diagonal() / 70.0;
+}
+
+TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options) {
+  if (surface.faces.empty()) throw InputError("tetrahedralize: the surface has no faces");
+  const double cell_size = options.cell_size > 0 ? options.cell_size : default_cell_size(surface);
+  if (!(cell_size > 0)) throw InputError("tetrahedralize: the cell size must be positive");
+  const double facet_distance =
+      options.facet_distance > 0 ? options.facet_distance : cell_size / 8.0;
+
+  // Mesh_3 seeds its surface from rays through the whole domain and can miss a small separate
+  // component: separate components that do not nest are meshed one by one.
+  const std::vector<SurfaceMesh> parts = components(surface);
+  TetMesh result;
+  if (parts.size() <= 1 || nested(parts)) {
+    result = mesh_domain(surface, cell_size, facet_distance, options.seed);
+  } else {
+    for (const SurfaceMesh& part : parts) {
+      const TetMesh piece = mesh_domain(part, cell_size, facet_distance, options.seed);
+      const int offset = static_cast<int>(result.vertices.size());
+      result.vertices.insert(result.vertices.end(), piece.vertices.begin(), piece.vertices.end());
+      result.on_boundary.insert(result.on_boundary.end(), piece.on_boundary.begin(),
+                                piece.on_boundary.end());
+      for (const auto& t : piece.tets)
+        result.tets.push_back({t[0] + offset, t[1] + offset, t[2] + offset, t[3] + offset});
+      for (const auto& f : piece.boundary_faces)
+        result.boundary_faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+    }
+  }
+  if (result.tets.empty())
+    throw InputError("tetrahedralize: the mesher produced no tetrahedra (is the surface closed?)");
+  return result;
+}
+
+SurfaceMesh boundary_surface(const TetMesh& mesh) {
+  return SurfaceMesh{mesh.vertices, mesh.boundary_faces};
+}
+
+void write_tetgen(const TetMesh& mesh, const std::string& stem) {
+  std::ostringstream node;
+  node << std::setprecision(17);
+  node << mesh.vertices.size() << " 3 0 1\n";
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3& p = mesh.vertices[i];
+    node << i << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << ' '
+         << (i < mesh.on_boundary.size() && mesh.on_boundary[i] ? 1 : 0) << '\n';
+  }
+  std::ostringstream ele;
+  ele << mesh.tets.size() << " 4 0\n";
+  for (std::size_t i = 0; i < mesh.tets.size(); ++i) {
+    const auto& t = mesh.tets[i];
+    ele << i << ' ' << t[0] << ' ' << t[1] << ' ' << t[2] << ' ' << t[3] << '\n';
+  }
+  write_file_atomic(stem + ".node", node.str());
+  write_file_atomic(stem + ".ele", ele.str());
+}
+
+}  // namespace cagebench

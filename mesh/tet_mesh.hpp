@@ -1,0 +1,51 @@
+#pragma once
+// Tetrahedral meshes of closed surfaces (CGAL Mesh_3 behind a plain interface).
+
+#include "cagebench/geometry/types.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+// A tetrahedral mesh of a solid: vertex positions, tetrahedra as vertex index quadruples, a flag
+// per vertex that is 1 when the vertex lies on the solid's surface, and the boundary triangles
+// (counter-clockwise seen from outside).
+struct TetMesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 4>> tets;
+  std::vector<char> on_boundary;
+  std::vector<std::array<int, 3>> boundary_faces;
+};
+
+// The boundary of the tet mesh as a surface mesh (all mesh vertices kept, so indices agree).
+SurfaceMesh boundary_surface(const TetMesh& mesh);
+
+struct TetOptions {
+  // Upper bound on the circumradius of the tetrahedra and on the surface facets' size (units of
+  // the mesh). 0: default_cell_size of the surface.
+  double cell_size = 0;
+  // Upper bound on the distance between a surface facet and the input surface. 0: cell_size / 8.
+  double facet_distance = 0;
+  // Seed of CGAL's random generators, so that the same input gives the same mesh.
+  unsigned int seed = 0;
+};
+
+// The default cell size: 1/70 of the bounding box diagonal, which resolves parts down to about a
+// tenth of the object's size (the libcgal-demo bear gives about 13k vertices).
+double default_cell_size(const SurfaceMesh& surface);
+
+// Tetrahedralises the solid bounded by `surface` (closed, outward, not self-intersecting; check
+// with require_solid_surface first) with CGAL Mesh_3: interior vertices, boundary vertices on the
+// surface, boundary facets within facet_distance of it. Separate components that do not nest are
+// meshed one at a time (the mesher might miss a small one otherwise). Deterministic for the same
+// input and options. Throws InputError for an empty surface or a non-positive cell size, and when
+// the mesher produces no tetrahedra.
+TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options = {});
+
+// Writes the mesh in TetGen's format: `stem`.node (index, x, y, z, boundary marker) and
+// `stem`.ele (index, four vertex indices), both 0-based. Each file appears complete or not at all.
+void write_tetgen(const TetMesh& mesh, const std::string& stem);
+
+}  // namespace cagebench
