@@ -2,15 +2,15 @@
 // OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
 // with the caging tools held fixed, and the same trials with the tools opened (a control).
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -219,10 +219,6 @@ int print_replay(const Options& o, const EscapeSetup& setup) {
   return kExitOk;
 }
 
-// Exit code when the synthesis produced no configuration to test (no feature, or no attempt
-// reached the verifier): the input was fine, there is nothing to shake.
-constexpr int kExitNothingToTest = 3;
-
 std::string feature_text(const CagingFeature& f) {
   char buffer[160];
   const bool neck = f.kind == "neck";
@@ -278,7 +274,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
       std::printf("  nothing to test: %s\n", synthesis.features.empty()
                                                  ? "no neck and no double fork found"
                                                  : "no attempt reached the verifier");
-    return kExitNothingToTest;
+    return kExitNoResult;
   }
   const TetData tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);

@@ -1,12 +1,12 @@
 // `cagebench synth`: a gripper configuration that cages a scene's object, certified.
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -19,9 +19,6 @@
 
 namespace cagebench::cli {
 namespace {
-
-// Exit code when every attempt failed: the input was fine, no certified cage was found.
-constexpr int kExitNotCaged = 3;
 
 std::string vec_text(const Vec3& p) {
   std::ostringstream s;
@@ -120,7 +117,7 @@ const CommandRegistration registration{Command{
         } else {
           print_text(object.name, model, s);
         }
-        return s.synthesis.result.caged ? kExitOk : kExitNotCaged;
+        return s.synthesis.result.caged ? kExitOk : kExitNoResult;
       };
     }}};
 

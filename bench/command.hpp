@@ -10,10 +10,16 @@
 
 namespace cagebench::cli {
 
-// Exit codes of every subcommand.
+// Exit codes of every subcommand (kExitCodesHelp says them in --help).
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+// The input was fine, but the command found no result of the kind it promises (synth: no
+// certified cage; escape: no configuration to shake).
+constexpr int kExitNoResult = 3;
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 ok, 1 internal error, 2 bad input, 3 no result (synth: no certified cage; "
+    "escape: no configuration to test).";
 
 // A subcommand: `setup` adds its options to `app` and returns the function that runs it (called
 // after parsing; returns the exit code).

@@ -1,12 +1,13 @@
 // cagebench: finds, proves and tests caging grasps of 3D objects.
 
-#include "cagebench/bench/command.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <string>
 
 namespace cagebench::cli {
 std::vector<Command>& registry() {
@@ -19,8 +20,8 @@ int main(int argc, char** argv) {
   using namespace cagebench::cli;
   CLI::App app{
       "cagebench: finds necks and double forks of 3D objects, builds and certifies caging "
-      "loops, synthesises PR2 gripper cages in Bullet and tests them.\n"
-      "Exit codes: 0 ok, 1 internal error, 2 bad input."};
+      "loops, synthesises PR2 gripper cages in Bullet and tests them.\n" +
+      std::string(kExitCodesHelp)};
   app.set_version_flag("--version", std::string("cagebench ") + CAGEBENCH_VERSION);
   app.require_subcommand(1);
   auto commands = registry();
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, std::function<int()>> runners;
   for (auto& command : commands) {
     CLI::App* sub = app.add_subcommand(command.name, command.description);
-    sub->footer("Exit codes: 0 ok, 1 internal error, 2 bad input.");
+    sub->footer(kExitCodesHelp);
     runners[sub] = command.setup(*sub);
   }
   try {

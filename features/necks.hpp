@@ -35,7 +35,7 @@ struct SuperlevelFiltration {
 
 // The 0-dimensional persistence of the superlevel filtration of `value` on the vertex-edge graph of
 // the tetrahedra (lower-star filtration of -value): vertices enter in decreasing value (ties by
-// index), an edge enters with its lower end. One union-find pass (path compression, union by
+// index), an edge enters with its lower end. One union-find pass (path halving, union by
 // rank); at a merge the younger component (later birth) dies (elder rule). Pairs whose birth
 // equals their death are left out. Requires value.size() == vertex_count.
 SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,

@@ -29,7 +29,8 @@ foreach(src ${CAGEBENCH_TESTS})
     PROPERTIES ENVIRONMENT "CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 
-# `cmake --install` gives a package that another project finds and links (cagebench::sim).
+# `cmake --install` gives a package that another project finds and links: cagebench::core reads
+# a mesh, cagebench::sim synthesises a certified cage.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cube.off
   "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n")
 add_test(NAME install_consumer

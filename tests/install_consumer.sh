@@ -10,4 +10,4 @@ cmake -S "$source_dir/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$wor
 cmake --build "$work/build" >/dev/null
 out=$("$work/build/consumer" "$mesh")
 echo "consumer: $out"
-[[ "$out" == "12 solid" ]]
+[[ "$out" == "12 solid caged" ]]
