@@ -29,6 +29,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Warnings for the project's own code only.
 add_library(cagebench_warnings INTERFACE)
 target_compile_options(cagebench_warnings INTERFACE -Wall -Wextra)
+# Executables that reuse a library's precompiled header are compiled as position-independent
+# code like the library (GCC refuses a precompiled header made with other -fpic/-fpie settings).
+add_library(cagebench_pch_compatible INTERFACE)
+target_compile_options(cagebench_pch_compatible INTERFACE -fPIC)
 
 # Every header is included as "cagebench/FOLDER/FILE.hpp", in the source tree as when
 # installed: the build tree's include/cagebench is a link to the source folder.

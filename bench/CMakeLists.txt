@@ -6,13 +6,19 @@ file(GLOB CAGEBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cm
 add_library(cagebench_app STATIC ${CAGEBENCH_APP_SOURCES})
 target_link_libraries(cagebench_app PUBLIC cagebench_core cagebench_robots cagebench_sim
   cagebench_render nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE cagebench_warnings TBB::tbb CGAL::CGAL assimp::assimp)
+  PRIVATE cagebench_warnings TBB::tbb)
 target_compile_definitions(cagebench_app PRIVATE CAGEBENCH_VERSION="${PROJECT_VERSION}")
+# The headers almost every file of the program includes, parsed once (the CLI, the JSON library,
+# Eigen); the executable and the benchmarks reuse the same precompiled header.
+target_precompile_headers(cagebench_app PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
+  <Eigen/Geometry> <functional> <map> <memory> <optional> <string> <vector>)
 
 add_executable(cagebench main.cpp ${CAGEBENCH_CLI_SOURCES})
-target_link_libraries(cagebench PRIVATE cagebench_app cagebench_warnings TBB::tbb)
+target_link_libraries(cagebench PRIVATE cagebench_app cagebench_warnings cagebench_pch_compatible
+  TBB::tbb)
 target_compile_definitions(cagebench PRIVATE CAGEBENCH_VERSION="${PROJECT_VERSION}"
   CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(cagebench REUSE_FROM cagebench_app)
 set_target_properties(cagebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS cagebench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -23,8 +29,9 @@ if(CAGEBENCH_BUILD_BENCHMARKS)
   foreach(src ${CAGEBENCH_BENCHES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE cagebench_app cagebench_warnings benchmark::benchmark
-      TBB::tbb)
+    target_link_libraries(${name} PRIVATE cagebench_app cagebench_warnings
+      cagebench_pch_compatible benchmark::benchmark TBB::tbb)
     target_compile_definitions(${name} PRIVATE CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_precompile_headers(${name} REUSE_FROM cagebench_app)
   endforeach()
 endif()

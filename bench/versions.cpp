@@ -1,7 +1,8 @@
 #include "cagebench/bench/versions.hpp"
 
+#include "cagebench/mesh/reader_version.hpp"
+
 #include <CGAL/version.h>
-#include <assimp/version.h>
 #include <oneapi/tbb/version.h>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -15,8 +16,7 @@ std::map<std::string, std::string> core_library_versions() {
       {"CGAL", CGAL_VERSION_STR},
       {"Eigen",
        n(EIGEN_WORLD_VERSION) + "." + n(EIGEN_MAJOR_VERSION) + "." + n(EIGEN_MINOR_VERSION)},
-      {"assimp",
-       n(aiGetVersionMajor()) + "." + n(aiGetVersionMinor()) + "." + n(aiGetVersionPatch())},
+      {"assimp", assimp_version()},
       {"TBB", TBB_VERSION_STRING},
       {"nlohmann_json", n(NLOHMANN_JSON_VERSION_MAJOR) + "." + n(NLOHMANN_JSON_VERSION_MINOR) +
                             "." + n(NLOHMANN_JSON_VERSION_PATCH)},

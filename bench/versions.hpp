@@ -1,5 +1,5 @@
 #pragma once
-// Versions of cagebench and the libraries cage_core is built with, for result files.
+// Versions of cagebench and the libraries it is built with, for result files.
 
 #include <map>
 #include <string>

@@ -13,6 +13,19 @@ set(test_necks_distance_LIBS cagebench_features CGAL::CGAL)
 set(test_sim_world_LIBS cagebench_sim)
 set(test_suite_LIBS cagebench_base)
 
+# Tests whose fixtures compute a shared reference once (SetUpTestSuite) run as one process, so
+# that the reference is computed once and not once per test.
+set(one_process_tests test_suite test_certificate test_forks)
+
+# GoogleTest, GoogleMock, the JSON library and Eigen, parsed once for every test.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/precompiled.cpp "")
+add_library(cagebench_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled.cpp)
+target_link_libraries(cagebench_test_pch PRIVATE cagebench_geometry cagebench_warnings
+  cagebench_pch_compatible GTest::gtest GTest::gmock)
+target_precompile_headers(cagebench_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h>
+  <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry> <filesystem> <functional> <map> <memory>
+  <optional> <string> <vector>)
+
 file(GLOB CAGEBENCH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${CAGEBENCH_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -20,13 +33,19 @@ foreach(src ${CAGEBENCH_TESTS})
     set(${name}_LIBS cagebench_app)
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE ${${name}_LIBS} cagebench_warnings GTest::gtest_main
-    GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${${name}_LIBS} cagebench_warnings
+    cagebench_pch_compatible GTest::gtest_main GTest::gmock)
+  target_precompile_headers(${name} REUSE_FROM cagebench_test_pch)
   target_compile_definitions(${name} PRIVATE CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAGEBENCH_BINARY="$<TARGET_FILE:cagebench>")
   add_dependencies(${name} cagebench)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(name IN_LIST one_process_tests)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
 endforeach()
 
 # `cmake --install` gives a package that another project finds and links: cagebench::core reads
