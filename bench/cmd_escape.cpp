@@ -2,15 +2,18 @@
 // OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
 // with the caging tools held fixed, and the same trials with the tools opened (a control).
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/base/json_read.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -24,31 +27,19 @@ namespace {
 // Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
 // [hx,hy,hz], "rotation": [[row], [row], [row]] (optional, identity)} in metres, world space.
 // This is the "boxes" list `cagebench gripper --json` prints.
-std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& j, const std::string& what) {
-  const nlohmann::json& list = j.is_object() && j.contains("boxes") ? j.at("boxes") : j;
-  if (!list.is_array()) throw InputError(what + ": expected a list of boxes or {\"boxes\": [...]}");
+std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& document, const std::string& file) {
+  const JsonField root(document, file);
+  const JsonField list = root.has("boxes") ? root.member("boxes") : root;
+  if (!list.is_array()) list.fail("expected a list of boxes or {\"boxes\": [...]}");
   std::vector<ObstacleBox> boxes;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = what + ": boxes[" + std::to_string(i) + "]";
-    const nlohmann::json& b = list[i];
-    if (!b.is_object() || !b.contains("center") || !b.contains("half_extents"))
-      throw InputError(where + " needs \"center\" and \"half_extents\"");
+  for (const JsonField& b : list.elements()) {
     ObstacleBox box;
-    box.center = vec3_from_json(b.at("center"), where + ".center");
-    box.half_extents = vec3_from_json(b.at("half_extents"), where + ".half_extents");
-    if (box.half_extents.minCoeff() <= 0)
-      throw InputError(where + ".half_extents: expected positive numbers");
-    if (b.contains("rotation")) {
-      const nlohmann::json& r = b.at("rotation");
-      if (!r.is_array() || r.size() != 3)
-        throw InputError(where + ".rotation: expected three rows of three numbers");
-      for (int row = 0; row < 3; ++row)
-        box.rotation.row(row) = vec3_from_json(r[row], where + ".rotation").transpose();
-      const Eigen::Matrix3d err =
-          box.rotation * box.rotation.transpose() - Eigen::Matrix3d::Identity();
-      if (err.norm() > 1e-6 || box.rotation.determinant() < 0)
-        throw InputError(where + ".rotation: not a rotation matrix");
-    }
+    box.center = read_vec3(b.member("center"));
+    const JsonField half_extents = b.member("half_extents");
+    box.half_extents = read_vec3(half_extents);
+    if (box.half_extents.minCoeff() <= 0) half_extents.fail("expected positive numbers");
+    if (const auto rotation = b.optional_member("rotation"))
+      box.rotation = read_rotation_rows(*rotation);
     boxes.push_back(box);
   }
   return boxes;
@@ -56,35 +47,23 @@ std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& j, const std::str
 
 // Gripper poses: a list, or {"grippers": [...]}; each {"palm": {"position": [x,y,z], "rotation":
 // [[row], [row], [row]]}, "phi": finger angle} (rotation optional, identity).
-std::vector<GripperPose> poses_from_json(const nlohmann::json& j, const GripperModel& model,
-                                         const std::string& what) {
-  const nlohmann::json& list = j.is_object() && j.contains("grippers") ? j.at("grippers") : j;
-  if (!list.is_array() || list.empty())
-    throw InputError(what + ": expected a list of gripper poses or {\"grippers\": [...]}");
+std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
+                                         const std::string& file) {
+  const JsonField root(document, file);
+  const JsonField list = root.has("grippers") ? root.member("grippers") : root;
+  if (!list.is_array() || list.require_array() == 0)
+    list.fail("expected a list of gripper poses or {\"grippers\": [...]}");
   std::vector<GripperPose> poses;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = what + ": grippers[" + std::to_string(i) + "]";
-    const nlohmann::json& g = list[i];
-    if (!g.is_object() || !g.contains("palm") || !g.contains("phi") || !g.at("phi").is_number() ||
-        !g.at("palm").is_object() || !g.at("palm").contains("position"))
-      throw InputError(where + " needs \"palm\": {\"position\", \"rotation\"} and \"phi\"");
+  for (const JsonField& g : list.elements()) {
     GripperPose pose;
-    pose.phi = g.at("phi").get<double>();
+    const JsonField phi = g.member("phi");
+    pose.phi = phi.number();
     if (pose.phi < model.phi_min || pose.phi > model.phi_max)
-      throw InputError(where + ".phi: outside the finger range of " + model.name);
-    const nlohmann::json& palm = g.at("palm");
-    pose.palm.translation() = vec3_from_json(palm.at("position"), where + ".palm.position");
-    if (palm.contains("rotation")) {
-      const nlohmann::json& r = palm.at("rotation");
-      if (!r.is_array() || r.size() != 3)
-        throw InputError(where + ".palm.rotation: expected three rows of three numbers");
-      Eigen::Matrix3d m;
-      for (int row = 0; row < 3; ++row)
-        m.row(row) = vec3_from_json(r[row], where + ".palm.rotation").transpose();
-      if ((m * m.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || m.determinant() < 0)
-        throw InputError(where + ".palm.rotation: not a rotation matrix");
-      pose.palm.linear() = m;
-    }
+      phi.fail("outside the finger range of " + model.name);
+    const JsonField palm = g.member("palm");
+    pose.palm.translation() = read_vec3(palm.member("position"));
+    if (const auto rotation = palm.optional_member("rotation"))
+      pose.palm.linear() = read_rotation_rows(*rotation);
     poses.push_back(pose);
   }
   return poses;

@@ -1,12 +1,13 @@
 // `cagebench render MESH|SCENE --out FILE.png`: an off-screen image of an object with the
 // necks, double forks and loops read from files, or (--grippers) with a synthesised cage.
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
-#include "cagebench/bench/pipeline.hpp"
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/pipeline.hpp"
 #include "cagebench/render/render.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,10 +1,11 @@
 // `cagebench verify`: certifies that a loop cages an object around a neck or a double fork.
 
+#include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/command.hpp"
+#include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/certificate/certificate.hpp"
-#include "cagebench/base/error.hpp"
-#include "cagebench/bench/feature_json.hpp"
 #include "cagebench/certificate/loop.hpp"
 
 #include <nlohmann/json.hpp>

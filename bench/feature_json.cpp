@@ -1,9 +1,13 @@
 #include "cagebench/bench/feature_json.hpp"
 
-#include "cagebench/base/json_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_read.hpp"
+#include "cagebench/geometry/json_points.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <optional>
 
 namespace cagebench {
 
@@ -63,114 +67,72 @@ json to_json(const Loop& loop) {
   return {{"tools", tools}, {"gaps", gaps}, {"gap", longest}};
 }
 
-Vec3 vec3_from_json(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) throw InputError(what + ": expected a point [x, y, z]");
-  Vec3 p;
-  for (int k = 0; k < 3; ++k) {
-    if (!j[k].is_number()) throw InputError(what + ": expected a point [x, y, z] of numbers");
-    p[k] = j[k].get<double>();
-    if (!std::isfinite(p[k])) throw InputError(what + ": coordinate is not finite");
-  }
-  return p;
-}
-
-Polyline polyline_from_json(const json& j, const std::string& what) {
-  if (!j.is_array()) throw InputError(what + ": expected a list of points");
-  Polyline points;
-  for (std::size_t i = 0; i < j.size(); ++i)
-    points.push_back(vec3_from_json(j[i], what + "[" + std::to_string(i) + "]"));
-  return points;
-}
-
 namespace {
 
-// The entry `index` of report[list_key] when `j` is a report, else `j` itself.
-const json& select(const json& j, const char* list_key, const char* own_key, std::string& what,
-                   std::size_t index) {
-  if (!j.is_object()) throw InputError(what + ": expected a JSON object");
-  if (j.contains(own_key)) return j;
-  if (!j.contains(list_key) || !j[list_key].is_array())
-    throw InputError(what + ": expected '" + own_key + "' or a list '" + list_key + "'");
-  const json& list = j[list_key];
-  if (index >= list.size())
-    throw InputError(what + ": " + list_key + " has " + std::to_string(list.size()) +
-                     " entries, no entry " + std::to_string(index));
-  what += std::string(": ") + list_key + "[" + std::to_string(index) + "]";
-  return list[index];
-}
-
-double number(const json& j, const char* key, const std::string& what) {
-  if (!j.contains(key) || !j[key].is_number())
-    throw InputError(what + "." + key + ": expected a number");
-  return j[key].get<double>();
+// The entry `index` of the report's list `list_key` when `root` has no key `own_key`, else `root`.
+JsonField select(const JsonField& root, const std::string& list_key, const std::string& own_key,
+                 std::size_t index) {
+  root.require_object();
+  if (root.has(own_key)) return root;
+  if (!root.has(list_key)) root.fail("expected \"" + own_key + "\" or a list \"" + list_key + "\"");
+  const JsonField list = root.member(list_key);
+  const std::size_t size = list.require_array();
+  if (index >= size)
+    list.fail("has " + std::to_string(size) + " entries, no entry " + std::to_string(index));
+  return list.element(index);
 }
 
 }  // namespace
 
 Neck neck_from_json(const json& root, const std::string& file, std::size_t index) {
-  std::string what = file;
-  const json& j = select(root, "necks", "path", what, index);
+  const JsonField j = select(JsonField(root, file), "necks", "path", index);
+  j.require_object();
   Neck neck;
-  neck.path = polyline_from_json(j["path"], what + ".path");
-  if (neck.path.size() < 2) throw InputError(what + ".path: needs at least two points");
-  neck.d = number(j, "d", what);
-  neck.epsilon = number(j, "epsilon", what);
-  if (j.contains("persistence") && j["persistence"].is_number())
-    neck.persistence = j["persistence"].get<double>();
+  neck.path = read_polyline(j.member("path"), 2);
+  neck.d = j.member("d").number();
+  neck.epsilon = j.member("epsilon").number();
+  if (const auto persistence = j.optional_member("persistence"))
+    neck.persistence = persistence->number();
   return neck;
 }
 
 DoubleFork fork_from_json(const json& root, const std::string& file, std::size_t index) {
-  std::string what = file;
-  const json& j = select(root, "forks", "p", what, index);
+  const JsonField j = select(JsonField(root, file), "forks", "p", index);
+  j.require_object();
   DoubleFork fork;
-  fork.p = polyline_from_json(j["p"], what + ".p");
-  if (!j.contains("p_prime")) throw InputError(what + ".p_prime: missing");
-  fork.p_prime = polyline_from_json(j["p_prime"], what + ".p_prime");
-  if (fork.p.size() < 2 || fork.p_prime.size() < 2)
-    throw InputError(what + ": p and p_prime need at least two points each");
-  fork.d = number(j, "d", what);
-  if (j.contains("epsilon") && j["epsilon"].is_number()) fork.epsilon = j["epsilon"].get<double>();
-  if (j.contains("central")) fork.central = polyline_from_json(j["central"], what + ".central");
+  fork.p = read_polyline(j.member("p"), 2);
+  fork.p_prime = read_polyline(j.member("p_prime"), 2);
+  fork.d = j.member("d").number();
+  if (const auto epsilon = j.optional_member("epsilon")) fork.epsilon = epsilon->number();
+  if (const auto central = j.optional_member("central")) fork.central = read_polyline(*central);
   return fork;
 }
 
 Loop loop_from_json(const json& root, const std::string& file, std::size_t index) {
-  std::string what = file;
-  if (!root.is_object()) throw InputError(what + ": expected a JSON object");
-  const json* j = &root;
-  if (!root.contains("tools") && !root.contains("points")) {
-    if (!root.contains("loops") || !root["loops"].is_array())
-      throw InputError(what + ": expected 'tools', 'points' or a list 'loops'");
-    if (index >= root["loops"].size())
-      throw InputError(what + ": loops has " + std::to_string(root["loops"].size()) +
-                       " entries, no entry " + std::to_string(index));
-    what += ": loops[" + std::to_string(index) + "]";
-    j = &root["loops"][index];
-    if (j->contains("loop")) j = &(*j)["loop"];
+  const JsonField top(root, file);
+  top.require_object();
+  std::optional<JsonField> j;
+  if (top.has("tools") || top.has("points")) {
+    j = top;
+  } else {
+    if (!top.has("loops")) top.fail("expected \"tools\", \"points\" or a list \"loops\"");
+    j = select(top, "loops", "tools", index);
+    if (j->has("loop")) j = j->member("loop");
   }
+  j->require_object();
   Loop loop;
-  if (j->contains("tools")) {
-    const json& tools = (*j)["tools"];
-    if (!tools.is_array() || tools.empty())
-      throw InputError(what + ".tools: expected a non-empty list of point lists");
-    for (std::size_t i = 0; i < tools.size(); ++i) {
-      loop.tools.push_back(
-          polyline_from_json(tools[i], what + ".tools[" + std::to_string(i) + "]"));
-      if (loop.tools.back().empty())
-        throw InputError(what + ".tools[" + std::to_string(i) + "]: empty tool curve");
-    }
-  } else if (j->contains("points")) {
-    Polyline points = polyline_from_json((*j)["points"], what + ".points");
-    if (points.size() < 3) throw InputError(what + ".points: a loop needs at least three points");
+  if (const auto tools = j->optional_member("tools")) {
+    for (const JsonField& tool : tools->elements(true))
+      loop.tools.push_back(read_polyline(tool, 1));
+  } else if (const auto points_field = j->optional_member("points")) {
+    Polyline points = read_polyline(*points_field, 3);
     if ((points.front() - points.back()).norm() > 0) points.push_back(points.front());
     loop.tools.push_back(std::move(points));
   } else {
-    throw InputError(what + ": expected 'tools' or 'points'");
+    j->fail("expected \"tools\" or \"points\"");
   }
   return loop;
 }
-
 
 json to_json(const Certificate& c) {
   using nlohmann::json;

@@ -2,13 +2,12 @@
 // JSON forms of the values that commands print and read back: necks, double forks, loops.
 // Points are [x, y, z] arrays in metres.
 
-#include "cagebench/base/json_file.hpp"
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/synthesis.hpp"
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <string>
 
@@ -29,14 +28,12 @@ nlohmann::json to_json(const DoubleFork& fork);
 nlohmann::json to_json(const Loop& loop);
 
 // Readers accept the object itself, or a command's report holding a list ("necks", "forks",
-// "loops") from which entry `index` is taken. They throw InputError naming `what` and the field
-// that is wrong.
-Vec3 vec3_from_json(const nlohmann::json& j, const std::string& what);
-Polyline polyline_from_json(const nlohmann::json& j, const std::string& what);
-Neck neck_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
-DoubleFork fork_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
-Loop loop_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
-
+// "loops") from which entry `index` is taken. They throw InputError "FILE: FIELD: problem"
+// (base/json_read.hpp), `file` being the file the document was read from, e.g.
+// "necks.json: necks[0].path: missing".
+Neck neck_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
+DoubleFork fork_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
+Loop loop_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
 
 // Every number of the certificate (keys documented in docs/cli.md, section verify).
 nlohmann::json to_json(const Certificate& certificate);

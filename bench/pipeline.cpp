@@ -1,12 +1,14 @@
 #include "cagebench/bench/pipeline.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
-#include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/render/render.hpp"
+#include "cagebench/sim/escape.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>

@@ -1,12 +1,16 @@
 #include "cagebench/bench/suite.hpp"
 
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/base/json_read.hpp"
+#include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/pipeline.hpp"
 #include "cagebench/bench/progress.hpp"
 #include "cagebench/bench/table.hpp"
-#include "cagebench/base/atomic_file.hpp"
-#include "cagebench/base/error.hpp"
-#include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/versions.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
@@ -243,10 +247,13 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
     std::sort(files.begin(), files.end());
     for (const auto& file : files) {
       json scene = read_json_file(file.string());
-      if (!scene.value("complete", false)) continue;
-      if (suite_name.empty()) suite_name = scene.value("suite", "");
-      std::pair<std::size_t, std::string> key{scene.value("index", std::size_t(0)),
-                                              scene.value("scene", "")};
+      const JsonField f(scene, file.string());
+      if (!f.member("complete").boolean()) continue;
+      if (suite_name.empty()) suite_name = f.member("suite").string();
+      std::pair<std::size_t, std::string> key{
+          static_cast<std::size_t>(f.member("index").integer_in(0, 1 << 30)),
+          f.member("scene").string()};
+      if (const auto error = f.optional_member("error")) error->string();
       by_scene[key] = std::move(scene);
     }
   }
@@ -310,16 +317,34 @@ void walk(const json& a, const json& b, const std::string& path, std::ostringstr
   }
 }
 
+// A scene of a results.json: its name and its numbers.
+struct NamedScene {
+  std::string name;
+  const json* result;
+};
+
+// The scenes of a results.json ({"scenes": [{"scene": NAME, ...}, ...]}); InputError for a file
+// of another shape.
+std::vector<NamedScene> result_scenes(const JsonField& results) {
+  std::vector<NamedScene> scenes;
+  for (const JsonField& scene : results.member("scenes").elements())
+    scenes.push_back({scene.member("scene").string(), &scene.value()});
+  return scenes;
+}
+
 }  // namespace
 
 std::string compare_results(const std::string& old_dir, const std::string& new_dir) {
-  const json old_results = read_json_file(old_dir + "/results.json");
-  const json new_results = read_json_file(new_dir + "/results.json");
+  const std::string old_file = old_dir + "/results.json", new_file = new_dir + "/results.json";
+  const json old_results = read_json_file(old_file);
+  const json new_results = read_json_file(new_file);
+  const std::vector<NamedScene> old_list = result_scenes(JsonField(old_results, old_file));
+  const std::vector<NamedScene> new_list = result_scenes(JsonField(new_results, new_file));
   std::map<std::string, const json*> old_scenes;
-  for (const json& s : old_results["scenes"]) old_scenes[s.value("scene", "")] = &s;
+  for (const auto& [name, s] : old_list) old_scenes[name] = s;
   std::ostringstream out;
-  for (const json& s : new_results["scenes"]) {
-    const std::string name = s.value("scene", "");
+  for (const auto& [name, scene] : new_list) {
+    const json& s = *scene;
     auto it = old_scenes.find(name);
     if (it == old_scenes.end()) {
       out << name << ": new scene\n";

@@ -5,7 +5,7 @@
 
 #include "cagebench/bench/scene.hpp"
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <functional>
 #include <map>

@@ -1,5 +1,7 @@
 #include "cagebench/bench/table.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>

@@ -1,7 +1,7 @@
 #pragma once
 // Result tables written as CSV and Markdown, with numbers formatted the same way every run.
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <string>
 #include <vector>

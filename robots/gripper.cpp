@@ -2,6 +2,8 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
+#include "cagebench/base/json_read.hpp"
+#include "cagebench/geometry/json_points.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -20,52 +22,12 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& where, const std::string& message) {
-  throw InputError(where + ": " + message);
-}
-
-const json& field(const json& j, const std::string& key, const std::string& where) {
-  if (!j.is_object()) fail(where, "expected an object");
-  auto it = j.find(key);
-  if (it == j.end()) fail(where + "." + key, "missing");
-  return *it;
-}
-
-std::string string_field(const json& j, const std::string& key, const std::string& where) {
-  const json& v = field(j, key, where);
-  if (!v.is_string() || v.get<std::string>().empty())
-    fail(where + "." + key, "expected a non-empty string");
-  return v.get<std::string>();
-}
-
-double number(const json& v, const std::string& where) {
-  if (!v.is_number()) fail(where, "expected a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) fail(where, "expected a finite number");
-  return x;
-}
-
-double number_field(const json& j, const std::string& key, const std::string& where) {
-  return number(field(j, key, where), where + "." + key);
-}
-
-Vec3 vec3(const json& v, const std::string& where) {
-  if (!v.is_array() || v.size() != 3) fail(where, "expected 3 numbers");
-  return {number(v[0], where + "[0]"), number(v[1], where + "[1]"), number(v[2], where + "[2]")};
-}
-
-const json& array_field(const json& j, const std::string& key, const std::string& where) {
-  const json& v = field(j, key, where);
-  if (!v.is_array()) fail(where + "." + key, "expected an array");
-  return v;
-}
-
 // URDF convention: R = Rz(yaw) * Ry(pitch) * Rx(roll).
-Eigen::Isometry3d frame_from_json(const json& j, const std::string& where) {
+Eigen::Isometry3d read_frame(const JsonField& f) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = vec3(field(j, "xyz", where), where + ".xyz");
-  if (j.contains("rpy")) {
-    const Vec3 rpy = vec3(j["rpy"], where + ".rpy");
+  t.translation() = read_vec3(f.member("xyz"));
+  if (const auto rpy_field = f.optional_member("rpy")) {
+    const Vec3 rpy = read_vec3(*rpy_field);
     t.linear() =
         (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
@@ -369,86 +331,86 @@ GripperModel load_gripper(const std::string& path) {
   return gripper_from_json(read_json_file(path), path);
 }
 
-GripperModel gripper_from_json(const json& j, const std::string& what) {
+GripperModel gripper_from_json(const json& document, const std::string& what) {
   GripperModel m;
-  const std::string& w = what;
-  if (j.is_object() && j.contains("format") && j["format"] != "cagebench-gripper-1")
-    fail(w + ".format", "expected \"cagebench-gripper-1\"");
-  m.name = string_field(j, "name", w);
-  m.base_link = string_field(j, "base_link", w);
+  const JsonField j(document, what);
+  if (const auto format = j.optional_member("format");
+      format && (!format->is_string() || format->string() != "cagebench-gripper-1"))
+    format->fail("expected \"cagebench-gripper-1\"");
+  m.name = j.member("name").non_empty_string();
+  const JsonField base_link = j.member("base_link");
+  m.base_link = base_link.non_empty_string();
 
-  const json& links = array_field(j, "links", w);
-  if (links.empty()) fail(w + ".links", "expected at least one link");
+  const JsonField links = j.member("links");
+  if (links.require_array() == 0) links.fail("expected at least one link");
   std::set<std::string> link_names;
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const std::string lw = w + ".links[" + std::to_string(i) + "]";
+  for (const JsonField& l : links.elements()) {
     GripperLink link;
-    link.name = string_field(links[i], "name", lw);
-    if (!link_names.insert(link.name).second) fail(lw + ".name", "duplicate link " + link.name);
-    const json& boxes = array_field(links[i], "boxes", lw);
+    const JsonField name = l.member("name");
+    link.name = name.non_empty_string();
+    if (!link_names.insert(link.name).second) name.fail("duplicate link " + link.name);
     std::set<std::string> box_names;
-    for (std::size_t k = 0; k < boxes.size(); ++k) {
-      const std::string bw = lw + ".boxes[" + std::to_string(k) + "]";
+    for (const JsonField& b : l.member("boxes").elements()) {
       BoxPart box;
-      box.name = string_field(boxes[k], "name", bw);
-      if (!box_names.insert(box.name).second) fail(bw + ".name", "duplicate box " + box.name);
-      box.center = vec3(field(boxes[k], "center", bw), bw + ".center");
-      box.half_extents = vec3(field(boxes[k], "half_extents", bw), bw + ".half_extents");
-      if (box.half_extents.minCoeff() <= 0) fail(bw + ".half_extents", "expected positive numbers");
+      const JsonField box_name = b.member("name");
+      box.name = box_name.non_empty_string();
+      if (!box_names.insert(box.name).second) box_name.fail("duplicate box " + box.name);
+      box.center = read_vec3(b.member("center"));
+      const JsonField half_extents = b.member("half_extents");
+      box.half_extents = read_vec3(half_extents);
+      if (box.half_extents.minCoeff() <= 0) half_extents.fail("expected positive numbers");
       link.boxes.push_back(box);
     }
     m.links.push_back(link);
   }
-  if (!link_names.count(m.base_link)) fail(w + ".base_link", "no link named " + m.base_link);
+  if (!link_names.count(m.base_link)) base_link.fail("no link named " + m.base_link);
 
-  m.finger_angle_joint = string_field(j, "finger_angle_joint", w);
-  const json& joints = array_field(j, "joints", w);
+  const JsonField finger_angle_joint = j.member("finger_angle_joint");
+  m.finger_angle_joint = finger_angle_joint.non_empty_string();
   std::vector<GripperJoint> unordered;
-  std::vector<std::string> mimics;
   std::set<std::string> children;
   bool found_driver = false;
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    const std::string jw = w + ".joints[" + std::to_string(i) + "]";
+  for (const JsonField& jf : j.member("joints").elements()) {
     GripperJoint joint;
-    joint.name = string_field(joints[i], "name", jw);
-    const std::string type = string_field(joints[i], "type", jw);
-    if (type != "revolute" && type != "fixed") fail(jw + ".type", "expected revolute or fixed");
-    joint.revolute = type == "revolute";
-    joint.parent = string_field(joints[i], "parent", jw);
-    joint.child = string_field(joints[i], "child", jw);
-    if (!link_names.count(joint.parent)) fail(jw + ".parent", "no link named " + joint.parent);
-    if (!link_names.count(joint.child)) fail(jw + ".child", "no link named " + joint.child);
+    joint.name = jf.member("name").non_empty_string();
+    const JsonField type = jf.member("type");
+    if (!type.is_string() || (type.string() != "revolute" && type.string() != "fixed"))
+      type.fail("expected revolute or fixed");
+    joint.revolute = type.string() == "revolute";
+    const JsonField parent = jf.member("parent");
+    const JsonField child = jf.member("child");
+    joint.parent = parent.non_empty_string();
+    joint.child = child.non_empty_string();
+    if (!link_names.count(joint.parent)) parent.fail("no link named " + joint.parent);
+    if (!link_names.count(joint.child)) child.fail("no link named " + joint.child);
     if (joint.child == m.base_link || !children.insert(joint.child).second)
-      fail(jw + ".child", "link " + joint.child + " has more than one parent");
-    joint.origin = frame_from_json(field(joints[i], "origin", jw), jw + ".origin");
-    std::string mimic_of;
+      child.fail("link " + joint.child + " has more than one parent");
+    joint.origin = read_frame(jf.member("origin"));
     if (joint.revolute) {
-      const Vec3 axis = vec3(field(joints[i], "axis", jw), jw + ".axis");
-      if (axis.norm() < 1e-9) fail(jw + ".axis", "expected a non-zero vector");
+      const JsonField axis_field = jf.member("axis");
+      const Vec3 axis = read_vec3(axis_field);
+      if (axis.norm() < 1e-9) axis_field.fail("expected a non-zero vector");
       joint.axis = axis.normalized();
       if (joint.name == m.finger_angle_joint) {
         found_driver = true;
-        const json& range = field(joints[i], "range", jw);
-        if (!range.is_array() || range.size() != 2) fail(jw + ".range", "expected [lower, upper]");
-        m.phi_min = number(range[0], jw + ".range[0]");
-        m.phi_max = number(range[1], jw + ".range[1]");
-        if (!(m.phi_min < m.phi_max)) fail(jw + ".range", "expected lower < upper");
+        const JsonField range = jf.member("range");
+        if (!range.is_array() || range.require_array() != 2) range.fail("expected [lower, upper]");
+        m.phi_min = range.element(0).number();
+        m.phi_max = range.element(1).number();
+        if (!(m.phi_min < m.phi_max)) range.fail("expected lower < upper");
       } else {
-        const json& mimic = field(joints[i], "mimic", jw);
-        mimic_of = string_field(mimic, "joint", jw + ".mimic");
-        if (mimic_of != m.finger_angle_joint)
-          fail(jw + ".mimic.joint", "expected the finger angle joint " + m.finger_angle_joint);
-        joint.multiplier = mimic.contains("multiplier")
-                               ? number(mimic["multiplier"], jw + ".mimic.multiplier")
-                               : 1.0;
-        joint.offset =
-            mimic.contains("offset") ? number(mimic["offset"], jw + ".mimic.offset") : 0.0;
+        const JsonField mimic = jf.member("mimic");
+        const JsonField mimic_joint = mimic.member("joint");
+        if (mimic_joint.non_empty_string() != m.finger_angle_joint)
+          mimic_joint.fail("expected the finger angle joint " + m.finger_angle_joint);
+        if (const auto multiplier = mimic.optional_member("multiplier"))
+          joint.multiplier = multiplier->number();
+        if (const auto offset = mimic.optional_member("offset")) joint.offset = offset->number();
       }
     }
     unordered.push_back(joint);
   }
-  if (!found_driver)
-    fail(w + ".finger_angle_joint", "no revolute joint named " + m.finger_angle_joint);
+  if (!found_driver) finger_angle_joint.fail("no revolute joint named " + m.finger_angle_joint);
   // Order the joints from the base outwards; every other link must be reached.
   std::set<std::string> placed = {m.base_link};
   while (m.joints.size() < unordered.size()) {
@@ -459,55 +421,51 @@ GripperModel gripper_from_json(const json& j, const std::string& what) {
         placed.insert(joint.child);
         progress = true;
       }
-    if (!progress) fail(w + ".joints", "the joints do not form a tree rooted at " + m.base_link);
+    if (!progress) j.fail_at("joints", "the joints do not form a tree rooted at " + m.base_link);
   }
   for (const std::string& name : link_names)
-    if (!placed.count(name)) fail(w + ".links", "link " + name + " is attached by no joint");
+    if (!placed.count(name)) links.fail("link " + name + " is attached by no joint");
 
-  const json& tool = field(j, "tool_frame", w);
-  if (string_field(tool, "parent", w + ".tool_frame") != m.base_link)
-    fail(w + ".tool_frame.parent", "expected the base link " + m.base_link);
-  m.tool_frame = frame_from_json(tool, w + ".tool_frame");
+  const JsonField tool = j.member("tool_frame");
+  const JsonField tool_parent = tool.member("parent");
+  if (tool_parent.non_empty_string() != m.base_link)
+    tool_parent.fail("expected the base link " + m.base_link);
+  m.tool_frame = read_frame(tool);
 
-  const json& g = field(j, "gap_function", w);
-  const std::string gw = w + ".gap_function";
-  m.gap.r = number_field(g, "r", gw);
-  m.gap.theta0 = number_field(g, "theta0", gw);
-  m.gap.t0 = number_field(g, "t0", gw);
-  m.gap.usable_max = number_field(g, "usable_max", gw);
-  if (m.gap.r <= 0) fail(gw + ".r", "expected a positive number");
+  const JsonField g = j.member("gap_function");
+  m.gap.r = g.member("r").positive();
+  m.gap.theta0 = g.member("theta0").number();
+  m.gap.t0 = g.member("t0").number();
+  m.gap.usable_max = g.member("usable_max").number();
 
-  const json& loop = field(j, "caging_loop", w);
-  const json& corners = array_field(loop, "pad_corners", w + ".caging_loop");
-  if (corners.size() != 2) fail(w + ".caging_loop.pad_corners", "expected 2 corners");
+  const JsonField loop = j.member("caging_loop");
+  const JsonField corners = loop.member("pad_corners");
+  if (corners.require_array() != 2) corners.fail("expected 2 corners");
   for (std::size_t i = 0; i < 2; ++i) {
-    const std::string cw = w + ".caging_loop.pad_corners[" + std::to_string(i) + "]";
+    const JsonField cf = corners.element(i);
     BoxCorner c;
-    c.link = string_field(corners[i], "link", cw);
-    c.box = string_field(corners[i], "box", cw);
-    if (!find_box(m, c.link, c.box)) fail(cw, "no box " + c.box + " in link " + c.link);
-    const json& signs = field(corners[i], "corner", cw);
-    if (!signs.is_array() || signs.size() != 2) fail(cw + ".corner", "expected [sx, sy]");
-    c.sx = number(signs[0], cw + ".corner[0]");
-    c.sy = number(signs[1], cw + ".corner[1]");
+    c.link = cf.member("link").non_empty_string();
+    c.box = cf.member("box").non_empty_string();
+    if (!find_box(m, c.link, c.box)) cf.fail("no box " + c.box + " in link " + c.link);
+    const JsonField signs = cf.member("corner");
+    if (!signs.is_array() || signs.require_array() != 2) signs.fail("expected [sx, sy]");
+    c.sx = signs.element(0).number();
+    c.sy = signs.element(1).number();
     if (std::abs(std::abs(c.sx) - 1) > 0 || std::abs(std::abs(c.sy) - 1) > 0)
-      fail(cw + ".corner", "expected signs -1 or 1");
+      signs.fail("expected signs -1 or 1");
     m.pad_corners[i] = c;
   }
 
-  if (j.contains("ignore_self_collision")) {
-    const json& pairs = j["ignore_self_collision"];
-    if (!pairs.is_array()) fail(w + ".ignore_self_collision", "expected an array of link pairs");
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      const std::string pw = w + ".ignore_self_collision[" + std::to_string(i) + "]";
-      if (!pairs[i].is_array() || pairs[i].size() != 2 || !pairs[i][0].is_string() ||
-          !pairs[i][1].is_string())
-        fail(pw, "expected [link, link]");
-      for (int k = 0; k < 2; ++k)
-        if (!link_names.count(pairs[i][k].get<std::string>()))
-          fail(pw, "no link named " + pairs[i][k].get<std::string>());
-      m.ignored_self_pairs.emplace_back(pairs[i][0].get<std::string>(),
-                                        pairs[i][1].get<std::string>());
+  if (const auto pairs = j.optional_member("ignore_self_collision")) {
+    if (!pairs->is_array()) pairs->fail("expected an array of link pairs");
+    for (const JsonField& pair : pairs->elements()) {
+      if (!pair.is_array() || pair.require_array() != 2 || !pair.element(0).is_string() ||
+          !pair.element(1).is_string())
+        pair.fail("expected [link, link]");
+      const std::string a = pair.element(0).string(), b = pair.element(1).string();
+      for (const std::string& name : {a, b})
+        if (!link_names.count(name)) pair.fail("no link named " + name);
+      m.ignored_self_pairs.emplace_back(a, b);
     }
   }
 
@@ -517,8 +475,8 @@ GripperModel gripper_from_json(const json& j, const std::string& what) {
     for (std::size_t i = 0; i < m.joints.size(); ++i) {
       const Eigen::Matrix3d r = frames.at(m.joints[i].child).linear();
       if (std::abs(std::abs(r(2, 2)) - 1) > 1e-9)
-        fail(w + ".joints." + m.joints[i].name,
-             "every joint must turn about the palm's z axis (planar gripper)");
+        j.fail_at("joints." + m.joints[i].name,
+                  "every joint must turn about the palm's z axis (planar gripper)");
     }
   }
   m.thinnest_box = std::numeric_limits<double>::infinity();
@@ -530,7 +488,7 @@ GripperModel gripper_from_json(const json& j, const std::string& what) {
     try {
       tool_curve_palm(m, phi);
     } catch (const std::runtime_error& e) {
-      fail(w + ".caging_loop", std::string(e.what()) + " at phi = " + std::to_string(phi));
+      loop.fail(std::string(e.what()) + " at phi = " + std::to_string(phi));
     }
   }
   return m;
@@ -636,7 +594,8 @@ json pose_to_json(const GripperModel& model, const GripperPose& pose) {
   const Eigen::Quaterniond q(r);
   json rows = json::array();
   for (int i = 0; i < 3; ++i) rows.push_back({r(i, 0), r(i, 1), r(i, 2)});
-  return {{"position", {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
+  return {{"position",
+           {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
           {"rotation", rows},
           {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
           {"phi", pose.phi},
@@ -644,27 +603,17 @@ json pose_to_json(const GripperModel& model, const GripperPose& pose) {
 }
 
 GripperPose pose_from_json(const json& j, const std::string& what) {
+  return read_gripper_pose(JsonField(j, what));
+}
+
+GripperPose read_gripper_pose(const JsonField& f) {
   GripperPose pose;
-  pose.palm.translation() = vec3(field(j, "position", what), what + ".position");
-  if (j.contains("rotation")) {
-    const json& rows = j["rotation"];
-    if (!rows.is_array() || rows.size() != 3) fail(what + ".rotation", "expected 3 rows");
-    Eigen::Matrix3d r;
-    for (int i = 0; i < 3; ++i)
-      r.row(i) = vec3(rows[i], what + ".rotation[" + std::to_string(i) + "]").transpose();
-    if ((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0)
-      fail(what + ".rotation", "expected a rotation matrix");
-    pose.palm.linear() = r;
-  } else {
-    const json& q = field(j, "quaternion", what);
-    if (!q.is_array() || q.size() != 4) fail(what + ".quaternion", "expected [w, x, y, z]");
-    Eigen::Quaterniond quat(
-        number(q[0], what + ".quaternion[0]"), number(q[1], what + ".quaternion[1]"),
-        number(q[2], what + ".quaternion[2]"), number(q[3], what + ".quaternion[3]"));
-    if (quat.norm() < 1e-9) fail(what + ".quaternion", "expected a non-zero quaternion");
-    pose.palm.linear() = quat.normalized().toRotationMatrix();
-  }
-  pose.phi = number_field(j, "phi", what);
+  pose.palm.translation() = read_vec3(f.member("position"));
+  if (const auto rows = f.optional_member("rotation"))
+    pose.palm.linear() = read_rotation_rows(*rows);
+  else
+    pose.palm.linear() = read_quaternion(f.member("quaternion")).toRotationMatrix();
+  pose.phi = f.member("phi").number();
   return pose;
 }
 

@@ -18,6 +18,8 @@
 
 namespace cagebench {
 
+class JsonField;  // base/json_read.hpp
+
 // One box of a link: centre and half extents along the link frame's axes.
 struct BoxPart {
   std::string name;
@@ -94,11 +96,11 @@ struct LinkBox {
 // variable is set, else robots/pr2_gripper.json of the source tree, else the installed copy.
 std::string default_gripper_path();
 
-// Reads and validates a gripper description. Throws InputError naming the file and the field
-// that is missing or wrong (e.g. "joints[1].axis: expected 3 numbers").
+// Reads and validates a gripper description. Throws InputError "FILE: FIELD: problem" naming the
+// field that is missing or wrong (e.g. "gripper.json: joints[1].axis: expected 3 numbers").
 GripperModel load_gripper(const std::string& path);
 
-// Same from parsed JSON; `what` prefixes error messages.
+// Same from parsed JSON; `what` (the file name) begins error messages.
 GripperModel gripper_from_json(const nlohmann::json& j, const std::string& what);
 
 // The pose of every link relative to the palm at finger angle phi (clamped to the range).
@@ -141,7 +143,10 @@ Loop caging_loop(const GripperModel& model, const GripperPose& pose);
 nlohmann::json pose_to_json(const GripperModel& model, const GripperPose& pose);
 
 // Reads "position", "rotation" (3 rows, orthonormal within 1e-6) or else "quaternion" (w, x, y,
-// z; normalised), and "phi". Throws InputError naming `what` and the field.
+// z; normalised), and "phi". Throws InputError "FILE: FIELD: problem" (base/json_read.hpp).
+GripperPose read_gripper_pose(const JsonField& field);
+
+// read_gripper_pose of the document `j`; `what` (a file name) begins error messages.
 GripperPose pose_from_json(const nlohmann::json& j, const std::string& what);
 
 // One augmented loop through two grippers: tool A, gap to tool B, tool B, gap back to A. Each

@@ -1,15 +1,17 @@
 // Certificates on the procedural dumbbell (R = 0.05, r = 0.015), whose neck is known exactly:
 // the bar's axis from ball centre to ball centre, d = R, epsilon = r.
 
-#include "cagebench/certificate/certificate.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
-#include "cagebench/geometry/linking.hpp"
+#include "cagebench/certificate/certificate.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/geometry/linking.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -94,8 +96,8 @@ TEST(Certificate, DumbbellIsAValidSolidWithTheExpectedBallCentres) {
 }
 
 TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
   EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_EQ(c.theorem, "Theorem 2");
   EXPECT_TRUE(c.reasons.empty());
@@ -154,8 +156,8 @@ TEST(Certificate, ReachBoundOfANearlyFlatLoopIsAsTightAsTheFlatOne) {
 }
 
 TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), bar_neck());
   EXPECT_NEAR(c.diam_S, 0.06, 1e-9);
   EXPECT_GT(c.diam_S, c.d);
   EXPECT_NEAR(c.rho, 0.03, 1e-4);
@@ -166,8 +168,8 @@ TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
 }
 
 TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "reach"));
@@ -176,8 +178,8 @@ TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
 }
 
 TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_EQ(c.paths[0].lk, 0);
   EXPECT_FALSE(c.penetrates);
@@ -186,8 +188,8 @@ TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
 }
 
 TEST(Certificate, CircleCuttingTheObjectIsUndecidedForPenetration) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
   EXPECT_EQ(c.verdict, "undecided");
   EXPECT_TRUE(c.penetrates);
   EXPECT_EQ(c.clearance, 0);
@@ -273,7 +275,8 @@ TEST(Certificate, EndPointInsideTheHullIsUndecided) {
   // A solid loop around the lower ball whose hull contains the ball centre: a zig-zag in z.
   Polyline zigzag = circle(dumbbell().low, 0.08, 32);
   for (std::size_t i = 0; i < zigzag.size(); ++i) zigzag[i].z() += (i % 2 ? 0.01 : -0.01);
-  const Certificate c = cagebench::verify_neck(queries(), cagebench::plain_loop(zigzag), bar_neck());
+  const Certificate c =
+      cagebench::verify_neck(queries(), cagebench::plain_loop(zigzag), bar_neck());
   EXPECT_EQ(c.hull_dimension, 3);
   EXPECT_FALSE(c.ends_outside_S);
   EXPECT_EQ(c.verdict, "undecided");
@@ -407,8 +410,8 @@ TEST(Certificate, ALoopWithAnEmptyToolCurveIsRefusedAsBadInput) {
 }
 
 TEST(Certificate, JsonHoldsEveryNumber) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
   const nlohmann::json j = cagebench::to_json(c);
   for (const char* key : {"verdict", "theorem", "reasons", "lk", "diam_S", "rho", "d", "epsilon",
                           "gap", "gap_reach", "clearance", "ends_outside_S", "paths"})
@@ -437,7 +440,8 @@ TEST(VerifyCommand, PrintsTheCertificateAsJsonAndRefusesBadInput) {
   const std::string mesh = temp_path("dumbbell.off"), loop = temp_path("loop.json");
   const std::string necks = temp_path("necks.json"), out = temp_path("out.json");
   cagebench::write_mesh(mesh, dumbbell().mesh);
-  std::ofstream(loop) << cagebench::to_json(cagebench::plain_loop(circle(bar_centre(), 0.03))).dump();
+  std::ofstream(loop)
+      << cagebench::to_json(cagebench::plain_loop(circle(bar_centre(), 0.03))).dump();
   std::ofstream(necks) << nlohmann::json{{"necks", {cagebench::to_json(bar_neck())}}}.dump();
   ASSERT_EQ(run("verify --mesh " + mesh + " --loop " + loop + " --neck " + necks + " --json", out),
             0);

@@ -10,6 +10,8 @@
 #include "cagebench/tests/cli_runner.hpp"
 #include "cagebench/tests/escape_fixture.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -211,7 +213,8 @@ TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
   for (Vec3& p : loop.tools[0]) p.z() = 0.15;
   write_text(dir + "/loop.json", to_json(loop).dump());
   const std::string common = cagebench::testing::shell_quote(dir + "/dumbbell.off") + " --loop " +
-                             cagebench::testing::shell_quote(dir + "/loop.json") + " --cell-size 0.02";
+                             cagebench::testing::shell_quote(dir + "/loop.json") +
+                             " --cell-size 0.02";
   const auto run = cagebench::testing::run_cagebench(
       "escape " + common + " --boxes " + cagebench::testing::shell_quote(dir + "/ring.json") +
       " --open-boxes " + cagebench::testing::shell_quote(dir + "/open.json") +
@@ -224,8 +227,8 @@ TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
 
   write_text(dir + "/bad.json",
              R"({"boxes": [{"center": [0, 0, 0], "half_extents": [0.1, -1, 0.1]}]})");
-  const auto bad = cagebench::testing::run_cagebench("escape " + common + " --boxes " +
-                                                cagebench::testing::shell_quote(dir + "/bad.json"));
+  const auto bad = cagebench::testing::run_cagebench(
+      "escape " + common + " --boxes " + cagebench::testing::shell_quote(dir + "/bad.json"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("half_extents"), std::string::npos) << bad.err;
 }

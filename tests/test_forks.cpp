@@ -2,13 +2,14 @@
 // reports is checked against Definition 12 by an independent brute-force checker, and the
 // largest d is compared with a brute-force enumeration of all leaf quadruples.
 
-#include "cagebench/mesh/packaged.hpp"
-#include "cagebench/features/double_fork.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/feature_json.hpp"
-#include "cagebench/mesh/io.hpp"
-#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/features/double_fork.hpp"
 #include "cagebench/features/skeleton.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/mesh/procedural.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -2,6 +2,7 @@
 // box geometry, and load errors that name the wrong field.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/robots/gripper.hpp"
@@ -46,7 +47,8 @@ TEST(Gripper, GapMatchesTheTransmissionTable) {
       {0.0, 0.0}, {0.1, 0.0178}, {0.3, 0.0531}, {0.5, 0.0858}, {0.548, 0.0931}};
   for (const auto& [phi, expected] : table) {
     EXPECT_NEAR(cagebench::gap(pr2(), phi), expected, 1e-3) << "phi " << phi;
-    EXPECT_NEAR(cagebench::phi_for_gap(pr2(), cagebench::gap(pr2(), phi)), phi, 1e-9) << "phi " << phi;
+    EXPECT_NEAR(cagebench::phi_for_gap(pr2(), cagebench::gap(pr2(), phi)), phi, 1e-9)
+        << "phi " << phi;
   }
   EXPECT_DOUBLE_EQ(pr2().phi_min, 0.0);
   EXPECT_DOUBLE_EQ(pr2().phi_max, 0.548);
@@ -177,13 +179,15 @@ TEST(Gripper, PoseJsonRoundTrips) {
   EXPECT_EQ(back.phi, 0.2);
   nlohmann::json q = j;
   q.erase("rotation");
-  EXPECT_LT((cagebench::pose_from_json(q, "pose").palm.matrix() - pose.palm.matrix()).norm(), 1e-12);
+  EXPECT_LT((cagebench::pose_from_json(q, "pose").palm.matrix() - pose.palm.matrix()).norm(),
+            1e-12);
   q["quaternion"] = {1, 0};
   try {
     cagebench::pose_from_json(q, "pose");
     ADD_FAILURE() << "no error";
   } catch (const cagebench::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("pose.quaternion"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pose: quaternion: expected 4 numbers"), std::string::npos)
+        << e.what();
   }
   nlohmann::json skew = j;
   skew["rotation"][0] = {2, 0, 0};
@@ -227,7 +231,8 @@ TEST(Gripper, TwoHandLoopJoinsCrossingPadsWithoutGap) {
 class GripperJsonErrors : public ::testing::Test {
  protected:
   nlohmann::json base() {
-    return cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+    return cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) +
+                                     "/robots/pr2_gripper.json");
   }
   std::string error_of(const nlohmann::json& j) {
     const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_gripper";

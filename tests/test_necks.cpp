@@ -1,15 +1,17 @@
 // Neck detection: tetrahedralisation, distance field, the superlevel filtration against GUDHI, and
 // the necks of objects whose narrow parts are known analytically.
 
-#include "cagebench/mesh/packaged.hpp"
-#include "cagebench/features/distance_field.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/features/distance_field.hpp"
+#include "cagebench/features/necks.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 #include <gudhi/Persistent_cohomology.h>
@@ -423,6 +425,29 @@ TEST(NecksCommand, JsonReportReadsBackAsANeck) {
   EXPECT_GT(j.at("tet_vertices").get<int>(), j.at("surface_vertices").get<int>());
   EXPECT_TRUE(j.at("timing_ms").contains("distance_field"));
   EXPECT_EQ(j.at("necks")[0].at("ends").size(), 2u);
+}
+
+// A neck file of the wrong shape is an InputError naming the file and the field.
+TEST(NeckFiles, MistakesNameTheField) {
+  auto error_of = [](const char* text) {
+    try {
+      neck_from_json(nlohmann::json::parse(text), "necks.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of(R"({"necks": [5]})"), "necks.json: necks[0]: expected an object");
+  EXPECT_EQ(error_of(R"({"necks": [{}]})"), "necks.json: necks[0].path: missing");
+  EXPECT_EQ(error_of(R"({"necks": []})"), "necks.json: necks: has 0 entries, no entry 0");
+  EXPECT_EQ(error_of(R"({"necks": 5})"), "necks.json: necks: expected an array");
+  EXPECT_EQ(error_of(R"([1])"), "necks.json: expected an object");
+  EXPECT_EQ(error_of(R"({"path": [[0, 0, 0], [1, 0, 0]], "d": "wide", "epsilon": 0})"),
+            "necks.json: d: expected a number");
+  EXPECT_EQ(error_of(R"({"path": [[0, 0, 0], [1, 0]], "d": 1, "epsilon": 0})"),
+            "necks.json: path[1]: expected 3 numbers");
+  EXPECT_EQ(error_of(R"({"path": [[0, 0, 0]], "d": 1, "epsilon": 0})"),
+            "necks.json: path: expected at least 2 points");
 }
 
 TEST(NecksCommand, OpenMeshIsBadInput) {

@@ -2,10 +2,10 @@
 // field path; the object mesh comes out in metres, scaled and posed.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
-#include "cagebench/bench/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -255,9 +255,19 @@ TEST(SceneFiles, MistakesNameTheExactField) {
        "object.scale: expected a positive number"},
       {R"({"object": {"recipe": "dumbbell", "scale": "big"}})",
        "object.scale: expected a positive number"},
+      {R"({"object": {"recipe": "dumbbell", "scale": "x"}})",
+       "object.scale: expected a positive number"},
+      {R"({"object": {"recipe": "dumbbell", "scale": 1e400}})",
+       "not valid JSON (number overflow parsing '1e400')"},
+      {R"({"object": {"recipe": "dumbbell", "pose": {"translation": [0, 0, -1e400]}}})",
+       "not valid JSON (number overflow parsing '-1e400')"},
+      {R"({"object": {"recipe": "dumbbell"}, "seed": 18446744073709551615})",
+       "seed: expected an integer below 2^63"},
+      {R"({"object": {"recipe": "dumbbell", "resolution": 2.5}})",
+       "object.resolution: expected an integer"},
       {R"({"object": {"recipe": "dumbbell", "scal": 1}})", "object.scal: unknown key"},
       {R"({"objct": {"recipe": "dumbbell"}})", "objct: unknown key"},
-      {R"({"name": "x"})", "missing key \"object\""},
+      {R"({"name": "x"})", "object: missing"},
       {R"({"object": {"recipe": "teapot"}})", "object.recipe: expected one of"},
       {R"({"object": {"recipe": "dumbbell", "params": {"Q": 1}}})",
        "object.params.Q: unknown parameter of recipe dumbbell"},
@@ -274,15 +284,15 @@ TEST(SceneFiles, MistakesNameTheExactField) {
        "object.params: only for a \"recipe\" object"},
       {R"({"object": {"recipe": "dumbbell", "align": "top"}})", "object.align: expected one of"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"translation": [1, 2]}}})",
-       "object.pose.translation: expected an array of 3 numbers"},
+       "object.pose.translation: expected 3 numbers"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"translation": [1, 2, "z"]}}})",
        "object.pose.translation[2]: expected a number"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"rotation": {"axis": [0, 0, 0], "degrees": 5}}}})",
        "object.pose.rotation.axis: expected a non-zero vector"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"rotation": {"axis": [0, 0, 1]}}}})",
-       "object.pose.rotation: missing key \"degrees\""},
+       "object.pose.rotation.degrees: missing"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"rotation": {"quaternion": [1, 0, 0]}}}})",
-       "object.pose.rotation.quaternion: expected an array of 4 numbers"},
+       "object.pose.rotation.quaternion: expected 4 numbers"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"rotation": {"angle": 3}}}})",
        "object.pose.rotation.angle: unknown key"},
       {R"({"object": {"recipe": "dumbbell"}, "grippers": []})",
@@ -301,7 +311,7 @@ TEST(SceneFiles, MistakesNameTheExactField) {
       {R"({"object": {"recipe": "dumbbell"}, "seed": -1})",
        "seed: expected a non-negative integer"},
       {R"({"object": {"recipe": "dumbbell", "wrap": {"offset": 0.001}}})",
-       "object.wrap: missing key \"alpha\""},
+       "object.wrap.alpha: missing"},
       {R"({"object": {"recipe": "dumbbell", "wrap": {"alpha": -1}}})",
        "object.wrap.alpha: expected a positive number"},
       {R"([1, 2])", "expected an object"},
@@ -325,7 +335,7 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
       {R"({"scenes": ["missing.json"]})", "scenes[0]: file not found"},
       {R"({"scenes": [3]})", "scenes[0]: expected a scene file name or an inline scene object"},
       {R"({"scenes": []})", "scenes: expected a non-empty array"},
-      {R"({"stages": ["features"]})", "missing key \"scenes\""},
+      {R"({"stages": ["features"]})", "scenes: missing"},
       {R"({"scenes": ["ok.json"], "stages": ["features", "dance"]})", "stages[1]: expected one of"},
       {R"({"scenes": ["ok.json"], "stages": ["loops", "loops"]})",
        "stages[1]: \"loops\" listed twice"},

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -144,16 +145,24 @@ TEST_F(Suite, CompareAndBadInput) {
   EXPECT_EQ(run_cagebench("suite " + kSuite + " --out " + *root_ + "/x --shard 3/2").exit_code, 2);
   EXPECT_EQ(run_cagebench("suite missing.suite.json --out " + *root_ + "/x").exit_code, 2);
   EXPECT_EQ(run_cagebench("table " + *root_ + "/nothing-here").exit_code, 2);
+  // A results.json of the wrong shape: exit 2 with one line naming the file and the field.
+  fs::create_directories(*root_ + "/empty");
+  cagebench::write_file_atomic(*root_ + "/empty/results.json", "{}");
+  const auto empty = run_cagebench("table --compare " + *root_ + "/empty " + *root_ + "/a");
+  EXPECT_EQ(empty.exit_code, 2) << empty.err;
+  EXPECT_EQ(std::count(empty.err.begin(), empty.err.end(), '\n'), 1) << empty.err;
+  EXPECT_NE(empty.err.find(*root_ + "/empty/results.json: scenes: missing"), std::string::npos)
+      << empty.err;
   // Stage options are checked: a scene name the suite does not have, an unknown method.
   const std::string scenes = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/";
   const std::string bad = *root_ + "/bad.suite.json";
   cagebench::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
-                                   "\"synthesis\": {\"scenes\": [\"queen\"]}}");
+                                        "\"synthesis\": {\"scenes\": [\"queen\"]}}");
   auto r2 = run_cagebench("suite " + bad + " --out " + *root_ + "/x");
   EXPECT_EQ(r2.exit_code, 2);
   EXPECT_NE(r2.err.find("synthesis.scenes[0]"), std::string::npos) << r2.err;
   cagebench::write_file_atomic(bad, "{\"scenes\": [\"" + scenes + "dumbbell.json\"], " +
-                                   "\"synthesis\": {\"methods\": [\"grasp\"]}}");
+                                        "\"synthesis\": {\"methods\": [\"grasp\"]}}");
   EXPECT_EQ(run_cagebench("suite " + bad + " --out " + *root_ + "/x").exit_code, 2);
 }
 
