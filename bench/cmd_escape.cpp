@@ -6,6 +6,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/bench/command.hpp"
+#include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
@@ -73,53 +74,6 @@ double per_trial(double total, int trials) {
   return trials > 0 ? total / trials : 0.0;
 }
 
-nlohmann::json report_json(const EscapeReport& r) {
-  nlohmann::json trials = nlohmann::json::array();
-  for (const TrialResult& t : r.results) {
-    nlohmann::json jt = {{"seed", t.seed},         {"escaped", t.escaped},
-                         {"unstable", t.unstable}, {"max_distance", t.max_distance},
-                         {"sim_time", t.sim_time}, {"wall_time", t.wall_time},
-                         {"steps", t.steps}};
-    if (r.deformable) {
-      jt["max_strain"] = t.max_strain;
-      jt["min_wide_part"] = t.min_wide_part;
-      jt["deformed"] = t.deformed;
-      jt["kept_feature"] = t.kept_feature;
-    }
-    trials.push_back(jt);
-  }
-  const int counted = r.trials - r.unstable;
-  nlohmann::json j = {{"trials", r.trials},
-                      {"escapes", r.escapes},
-                      {"unstable", r.unstable},
-                      {"deformable", r.deformable},
-                      {"threshold", r.threshold},
-                      {"object_size", r.object_size},
-                      {"mass", r.mass},
-                      {"force", r.force},
-                      {"torque", r.torque},
-                      {"max_distance", r.max_distance},
-                      {"sim_time", r.sim_time},
-                      {"wall_time", r.wall_time},
-                      {"sim_time_per_trial", per_trial(r.sim_time, counted)},
-                      {"wall_time_per_trial", per_trial(r.wall_time, counted)},
-                      {"escape_seeds", r.escape_seeds},
-                      {"initial_overlap", r.initial_overlap},
-                      {"results", trials}};
-  if (r.deformable) {
-    j["deformed_trials"] = r.deformed_trials;
-    j["escapes_keeping_feature"] = r.escapes_keeping_feature;
-    j["max_strain"] = r.max_strain;
-    j["initial_wide_part"] = r.initial_wide_part;
-    j["min_wide_part"] = r.min_wide_part;
-    j["soft_nodes"] = r.soft_nodes;
-    j["soft_links"] = r.soft_links;
-  } else {
-    j["rigid_pieces"] = r.rigid_pieces;
-  }
-  return j;
-}
-
 void print_report(const std::string& title, const EscapeReport& r) {
   std::printf("%s: %d / %d escapes", title.c_str(), r.escapes, r.trials);
   if (r.unstable) std::printf(" (%d unstable trials discarded)", r.unstable);
@@ -164,14 +118,11 @@ struct Options {
   EscapeOptions e;
 };
 
-// The deformable object's default cell size: three times the rigid default, so that the soft
-// body stays small enough to simulate (a few thousand tetrahedra).
-constexpr double kSoftCellFactor = 3;
-
 TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
   TetOptions tet_options;
-  tet_options.cell_size =
-      cell_size > 0 ? cell_size : (deformable ? kSoftCellFactor : 1.0) * default_cell_size(mesh);
+  tet_options.cell_size = cell_size > 0
+                              ? cell_size
+                              : (deformable ? deformable_cell_size(mesh) : default_cell_size(mesh));
   const TetMesh tets = tetrahedralize(mesh, tet_options);
   return TetData{tets.vertices, tets.tets};
 }
@@ -179,12 +130,8 @@ TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) 
 // One trial replayed, printed.
 int print_replay(const Options& o, const EscapeSetup& setup) {
   const TrialResult t = run_escape_trial(setup, o.e, *o.replay);
-  EscapeReport r;
-  r.deformable = o.e.deformable;
-  r.results = {t};
-  const nlohmann::json jt = report_json(r)["results"][0];
   if (o.json) {
-    std::cout << jt.dump(2) << '\n';
+    std::cout << to_json(t, o.e.deformable).dump(2) << '\n';
   } else {
     std::printf(
         "replay of seed %llu: %s; largest distance from the loop %.4g m; "
@@ -264,13 +211,13 @@ int run_scene(const Options& o, const ObjectInput& object) {
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();
   const EscapeReport caged = run_escape_trials(setup, o.e);
-  j["caged"] = report_json(caged);
+  j["caged"] = to_json(caged);
   std::optional<EscapeReport> control;
   if (!o.no_control) {
     setup.obstacles = gripper_obstacles(
         model, o.open_in_place ? opened(model, config.poses) : released(model, config.poses));
     control = run_escape_trials(setup, o.e);
-    j["opened"] = report_json(*control);
+    j["opened"] = to_json(*control);
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
@@ -321,7 +268,7 @@ int run_files(const Options& o, const ObjectInput& object) {
   if (o.replay) return print_replay(o, setup);
   const EscapeReport caged = run_escape_trials(setup, o.e);
   nlohmann::json j = {
-      {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", report_json(caged)}};
+      {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", to_json(caged)}};
   std::optional<EscapeReport> control;
   if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper)) {
     EscapeSetup open_setup = setup;
@@ -329,7 +276,7 @@ int run_files(const Options& o, const ObjectInput& object) {
                                ? gripper_obstacles(*model, opened(*model, poses))
                                : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
     control = run_escape_trials(open_setup, o.e);
-    j["opened"] = report_json(*control);
+    j["opened"] = to_json(*control);
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';

@@ -1,6 +1,7 @@
 #include "cagebench/bench/pipeline.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/mesh/check.hpp"
@@ -212,26 +213,6 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
                          {"timing_ms", {{"candidates", candidates_ms}}}};
 }
 
-json escape_json(const EscapeReport& r) {
-  json j = {{"trials", r.trials},
-            {"escapes", r.escapes},
-            {"unstable", r.unstable},
-            {"max_distance", r.max_distance},
-            {"threshold", r.threshold},
-            {"initial_overlap", r.initial_overlap},
-            {"sim_time", r.sim_time},
-            {"escape_seeds", r.escape_seeds},
-            {"trial_ms", r.trials > 0 ? 1000 * r.wall_time / r.trials : 0.0}};
-  if (r.deformable) {
-    j["deformed_trials"] = r.deformed_trials;
-    j["escapes_keeping_feature"] = r.escapes_keeping_feature;
-    j["max_strain"] = r.max_strain;
-  } else {
-    j["rigid_pieces"] = r.rigid_pieces;
-  }
-  return j;
-}
-
 void escape_stage(PipelineState& state, int, json& result) {
   const Suite& suite = suite_of(state);
   const SuiteEscapeOptions& o = suite.escape;
@@ -241,7 +222,7 @@ void escape_stage(PipelineState& state, int, json& result) {
     throw InputError(state.scene.name + ": stage escape needs stage synthesis");
   }
   TetOptions tet_options;
-  tet_options.cell_size = o.cell_size > 0 ? o.cell_size : 2 * default_cell_size(state.mesh);
+  tet_options.cell_size = o.cell_size > 0 ? o.cell_size : deformable_cell_size(state.mesh);
   const auto t0 = Clock::now();
   const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
   const double tet_ms = ms_since(t0);
@@ -268,7 +249,7 @@ void escape_stage(PipelineState& state, int, json& result) {
     EscapeOptions opt = options;
     opt.deformable = deformable;
     if (deformable) opt.trials = o.deformable_trials;
-    return escape_json(run_escape_trials(set_up, opt));
+    return to_json(run_escape_trials(set_up, opt));
   };
   e["rigid"] = run(setup, false);
   if (o.deformable_trials > 0) e["deformable"] = run(setup, true);

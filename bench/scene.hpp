@@ -73,8 +73,8 @@ struct SuiteEscapeOptions {
   int deformable_trials = 2;  // deformable trials per run; 0: none
   bool control = true;        // also run them with the grippers opened (phi max)
   double sim_time = 1.0;      // simulated seconds per trial
-  // Cell size of the object's tetrahedral mesh (metres); 0: twice default_cell_size, since a
-  // soft body's cost grows fast with its node count.
+  // Cell size of the object's tetrahedral mesh (metres); 0: deformable_cell_size
+  // (bench/escape_json.hpp), the same as `cagebench escape` uses for a deformable object.
   double cell_size = 0;
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
 };

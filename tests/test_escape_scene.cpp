@@ -4,11 +4,11 @@
 // the opened-gripper control lets it go; wide parts too soft to keep their size (outside the
 // neck's deformation class) let the soft dumbbell squeeze through, and the report says so.
 
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -28,7 +28,7 @@ struct SynthesisedScene {
 };
 
 // The scene's cage synthesised with its own seed and hands; the tet mesh at three times the
-// default cell size (the soft body the command uses).
+// default cell size (a soft body coarser than the command's, to keep the trials quick).
 SynthesisedScene synthesise(const std::string& name) {
   const Scene scene = load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
   SynthesisedScene s;
@@ -167,8 +167,8 @@ TEST(EscapeScene, MonitorTwoHandCageHoldsRigidAndLettingGoReleasesIt) {
 
 TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
-  const auto run = cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) +
-                                                " --trials 2 --sim-time 1.5 --json");
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(scene) + " --trials 2 --sim-time 1.5 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["certified"], true);
@@ -180,8 +180,8 @@ TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   EXPECT_EQ(j["opened"]["escape_seeds"].size(), j["opened"]["escapes"].get<std::size_t>());
   EXPECT_GT(j["caged"]["sim_time_per_trial"].get<double>(), 0);
 
-  const auto bad =
-      cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
+  const auto bad = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
   EXPECT_EQ(bad.exit_code, 2);
 }
 

@@ -1,6 +1,6 @@
 // Escape trials on the synthesised cages of the synthesis scenes (dumbbell, queen,
 // monitor_two_hands), as `cagebench escape SCENE` runs them: rigid (tets at the default cell
-// size) and soft (three times coarser, the neck or fork kept), the certified cage and the
+// size) and soft (deformable_cell_size, the neck or fork kept), the certified cage and the
 // opened-gripper control. Counters: the median simulated-to-wall time ratio per trial, escapes,
 // trials, (soft) trials that reached 10% strain. Trials per run: CAGEBENCH_ESCAPE_TRIALS
 // (default 1000, the acceptance count). On two cores shared with other work (load 5) 16 trials
@@ -8,11 +8,12 @@
 // runs, so the soft runs at 1000 take many hours; pass a smaller count for a quick look, and
 // --benchmark_filter=rigid for the rigid runs only.
 
+#include "cagebench/bench/escape_json.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -46,11 +47,12 @@ const SceneCage& scene_cage(const std::string& name) {
     entry = std::make_unique<SceneCage>();
     entry->mesh = cagebench::scene_object_mesh(scene);
     entry->model = cagebench::load_gripper(cagebench::default_gripper_path());
-    entry->synthesis =
-        cagebench::synthesize_scene(scene, entry->mesh, entry->model, cagebench::SceneSynthesisOptions{});
+    entry->synthesis = cagebench::synthesize_scene(scene, entry->mesh, entry->model,
+                                                   cagebench::SceneSynthesisOptions{});
     for (bool deformable : {false, true}) {
       cagebench::TetOptions options;
-      options.cell_size = (deformable ? 3 : 1) * cagebench::default_cell_size(entry->mesh);
+      options.cell_size = deformable ? cagebench::deformable_cell_size(entry->mesh)
+                                     : cagebench::default_cell_size(entry->mesh);
       const cagebench::TetMesh tets = cagebench::tetrahedralize(entry->mesh, options);
       entry->tets[deformable] = cagebench::TetData{tets.vertices, tets.tets};
     }
@@ -65,8 +67,8 @@ void run(benchmark::State& state, const std::string& name, bool deformable, bool
     state.SkipWithError("no configuration to test");
     return;
   }
-  const cagebench::EscapeSetup setup =
-      cagebench::synthesis_escape_setup(s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
+  const cagebench::EscapeSetup setup = cagebench::synthesis_escape_setup(
+      s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
   cagebench::EscapeOptions options;
   options.trials = trials_per_run();
   options.seed = s.synthesis.seed;

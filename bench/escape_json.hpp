@@ -1,0 +1,33 @@
+#pragma once
+// The JSON form of an escape report, shared by `cagebench escape` and the suite's escape stage
+// (keys documented in docs/cli.md, section escape), and the deformable object's default cell size
+// both use.
+
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/sim/escape.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace cagebench {
+
+// The deformable (soft) object's tet mesh has this many times the tet mesher's default cell size
+// unless a cell size is given: a soft body's cost grows fast with its node count.
+constexpr double kDeformableCellFactor = 2;
+
+// kDeformableCellFactor * default_cell_size(object), in metres.
+double deformable_cell_size(const SurfaceMesh& object);
+
+// {"trials", "escapes", "unstable", "deformable", "threshold", "object_size", "mass", "force",
+//  "torque", "max_distance", "initial_overlap", "escape_seeds", "sim_time" (s, summed),
+//  "sim_time_per_trial" (s, over the trials not unstable), "wall_ms" (summed over the trials),
+//  "trial_ms" (wall_ms / trials), "results": [{"seed", "escaped", "unstable", "max_distance",
+//  "sim_time", "wall_ms", "steps", deformable: "max_strain", "min_wide_part", "deformed",
+//  "kept_feature"}], rigid: "rigid_pieces", deformable: "deformed_trials",
+//  "escapes_keeping_feature", "max_strain", "initial_wide_part", "min_wide_part", "soft_nodes",
+//  "soft_links"}.
+nlohmann::json to_json(const EscapeReport& report);
+
+// One trial as in the report's "results" list; `deformable` adds the deformable keys.
+nlohmann::json to_json(const TrialResult& trial, bool deformable);
+
+}  // namespace cagebench
