@@ -1,24 +1,20 @@
 // `cagebench loops MESH|SCENE`: a certified caging loop on the surface around each neck and double
 // fork of the object (Algorithm 3).
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/atomic_file.hpp"
-#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/timer.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/analysis.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <iostream>
 
 namespace cagebench::cli {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 nlohmann::json loop_entry(const FeatureLoop& f, std::size_t feature_index, double ms) {
   nlohmann::json j = {{"kind", f.kind},
@@ -78,10 +74,10 @@ const CommandRegistration registration{Command{
         if (o->d >= 0) fo.neck.min_d = o->d;
         const FeatureAnalysis features = detect_features(input.mesh, fo);
 
-        const auto t_graph = std::chrono::steady_clock::now();
+        const Stopwatch prepare;
         const SurfaceGraph graph(input.mesh);
         const SurfaceQueries surface(input.mesh);
-        const double prepare_ms = ms_since(t_graph);
+        const double prepare_ms = prepare.elapsed_ms();
         CagingLoopOptions lo;
         lo.shorten = !o->no_shorten;
 
@@ -92,17 +88,17 @@ const CommandRegistration registration{Command{
           for (std::size_t i = 0; i < features.necks->necks.size(); ++i) {
             const Neck& neck = features.necks->necks[i];
             necks.push_back(to_json(neck));
-            const auto t = std::chrono::steady_clock::now();
+            const Stopwatch watch;
             results.push_back(neck_caging_loop(graph, surface, neck, lo));
-            loops.push_back(loop_entry(results.back(), i, ms_since(t)));
+            loops.push_back(loop_entry(results.back(), i, watch.elapsed_ms()));
           }
         if (features.forks)
           for (std::size_t i = 0; i < features.forks->forks.size(); ++i) {
             const DoubleFork& fork = features.forks->forks[i];
             forks.push_back(to_json(fork));
-            const auto t = std::chrono::steady_clock::now();
+            const Stopwatch watch;
             results.push_back(fork_caging_loop(graph, surface, fork, lo));
-            loops.push_back(loop_entry(results.back(), i, ms_since(t)));
+            loops.push_back(loop_entry(results.back(), i, watch.elapsed_ms()));
           }
         nlohmann::json j = {{"object", input.name},
                             {"repairs", input.repairs},

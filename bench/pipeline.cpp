@@ -4,6 +4,7 @@
 #include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/render/render.hpp"
@@ -12,7 +13,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -21,12 +21,6 @@ namespace cagebench::cli {
 namespace {
 
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
 FeatureOptions feature_options(const Scene& scene) {
   FeatureOptions o;
   o.necks = scene.features.necks;
@@ -88,9 +82,9 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
     std::vector<double> ms;
     FeatureLoop loop;
     for (int r = 0; r < std::max(1, repeat); ++r) {
-      const auto t = Clock::now();
+      const Stopwatch watch;
       FeatureLoop l = make();
-      ms.push_back(ms_since(t));
+      ms.push_back(watch.elapsed_ms());
       if (r == 0) loop = std::move(l);
     }
     json j = {{"kind", kind},
@@ -195,11 +189,11 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
   const FeatureSearch search = scene_feature_search(state.scene, *state.gripper);
   // The candidates come from the features stage when it ran (its time is the features stage's);
   // the synthesis time below never includes feature detection.
-  const auto t0 = Clock::now();
+  const Stopwatch candidates_watch;
   const std::vector<CagingFeature> candidates = state.features
                                                     ? caging_candidates(*state.features, search)
                                                     : detect_caging_features(state.mesh, search);
-  const double candidates_ms = ms_since(t0);
+  const double candidates_ms = candidates_watch.elapsed_ms();
   json methods = json::array();
   for (const std::string& method : o.methods) {
     SceneSynthesis primary;
@@ -223,9 +217,9 @@ void escape_stage(PipelineState& state, int, json& result) {
   }
   TetOptions tet_options;
   tet_options.cell_size = o.cell_size > 0 ? o.cell_size : deformable_cell_size(state.mesh);
-  const auto t0 = Clock::now();
+  const Stopwatch tet_watch;
   const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
-  const double tet_ms = ms_since(t0);
+  const double tet_ms = tet_watch.elapsed_ms();
   const TetData tets{tet_mesh.vertices, tet_mesh.tets};
   const SceneSynthesis& s = *state.synthesis;
   json e = {

@@ -2,21 +2,12 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/sim/world.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
-
 namespace cagebench {
-
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 const CagingFeature* SceneSynthesis::feature() const {
   if (features.empty()) return nullptr;
@@ -50,22 +41,24 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   synthesis.hands = s.hands;
   synthesis.tries_per_edge = options.tries_per_edge;
   synthesis.paper_gap = options.paper_gap;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   GripperWorld world(mesh, model);
   const SurfaceQueries queries(mesh);
   s.synthesis = s.method == "region"
                     ? region_certified_synthesis(world, queries, s.features, synthesis)
                     : loop_certified_synthesis(world, mesh, queries, s.features, synthesis);
-  s.synthesis_ms = ms_since(t0);
+  s.synthesis_ms = watch.elapsed_ms();
   return s;
 }
 
 SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
                                 const GripperModel& model, const SceneSynthesisOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<CagingFeature> features =
-      detect_caging_features(mesh, scene_feature_search(scene, model));
-  const double features_ms = ms_since(t0);
+  double features_ms = 0;
+  std::vector<CagingFeature> features;
+  {
+    const ScopedTimer timer(features_ms);
+    features = detect_caging_features(mesh, scene_feature_search(scene, model));
+  }
   SceneSynthesis s = synthesize_features(scene, mesh, model, std::move(features), options);
   s.features_ms = features_ms;
   return s;
