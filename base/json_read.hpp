@@ -3,8 +3,8 @@
 // and its field path inside that file ("object.pose.rotation", "joints[1].axis"); every mistake
 // is an InputError "FILE: FIELD: problem", e.g. "scenes/x.json: object.scale: expected a positive
 // number" (just "FILE: problem" for the whole document). No read touches a missing key or
-// element: a missing key is "FILE: FIELD: missing". Numbers must be finite (JSON numbers too
-// large for a double, such as 1e400, read as infinity and are refused).
+// element: a missing key is "FILE: FIELD: missing". Numbers must be finite (a file with a number
+// too large for a double, such as 1e400, is already refused by read_json_file).
 
 #include <nlohmann/json_fwd.hpp>
 
