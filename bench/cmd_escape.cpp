@@ -3,11 +3,15 @@
 // with the caging tools held fixed, and the same trials with the tools opened (a control).
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/base/json_read.hpp"
 #include "cagebench/bench/command.hpp"
+#include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
@@ -24,31 +28,19 @@ namespace {
 // Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
 // [hx,hy,hz], "rotation": [[row], [row], [row]] (optional, identity)} in metres, world space.
 // This is the "boxes" list `cagebench gripper --json` prints.
-std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& j, const std::string& what) {
-  const nlohmann::json& list = j.is_object() && j.contains("boxes") ? j.at("boxes") : j;
-  if (!list.is_array()) throw InputError(what + ": expected a list of boxes or {\"boxes\": [...]}");
+std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& document, const std::string& file) {
+  const JsonField root(document, file);
+  const JsonField list = root.has("boxes") ? root.member("boxes") : root;
+  if (!list.is_array()) list.fail("expected a list of boxes or {\"boxes\": [...]}");
   std::vector<ObstacleBox> boxes;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = what + ": boxes[" + std::to_string(i) + "]";
-    const nlohmann::json& b = list[i];
-    if (!b.is_object() || !b.contains("center") || !b.contains("half_extents"))
-      throw InputError(where + " needs \"center\" and \"half_extents\"");
+  for (const JsonField& b : list.elements()) {
     ObstacleBox box;
-    box.center = vec3_from_json(b.at("center"), where + ".center");
-    box.half_extents = vec3_from_json(b.at("half_extents"), where + ".half_extents");
-    if (box.half_extents.minCoeff() <= 0)
-      throw InputError(where + ".half_extents: expected positive numbers");
-    if (b.contains("rotation")) {
-      const nlohmann::json& r = b.at("rotation");
-      if (!r.is_array() || r.size() != 3)
-        throw InputError(where + ".rotation: expected three rows of three numbers");
-      for (int row = 0; row < 3; ++row)
-        box.rotation.row(row) = vec3_from_json(r[row], where + ".rotation").transpose();
-      const Eigen::Matrix3d err =
-          box.rotation * box.rotation.transpose() - Eigen::Matrix3d::Identity();
-      if (err.norm() > 1e-6 || box.rotation.determinant() < 0)
-        throw InputError(where + ".rotation: not a rotation matrix");
-    }
+    box.center = read_vec3(b.member("center"));
+    const JsonField half_extents = b.member("half_extents");
+    box.half_extents = read_vec3(half_extents);
+    if (box.half_extents.minCoeff() <= 0) half_extents.fail("expected positive numbers");
+    if (const auto rotation = b.optional_member("rotation"))
+      box.rotation = read_rotation_rows(*rotation);
     boxes.push_back(box);
   }
   return boxes;
@@ -56,35 +48,23 @@ std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& j, const std::str
 
 // Gripper poses: a list, or {"grippers": [...]}; each {"palm": {"position": [x,y,z], "rotation":
 // [[row], [row], [row]]}, "phi": finger angle} (rotation optional, identity).
-std::vector<GripperPose> poses_from_json(const nlohmann::json& j, const GripperModel& model,
-                                         const std::string& what) {
-  const nlohmann::json& list = j.is_object() && j.contains("grippers") ? j.at("grippers") : j;
-  if (!list.is_array() || list.empty())
-    throw InputError(what + ": expected a list of gripper poses or {\"grippers\": [...]}");
+std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
+                                         const std::string& file) {
+  const JsonField root(document, file);
+  const JsonField list = root.has("grippers") ? root.member("grippers") : root;
+  if (!list.is_array() || list.require_array() == 0)
+    list.fail("expected a list of gripper poses or {\"grippers\": [...]}");
   std::vector<GripperPose> poses;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = what + ": grippers[" + std::to_string(i) + "]";
-    const nlohmann::json& g = list[i];
-    if (!g.is_object() || !g.contains("palm") || !g.contains("phi") || !g.at("phi").is_number() ||
-        !g.at("palm").is_object() || !g.at("palm").contains("position"))
-      throw InputError(where + " needs \"palm\": {\"position\", \"rotation\"} and \"phi\"");
+  for (const JsonField& g : list.elements()) {
     GripperPose pose;
-    pose.phi = g.at("phi").get<double>();
+    const JsonField phi = g.member("phi");
+    pose.phi = phi.number();
     if (pose.phi < model.phi_min || pose.phi > model.phi_max)
-      throw InputError(where + ".phi: outside the finger range of " + model.name);
-    const nlohmann::json& palm = g.at("palm");
-    pose.palm.translation() = vec3_from_json(palm.at("position"), where + ".palm.position");
-    if (palm.contains("rotation")) {
-      const nlohmann::json& r = palm.at("rotation");
-      if (!r.is_array() || r.size() != 3)
-        throw InputError(where + ".palm.rotation: expected three rows of three numbers");
-      Eigen::Matrix3d m;
-      for (int row = 0; row < 3; ++row)
-        m.row(row) = vec3_from_json(r[row], where + ".palm.rotation").transpose();
-      if ((m * m.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || m.determinant() < 0)
-        throw InputError(where + ".palm.rotation: not a rotation matrix");
-      pose.palm.linear() = m;
-    }
+      phi.fail("outside the finger range of " + model.name);
+    const JsonField palm = g.member("palm");
+    pose.palm.translation() = read_vec3(palm.member("position"));
+    if (const auto rotation = palm.optional_member("rotation"))
+      pose.palm.linear() = read_rotation_rows(*rotation);
     poses.push_back(pose);
   }
   return poses;
@@ -92,53 +72,6 @@ std::vector<GripperPose> poses_from_json(const nlohmann::json& j, const GripperM
 
 double per_trial(double total, int trials) {
   return trials > 0 ? total / trials : 0.0;
-}
-
-nlohmann::json report_json(const EscapeReport& r) {
-  nlohmann::json trials = nlohmann::json::array();
-  for (const TrialResult& t : r.results) {
-    nlohmann::json jt = {{"seed", t.seed},         {"escaped", t.escaped},
-                         {"unstable", t.unstable}, {"max_distance", t.max_distance},
-                         {"sim_time", t.sim_time}, {"wall_time", t.wall_time},
-                         {"steps", t.steps}};
-    if (r.deformable) {
-      jt["max_strain"] = t.max_strain;
-      jt["min_wide_part"] = t.min_wide_part;
-      jt["deformed"] = t.deformed;
-      jt["kept_feature"] = t.kept_feature;
-    }
-    trials.push_back(jt);
-  }
-  const int counted = r.trials - r.unstable;
-  nlohmann::json j = {{"trials", r.trials},
-                      {"escapes", r.escapes},
-                      {"unstable", r.unstable},
-                      {"deformable", r.deformable},
-                      {"threshold", r.threshold},
-                      {"object_size", r.object_size},
-                      {"mass", r.mass},
-                      {"force", r.force},
-                      {"torque", r.torque},
-                      {"max_distance", r.max_distance},
-                      {"sim_time", r.sim_time},
-                      {"wall_time", r.wall_time},
-                      {"sim_time_per_trial", per_trial(r.sim_time, counted)},
-                      {"wall_time_per_trial", per_trial(r.wall_time, counted)},
-                      {"escape_seeds", r.escape_seeds},
-                      {"initial_overlap", r.initial_overlap},
-                      {"results", trials}};
-  if (r.deformable) {
-    j["deformed_trials"] = r.deformed_trials;
-    j["escapes_keeping_feature"] = r.escapes_keeping_feature;
-    j["max_strain"] = r.max_strain;
-    j["initial_wide_part"] = r.initial_wide_part;
-    j["min_wide_part"] = r.min_wide_part;
-    j["soft_nodes"] = r.soft_nodes;
-    j["soft_links"] = r.soft_links;
-  } else {
-    j["rigid_pieces"] = r.rigid_pieces;
-  }
-  return j;
 }
 
 void print_report(const std::string& title, const EscapeReport& r) {
@@ -185,14 +118,11 @@ struct Options {
   EscapeOptions e;
 };
 
-// The deformable object's default cell size: three times the rigid default, so that the soft
-// body stays small enough to simulate (a few thousand tetrahedra).
-constexpr double kSoftCellFactor = 3;
-
 TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
   TetOptions tet_options;
-  tet_options.cell_size =
-      cell_size > 0 ? cell_size : (deformable ? kSoftCellFactor : 1.0) * default_cell_size(mesh);
+  tet_options.cell_size = cell_size > 0
+                              ? cell_size
+                              : (deformable ? deformable_cell_size(mesh) : default_cell_size(mesh));
   const TetMesh tets = tetrahedralize(mesh, tet_options);
   return TetData{tets.vertices, tets.tets};
 }
@@ -200,12 +130,8 @@ TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) 
 // One trial replayed, printed.
 int print_replay(const Options& o, const EscapeSetup& setup) {
   const TrialResult t = run_escape_trial(setup, o.e, *o.replay);
-  EscapeReport r;
-  r.deformable = o.e.deformable;
-  r.results = {t};
-  const nlohmann::json jt = report_json(r)["results"][0];
   if (o.json) {
-    std::cout << jt.dump(2) << '\n';
+    std::cout << to_json(t, o.e.deformable).dump(2) << '\n';
   } else {
     std::printf(
         "replay of seed %llu: %s; largest distance from the loop %.4g m; "
@@ -281,13 +207,13 @@ int run_scene(const Options& o, const ObjectInput& object) {
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();
   const EscapeReport caged = run_escape_trials(setup, o.e);
-  j["caged"] = report_json(caged);
+  j["caged"] = to_json(caged);
   std::optional<EscapeReport> control;
   if (!o.no_control) {
     setup.obstacles = gripper_obstacles(
         model, o.open_in_place ? opened(model, config.poses) : released(model, config.poses));
     control = run_escape_trials(setup, o.e);
-    j["opened"] = report_json(*control);
+    j["opened"] = to_json(*control);
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
@@ -338,7 +264,7 @@ int run_files(const Options& o, const ObjectInput& object) {
   if (o.replay) return print_replay(o, setup);
   const EscapeReport caged = run_escape_trials(setup, o.e);
   nlohmann::json j = {
-      {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", report_json(caged)}};
+      {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", to_json(caged)}};
   std::optional<EscapeReport> control;
   if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper)) {
     EscapeSetup open_setup = setup;
@@ -346,7 +272,7 @@ int run_files(const Options& o, const ObjectInput& object) {
                                ? gripper_obstacles(*model, opened(*model, poses))
                                : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
     control = run_escape_trials(open_setup, o.e);
-    j["opened"] = report_json(*control);
+    j["opened"] = to_json(*control);
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';

@@ -1,15 +1,18 @@
 #include "cagebench/bench/pipeline.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/escape_json.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
-#include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/render/render.hpp"
+#include "cagebench/sim/escape.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -18,12 +21,6 @@ namespace cagebench::cli {
 namespace {
 
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
 FeatureOptions feature_options(const Scene& scene) {
   FeatureOptions o;
   o.necks = scene.features.necks;
@@ -85,9 +82,9 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
     std::vector<double> ms;
     FeatureLoop loop;
     for (int r = 0; r < std::max(1, repeat); ++r) {
-      const auto t = Clock::now();
+      const Stopwatch watch;
       FeatureLoop l = make();
-      ms.push_back(ms_since(t));
+      ms.push_back(watch.elapsed_ms());
       if (r == 0) loop = std::move(l);
     }
     json j = {{"kind", kind},
@@ -192,11 +189,11 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
   const FeatureSearch search = scene_feature_search(state.scene, *state.gripper);
   // The candidates come from the features stage when it ran (its time is the features stage's);
   // the synthesis time below never includes feature detection.
-  const auto t0 = Clock::now();
+  const Stopwatch candidates_watch;
   const std::vector<CagingFeature> candidates = state.features
                                                     ? caging_candidates(*state.features, search)
                                                     : detect_caging_features(state.mesh, search);
-  const double candidates_ms = ms_since(t0);
+  const double candidates_ms = candidates_watch.elapsed_ms();
   json methods = json::array();
   for (const std::string& method : o.methods) {
     SceneSynthesis primary;
@@ -210,26 +207,6 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
                          {"timing_ms", {{"candidates", candidates_ms}}}};
 }
 
-json escape_json(const EscapeReport& r) {
-  json j = {{"trials", r.trials},
-            {"escapes", r.escapes},
-            {"unstable", r.unstable},
-            {"max_distance", r.max_distance},
-            {"threshold", r.threshold},
-            {"initial_overlap", r.initial_overlap},
-            {"sim_time", r.sim_time},
-            {"escape_seeds", r.escape_seeds},
-            {"trial_ms", r.trials > 0 ? 1000 * r.wall_time / r.trials : 0.0}};
-  if (r.deformable) {
-    j["deformed_trials"] = r.deformed_trials;
-    j["escapes_keeping_feature"] = r.escapes_keeping_feature;
-    j["max_strain"] = r.max_strain;
-  } else {
-    j["rigid_pieces"] = r.rigid_pieces;
-  }
-  return j;
-}
-
 void escape_stage(PipelineState& state, int, json& result) {
   const Suite& suite = suite_of(state);
   const SuiteEscapeOptions& o = suite.escape;
@@ -239,10 +216,10 @@ void escape_stage(PipelineState& state, int, json& result) {
     throw InputError(state.scene.name + ": stage escape needs stage synthesis");
   }
   TetOptions tet_options;
-  tet_options.cell_size = o.cell_size > 0 ? o.cell_size : 2 * default_cell_size(state.mesh);
-  const auto t0 = Clock::now();
+  tet_options.cell_size = o.cell_size > 0 ? o.cell_size : deformable_cell_size(state.mesh);
+  const Stopwatch tet_watch;
   const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
-  const double tet_ms = ms_since(t0);
+  const double tet_ms = tet_watch.elapsed_ms();
   const TetData tets{tet_mesh.vertices, tet_mesh.tets};
   const SceneSynthesis& s = *state.synthesis;
   json e = {
@@ -266,7 +243,7 @@ void escape_stage(PipelineState& state, int, json& result) {
     EscapeOptions opt = options;
     opt.deformable = deformable;
     if (deformable) opt.trials = o.deformable_trials;
-    return escape_json(run_escape_trials(set_up, opt));
+    return to_json(run_escape_trials(set_up, opt));
   };
   e["rigid"] = run(setup, false);
   if (o.deformable_trials > 0) e["deformable"] = run(setup, true);
