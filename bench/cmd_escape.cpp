@@ -2,15 +2,16 @@
 // OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
 // with the caging tools held fixed, and the same trials with the tools opened (a control).
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -225,9 +226,8 @@ constexpr int kExitNothingToTest = 3;
 
 std::string feature_text(const CagingFeature& f) {
   char buffer[160];
-  const bool neck = f.kind == "neck";
-  std::snprintf(buffer, sizeof buffer, "%s (d %.4g m, epsilon %.4g m)", f.kind.c_str(),
-                neck ? f.neck.d : f.fork.d, neck ? f.neck.epsilon : f.fork.epsilon);
+  std::snprintf(buffer, sizeof buffer, "%s (d %.4g m, epsilon %.4g m)",
+                to_string(feature_kind(f)).c_str(), feature_d(f), feature_epsilon(f));
   return buffer;
 }
 
@@ -241,7 +241,7 @@ std::string reasons_text(const std::vector<std::string>& reasons) {
 int run_scene(const Options& o, const ObjectInput& object) {
   const GripperModel model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
   SceneSynthesisOptions so;
-  so.method = o.method;
+  so.method = synthesis_method_from_string(o.method);
   so.hands = o.hands;
   so.seed = o.synth_seed;
   so.tries_per_edge = o.tries;
@@ -252,24 +252,27 @@ int run_scene(const Options& o, const ObjectInput& object) {
   j["configuration"] =
       config.certified ? "certified cage" : (config.poses.empty() ? "none" : "uncertified");
   if (config.certificate) {
-    j["verdict"] = config.certificate->verdict;
-    j["theorem"] = config.certificate->theorem;
+    j["verdict"] = to_string(config.certificate->verdict);
+    j["theorem"] = to_string(config.certificate->theorem);
     j["reasons"] = config.certificate->reasons;
     j["attempt"] = config.attempt;
   }
   if (!o.json) {
     std::printf("%s: %s method, %d hand(s), synthesis seed %llu\n", object.name.c_str(),
-                synthesis.method.c_str(), synthesis.hands, (unsigned long long)synthesis.seed);
+                to_string(synthesis.method).c_str(), synthesis.hands,
+                (unsigned long long)synthesis.seed);
     if (config.feature) std::printf("  feature: %s\n", feature_text(*config.feature).c_str());
     if (config.certified)
-      std::printf("  certified cage: verdict %s by %s\n", config.certificate->verdict.c_str(),
-                  config.certificate->theorem.c_str());
+      std::printf("  certified cage: verdict %s by %s\n",
+                  to_string(config.certificate->verdict).c_str(),
+                  to_string(config.certificate->theorem).c_str());
     else if (config.certificate)
       std::printf(
           "  NOT certified: no attempt certified; testing attempt %d, the last verified one "
           "(verdict %s by %s: %s)\n",
-          config.attempt + 1, config.certificate->verdict.c_str(),
-          config.certificate->theorem.c_str(), reasons_text(config.certificate->reasons).c_str());
+          config.attempt + 1, to_string(config.certificate->verdict).c_str(),
+          to_string(config.certificate->theorem).c_str(),
+          reasons_text(config.certificate->reasons).c_str());
   }
   if (config.poses.empty()) {
     if (o.json)
@@ -394,7 +397,7 @@ const CommandRegistration registration{Command{
                    "the others let go)");
       app.add_option("--method", o->method,
                      "Scene synthesis: region (Algorithms 5, 6) or loop (Algorithm 4)")
-          ->check(CLI::IsMember({"region", "loop"}));
+          ->check(CLI::IsMember(synthesis_method_names()));
       app.add_option("--hands", o->hands, "Scene synthesis: 1 or 2 grippers (default: the scene's)")
           ->check(CLI::IsMember({1, 2}));
       app.add_option("--synth-seed", o->synth_seed,

@@ -1,11 +1,12 @@
 // `cagebench loops MESH|SCENE`: a certified caging loop on the surface around each neck and double
 // fork of the object (Algorithm 3).
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/atomic_file.hpp"
-#include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/analysis.hpp"
 
 #include <nlohmann/json.hpp>
@@ -21,7 +22,7 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 
 nlohmann::json loop_entry(const FeatureLoop& f, std::size_t feature_index, double ms) {
-  nlohmann::json j = {{"kind", f.kind},
+  nlohmann::json j = {{"kind", short_name(f.kind)},
                       {"feature_index", feature_index},
                       {"found", f.found},
                       {"length", f.length},
@@ -132,12 +133,13 @@ const CommandRegistration registration{Command{
         if (results.empty()) std::cout << "no feature to cage\n";
         std::size_t neck_i = 0, fork_i = 0;
         for (const FeatureLoop& f : results) {
-          const std::size_t index = f.kind == "neck" ? neck_i++ : fork_i++;
-          std::cout << f.kind << " " << index << ": ";
+          const std::size_t index = f.kind == FeatureKind::kNeck ? neck_i++ : fork_i++;
+          std::cout << short_name(f.kind) << " " << index << ": ";
           if (f.found)
             std::cout << "loop of " << f.loop.tools.front().size() - 1 << " points, length "
                       << f.length << " m, diam_S " << f.certificate.diam_S << ", "
-                      << f.certificate.verdict << " (" << f.certificate.theorem << ")";
+                      << to_string(f.certificate.verdict) << " ("
+                      << to_string(f.certificate.theorem) << ")";
           else
             std::cout << "no verified loop: " << f.reason;
           std::cout << ", " << f.candidates << " candidates\n";

@@ -1,12 +1,13 @@
 // `cagebench render MESH|SCENE --out FILE.png`: an off-screen image of an object with the
 // necks, double forks and loops read from files, or (--grippers) with a synthesised cage.
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
-#include "cagebench/bench/pipeline.hpp"
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/pipeline.hpp"
 #include "cagebench/render/render.hpp"
 
 #include <nlohmann/json.hpp>
@@ -89,7 +90,7 @@ const CommandRegistration registration{Command{
                    "SCENE only: synthesise a certified cage (as `synth`) and draw the gripper(s) "
                    "in their final configuration, the caging loop (gaps dashed) and the feature");
       app.add_option("--method", o->method, "With --grippers: region or loop")
-          ->check(CLI::IsMember({"region", "loop"}))
+          ->check(CLI::IsMember(synthesis_method_names()))
           ->default_val("region");
       app.add_option("--seed", o->seed, "With --grippers: synthesis seed (default: the scene's)")
           ->check(CLI::NonNegativeNumber);
@@ -138,11 +139,12 @@ const CommandRegistration registration{Command{
           for (std::size_t i = 0, n = entry_count(j, "loops", {"tools", "points"}); i < n; ++i) {
             const Loop loop = loop_from_json(j, file, i);
             const double gap = to_json(loop)["gap"].get<double>();
+            const bool augmented = gap > 0;
             render::add_loop(scene, loop,
-                             gap > 0 ? render::LoopKind::caging : render::LoopKind::surface);
+                             augmented ? render::LoopKind::kCaging : render::LoopKind::kSurface);
             lines.push_back("loop " + std::to_string(scene.loops.size()) + ": " +
                             std::to_string(loop.tools.size()) + " tool curve(s), gap " +
-                            number(gap) + (gap > 0 ? " (violet, gaps dashed green)" : " (blue)"));
+                            number(gap) + (augmented ? " (violet, gaps dashed green)" : " (blue)"));
             drawn["loops"].push_back({{"file", file}, {"index", i}, {"gap", gap}});
           }
         }
@@ -152,7 +154,7 @@ const CommandRegistration registration{Command{
             throw InputError("--grippers: needs a scene file (the grippers are the scene's)");
           const GripperModel model = load_gripper(default_gripper_path());
           SceneSynthesisOptions options;
-          options.method = o->method;
+          options.method = synthesis_method_from_string(o->method);
           options.seed = o->seed;
           const SceneSynthesis s = synthesize_scene(*object.scene, object.mesh, model, options);
           render::ResultCaption caption;
@@ -160,7 +162,7 @@ const CommandRegistration registration{Command{
           const bool drawn = draw_synthesis(scene, caption, model, s);
           if (!drawn) caption.verdict = "no configuration reached the verifier";
           lines = render::caption_lines(caption);
-          synthesis = {{"method", s.method},
+          synthesis = {{"method", to_string(s.method)},
                        {"seed", s.seed},
                        {"hands", s.hands},
                        {"caged", s.synthesis.result.caged},

@@ -1,12 +1,13 @@
 // `cagebench synth`: a gripper configuration that cages a scene's object, certified.
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -33,13 +34,12 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
   const CertifiedSynthesis& s = scene.synthesis;
   const CagingFeature& feature = *scene.feature();
   const SynthesisResult& r = s.result;
-  std::cout << name << ": " << feature.kind << " (d "
-            << (feature.kind == "neck" ? feature.neck.d : feature.fork.d) << ", epsilon "
-            << (feature.kind == "neck" ? feature.neck.epsilon : feature.fork.epsilon) << "), "
-            << scene.features.size() << " candidate feature(s), " << scene.method << " method, "
-            << scene.hands << " hand(s)\n";
+  std::cout << name << ": " << to_string(feature_kind(feature)) << " (d " << feature_d(feature)
+            << ", epsilon " << feature_epsilon(feature) << "), " << scene.features.size()
+            << " candidate feature(s), " << to_string(scene.method) << " method, " << scene.hands
+            << " hand(s)\n";
   if (r.caged) {
-    std::cout << "caged by " << s.certificate.theorem << " after " << r.attempts.size()
+    std::cout << "caged by " << to_string(s.certificate.theorem) << " after " << r.attempts.size()
               << " attempts\n";
     for (std::size_t h = 0; h < r.poses.size(); ++h) {
       const GripperPose& p = r.poses[h];
@@ -88,7 +88,7 @@ const CommandRegistration registration{Command{
       app.add_option("SCENE", o->scene, "Scene file (scenes/README.md) or a mesh in metres")
           ->required();
       app.add_option("--method", o->method, "region (Algorithms 5, 6) or loop (Algorithm 4)")
-          ->check(CLI::IsMember({"region", "loop"}));
+          ->check(CLI::IsMember(synthesis_method_names()));
       app.add_option("--hands", o->hands, "1 or 2 grippers (default: the scene's)")
           ->check(CLI::IsMember({1, 2}));
       app.add_option("--seed", o->seed, "Random seed (default: the scene's)")
@@ -105,7 +105,7 @@ const CommandRegistration registration{Command{
         if (std::filesystem::path(o->scene).extension() == ".json") scene = load_scene(o->scene);
         const GripperModel model = load_gripper(default_gripper_path());
         SceneSynthesisOptions options;
-        options.method = o->method;
+        options.method = synthesis_method_from_string(o->method);
         options.hands = o->hands;
         options.seed = o->seed;
         options.tries_per_edge = o->tries;

@@ -1,10 +1,11 @@
 // `cagebench verify`: certifies that a loop cages an object around a neck or a double fork.
 
+#include "cagebench/base/error.hpp"
 #include "cagebench/bench/command.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/certificate/certificate.hpp"
-#include "cagebench/base/error.hpp"
-#include "cagebench/bench/feature_json.hpp"
 #include "cagebench/certificate/loop.hpp"
 
 #include <nlohmann/json.hpp>
@@ -23,18 +24,19 @@ std::string point_text(const Vec3& p) {
 
 void print_certificate(const std::string& title, const Certificate& c) {
   std::cout << title << '\n'
-            << "verdict: " << c.verdict << " (" << (c.caged() ? "by " : "tried ") << c.theorem
-            << ")\n";
+            << "verdict: " << to_string(c.verdict) << " (" << (c.caged() ? "by " : "tried ")
+            << to_string(c.theorem) << ")\n";
   for (const PathLinking& p : c.paths) {
-    std::cout << "  lk(l, " << p.name << " o -p_aug) = ";
+    const std::string name = to_string(p.path);
+    std::cout << "  lk(l, " << name << " o -p_aug) = ";
     if (p.curves_intersect)
       std::cout << "none (curves intersect)";
-    else if (p.augmentation_method.empty())
+    else if (p.augmentation_method == AugmentationMethod::kNone)
       std::cout << "not computed";
     else
-      std::cout << p.lk << " (augmentation: " << p.augmentation_method << ", "
+      std::cout << p.lk << " (augmentation: " << to_string(p.augmentation_method) << ", "
                 << p.augmentation.size() << " points)";
-    std::cout << "\n    " << p.name << ": " << (p.simple ? "simple" : "not simple") << ", "
+    std::cout << "\n    " << name << ": " << (p.simple ? "simple" : "not simple") << ", "
               << (p.inside_object ? "inside the object" : "not inside the object")
               << ", epsilon >= " << p.epsilon << ", ends " << (p.u_outside_S ? "outside" : "inside")
               << " / " << (p.v_outside_S ? "outside" : "inside") << " S(l)\n";
@@ -52,7 +54,7 @@ void print_certificate(const std::string& title, const Certificate& c) {
             << '\n'
             << "  loop simple: " << (c.loop_simple ? "yes" : "no")
             << ", end points outside S(l): " << (c.ends_outside_S ? "yes" : "no") << '\n';
-  if (c.feature == "double fork")
+  if (c.feature == FeatureKind::kDoubleFork)
     std::cout << "  p and p_prime meet: " << (c.paths_meet ? "yes" : "no") << '\n';
   if (!c.reasons.empty()) {
     std::cout << "reasons:\n";
@@ -100,8 +102,8 @@ const CommandRegistration registration{Command{
         const ObjectInput object = load_object_argument(o->mesh, o->repair);
         const Loop loop = loop_from_json(read_json_file(o->loop), o->loop, o->loop_index);
         CertificateOptions options;
-        options.augmentation = o->augmentation == "radial" ? AugmentationMethod::Radial
-                                                           : AugmentationMethod::ScaledHull;
+        options.augmentation = o->augmentation == "radial" ? AugmentationMethod::kRadial
+                                                           : AugmentationMethod::kScaledHull;
         options.reach_tolerance = o->reach_tolerance;
         options.paper_gap = o->paper_gap;
         const SurfaceQueries queries(object.mesh);

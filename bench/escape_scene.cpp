@@ -22,10 +22,10 @@ std::vector<GripperPose> released(const GripperModel& model, std::vector<Gripper
 }
 
 std::vector<KeptFeature> kept_features(const CagingFeature& feature) {
-  if (feature.kind == "neck")
-    return {KeptFeature{feature.neck.path, feature.neck.epsilon, feature.neck.d}};
-  return {KeptFeature{feature.fork.p, feature.fork.epsilon, 0},
-          KeptFeature{feature.fork.p_prime, feature.fork.epsilon, 0}};
+  if (const Neck* neck = std::get_if<Neck>(&feature))
+    return {KeptFeature{neck->path, neck->epsilon, neck->d}};
+  const DoubleFork& fork = std::get<DoubleFork>(feature);
+  return {KeptFeature{fork.p, fork.epsilon, 0}, KeptFeature{fork.p_prime, fork.epsilon, 0}};
 }
 
 EscapeConfiguration escape_configuration(const SceneSynthesis& synthesis) {

@@ -1,7 +1,8 @@
 #include "cagebench/bench/feature_json.hpp"
 
-#include "cagebench/base/json_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/bench/names.hpp"
 
 #include <cmath>
 
@@ -171,24 +172,23 @@ Loop loop_from_json(const json& root, const std::string& file, std::size_t index
   return loop;
 }
 
-
 json to_json(const Certificate& c) {
   using nlohmann::json;
   json paths = json::array();
   for (const PathLinking& p : c.paths)
-    paths.push_back({{"name", p.name},
+    paths.push_back({{"name", to_string(p.path)},
                      {"simple", p.simple},
                      {"inside_object", p.inside_object},
                      {"epsilon", p.epsilon},
                      {"u_outside_S", p.u_outside_S},
                      {"v_outside_S", p.v_outside_S},
-                     {"augmentation_method", p.augmentation_method},
+                     {"augmentation_method", to_string(p.augmentation_method)},
                      {"augmentation", to_json(p.augmentation)},
                      {"curves_intersect", p.curves_intersect},
                      {"lk", p.lk}});
-  json j = {{"feature", c.feature},
-            {"verdict", c.verdict},
-            {"theorem", c.theorem},
+  json j = {{"feature", to_string(c.feature)},
+            {"verdict", to_string(c.verdict)},
+            {"theorem", to_string(c.theorem)},
             {"reasons", c.reasons},
             {"paths", paths},
             {"lk", c.paths.empty() ? 0 : c.paths[0].lk},

@@ -1,12 +1,13 @@
 #include "cagebench/bench/pipeline.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
-#include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/render/render.hpp"
+#include "cagebench/sim/escape.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -81,7 +82,7 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
   const SurfaceQueries surface(state.mesh);
   const FeatureAnalysis& a = *state.features;
   json loops = json::array();
-  auto run = [&](const std::string& kind, std::size_t index, auto&& make) {
+  auto run = [&](FeatureKind kind, std::size_t index, auto&& make) {
     std::vector<double> ms;
     FeatureLoop loop;
     for (int r = 0; r < std::max(1, repeat); ++r) {
@@ -90,25 +91,24 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
       ms.push_back(ms_since(t));
       if (r == 0) loop = std::move(l);
     }
-    json j = {{"kind", kind},
-              {"feature_index", index},
-              {"found", loop.found},
-              {"length", loop.length},
-              {"candidates", loop.candidates},
-              {"certificate", to_json(loop.certificate)},
+    json j = {{"kind", short_name(kind)},      {"feature_index", index},
+              {"found", loop.found},           {"length", loop.length},
+              {"candidates", loop.candidates}, {"certificate", to_json(loop.certificate)},
               {"timing_ms", median(ms)}};
     if (!loop.found) j["reason"] = loop.reason;
     if (!loop.loop.tools.empty()) j["loop"] = to_json(loop.loop);
     loops.push_back(j);
-    state.feature_of_loop.push_back(kind + " " + std::to_string(index));
+    state.feature_of_loop.push_back({kind, index});
     state.loops.push_back(std::move(loop));
   };
   if (a.necks)
     for (std::size_t i = 0; i < a.necks->necks.size(); ++i)
-      run("neck", i, [&] { return neck_caging_loop(graph, surface, a.necks->necks[i]); });
+      run(FeatureKind::kNeck, i,
+          [&] { return neck_caging_loop(graph, surface, a.necks->necks[i]); });
   if (a.forks)
     for (std::size_t i = 0; i < a.forks->forks.size(); ++i)
-      run("fork", i, [&] { return fork_caging_loop(graph, surface, a.forks->forks[i]); });
+      run(FeatureKind::kDoubleFork, i,
+          [&] { return fork_caging_loop(graph, surface, a.forks->forks[i]); });
   result["loops"] = {{"loops", loops}};
 }
 
@@ -124,7 +124,7 @@ bool listed(const std::vector<std::string>& stages, const std::string& stage) {
 // One synthesis method over the suite's seeds: success rate, attempts, time per cage (medians),
 // and the certificate of the first caged seed. `primary` receives that run (else the first).
 json synthesis_method(const PipelineState& state, const std::vector<CagingFeature>& candidates,
-                      const std::string& method, int repeat, SceneSynthesis& primary) {
+                      SynthesisMethod method, int repeat, SceneSynthesis& primary) {
   const SuiteSynthesisOptions& o = suite_of(state).synthesis;
   std::vector<double> cage_ms, attempts;
   json seeds = json::array();
@@ -151,7 +151,7 @@ json synthesis_method(const PipelineState& state, const std::vector<CagingFeatur
     if (result.caged) {
       ++caged;
       cage_ms.push_back(median(ms));
-      j["theorem"] = run.synthesis.certificate.theorem;
+      j["theorem"] = to_string(run.synthesis.certificate.theorem);
     }
     attempts.push_back(static_cast<double>(result.attempts.size()));
     seeds.push_back(j);
@@ -161,7 +161,7 @@ json synthesis_method(const PipelineState& state, const std::vector<CagingFeatur
     }
   }
   const SynthesisResult& result = primary.synthesis.result;
-  json j = {{"method", method},
+  json j = {{"method", to_string(method)},
             {"hands", primary.hands},
             {"candidates", candidates.size()},
             {"seeds", seeds},
@@ -198,7 +198,7 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
                                                     : detect_caging_features(state.mesh, search);
   const double candidates_ms = ms_since(t0);
   json methods = json::array();
-  for (const std::string& method : o.methods) {
+  for (const SynthesisMethod method : o.methods) {
     SceneSynthesis primary;
     methods.push_back(synthesis_method(state, candidates, method, repeat, primary));
     const bool better = !state.synthesis || (!state.synthesis->synthesis.result.caged &&
@@ -246,7 +246,7 @@ void escape_stage(PipelineState& state, int, json& result) {
   const TetData tets{tet_mesh.vertices, tet_mesh.tets};
   const SceneSynthesis& s = *state.synthesis;
   json e = {
-      {"method", s.method},
+      {"method", to_string(s.method)},
       {"seed", state.scene.seed},
       {"configuration", s.synthesis.result.caged ? "certified cage" : "last verified attempt"},
       {"tet_vertices", tets.vertices.size()},
@@ -288,32 +288,33 @@ void images_stage(PipelineState& state, int, json& result) {
       state.synthesis && draw_synthesis(scene, caption, *state.gripper, *state.synthesis);
   const CagingFeature* caged = synthesis_drawn ? state.synthesis->feature() : nullptr;
   if (state.features) {
-    if (state.features->necks && !(caged && caged->kind == "neck"))
+    if (state.features->necks && !(caged && std::holds_alternative<Neck>(*caged)))
       for (const Neck& n : state.features->necks->necks) add_neck(scene, n);
     if (state.features->forks && !state.features->forks->forks.empty() && !caged) {
       // The fork whose loop verified, else the widest.
       std::size_t shown = 0;
       for (std::size_t i = 0; i < state.loops.size(); ++i)
-        if (state.loops[i].found && state.loops[i].kind == "fork") {
-          shown = std::stoul(state.feature_of_loop[i].substr(5));
+        if (state.loops[i].found && state.feature_of_loop[i].kind == FeatureKind::kDoubleFork) {
+          shown = state.feature_of_loop[i].index;
           break;
         }
       add_fork(scene, state.features->forks->forks.at(shown));
     }
   }
   for (const FeatureLoop& l : state.loops)
-    if (!l.loop.tools.empty() && l.found) add_loop(scene, l.loop, LoopKind::surface);
+    if (!l.loop.tools.empty() && l.found) add_loop(scene, l.loop, LoopKind::kSurface);
   if (!synthesis_drawn) {
     for (const FeatureLoop& l : state.loops)
       if (l.found) {
-        caption.verdict = l.certificate.verdict;
-        caption.theorem = l.certificate.theorem;
+        caption.verdict = to_string(l.certificate.verdict);
+        caption.theorem = to_string(l.certificate.theorem);
         caption.d = l.certificate.d;
         caption.epsilon = l.certificate.epsilon;
         caption.diam_s = l.certificate.diam_S;
         break;
       }
-    if (caption.verdict.empty() && !state.loops.empty()) caption.verdict = "undecided";
+    if (caption.verdict.empty() && !state.loops.empty())
+      caption.verdict = to_string(Verdict::kUndecided);
   }
   scene.caption = caption_lines(caption);
   RenderOptions options;
@@ -335,23 +336,21 @@ bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
   const Loop loop = c.certified           ? synthesis.synthesis.result.loop
                     : c.poses.size() == 1 ? caging_loop(model, c.poses[0])
                                           : two_hand_loop(model, c.poses[0], c.poses[1]);
-  render::add_loop(scene, loop, render::LoopKind::caging);
-  if (c.feature) {
-    if (c.feature->kind == "neck")
-      render::add_neck(scene, c.feature->neck);
-    else
-      render::add_fork(scene, c.feature->fork);
-  }
-  caption.verdict = c.certified ? c.certificate->verdict : "not caged";
-  caption.theorem = c.certificate->theorem;
+  render::add_loop(scene, loop, render::LoopKind::kCaging);
+  if (const Neck* neck = c.feature ? std::get_if<Neck>(c.feature) : nullptr)
+    render::add_neck(scene, *neck);
+  else if (c.feature)
+    render::add_fork(scene, std::get<DoubleFork>(*c.feature));
+  caption.verdict = c.certified ? to_string(c.certificate->verdict) : "not caged";
+  caption.theorem = to_string(c.certificate->theorem);
   caption.d = c.certificate->d;
   caption.epsilon = c.certificate->epsilon;
   caption.diam_s = c.certificate->diam_S;
   caption.gap = c.certificate->gap;
   if (c.certificate->augmented) caption.gap_reach = c.certificate->gap_reach;
-  caption.object += " (" + synthesis.method + " synthesis, " + std::to_string(c.poses.size()) +
-                    (c.poses.size() == 1 ? " hand" : " hands") + ", seed " +
-                    std::to_string(synthesis.seed) + ")";
+  caption.object += " (" + to_string(synthesis.method) + " synthesis, " +
+                    std::to_string(c.poses.size()) + (c.poses.size() == 1 ? " hand" : " hands") +
+                    ", seed " + std::to_string(synthesis.seed) + ")";
   return true;
 }
 

@@ -1,13 +1,13 @@
 #pragma once
 // The stages a suite runs on one scene, and what they hand on to each other.
 
+#include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/bench/suite.hpp"
 #include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/analysis.hpp"
-#include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
 #include "cagebench/render/render.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <optional>
 #include <string>
@@ -15,16 +15,22 @@
 
 namespace cagebench::cli {
 
+// A feature of the features stage: the index-th neck or double fork of its analysis.
+struct FeatureIndex {
+  FeatureKind kind = FeatureKind::kNeck;
+  std::size_t index = 0;
+};
+
 // What the stages of one scene hand on. Built by make_pipeline_state, filled stage by stage.
 struct PipelineState {
   Scene scene;
-  SurfaceMesh mesh;                          // the scene's object in metres
-  std::string out_dir;                       // the suite's result folder
-  std::optional<FeatureAnalysis> features;   // "features"
-  std::vector<FeatureLoop> loops;            // "loops": necks first, then forks
-  std::vector<std::string> feature_of_loop;  // "neck 0", "fork 0", ... for each loop
-  const Suite* suite = nullptr;              // the suite's stage options (defaults when null)
-  std::optional<GripperModel> gripper;       // "synthesis": the scene's gripper model
+  SurfaceMesh mesh;                           // the scene's object in metres
+  std::string out_dir;                        // the suite's result folder
+  std::optional<FeatureAnalysis> features;    // "features"
+  std::vector<FeatureLoop> loops;             // "loops": necks first, then forks
+  std::vector<FeatureIndex> feature_of_loop;  // the feature of each loop
+  const Suite* suite = nullptr;               // the suite's stage options (defaults when null)
+  std::optional<GripperModel> gripper;        // "synthesis": the scene's gripper model
   // "synthesis": the run the escape trials and the image use (the first method's first seed
   // that caged, else its first seed).
   std::optional<SceneSynthesis> synthesis;

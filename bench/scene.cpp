@@ -1,11 +1,12 @@
 #include "cagebench/bench/scene.hpp"
 
-#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/mesh/wrap.hpp"
+#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/procedural.hpp"
+#include "cagebench/mesh/wrap.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -362,10 +363,11 @@ Suite load_suite(const std::string& path) {
       suite.synthesis.methods.clear();
       for (std::size_t i = 0; i < methods.value().size(); ++i) {
         const Field item = methods.element(i);
-        const std::string method = item.one_of({"region", "loop"});
+        const std::string name = item.one_of(synthesis_method_names());
+        const SynthesisMethod method = synthesis_method_from_string(name);
         if (std::find(suite.synthesis.methods.begin(), suite.synthesis.methods.end(), method) !=
             suite.synthesis.methods.end())
-          item.fail("\"" + method + "\" listed twice");
+          item.fail("\"" + name + "\" listed twice");
         suite.synthesis.methods.push_back(method);
       }
     }

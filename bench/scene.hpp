@@ -4,6 +4,7 @@
 // scenes and the stages to run on them.
 
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/sim/certified_synthesis.hpp"
 
 #include <cstdint>
 #include <map>
@@ -61,7 +62,8 @@ const std::vector<std::string>& suite_stages();
 
 // Options of a suite's "synthesis" stage (suite key "synthesis").
 struct SuiteSynthesisOptions {
-  std::vector<std::string> methods{"region"};  // "region" and/or "loop"; one table row each
+  // The methods to run, each once ("region" and/or "loop" in the file); one table row each.
+  std::vector<SynthesisMethod> methods{SynthesisMethod::kRegion};
   int seeds = 1;            // runs with seeds scene.seed, scene.seed + 1, ...: the success rate
   int tries_per_edge = 50;  // Algorithm 6
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene

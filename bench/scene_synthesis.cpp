@@ -2,6 +2,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/sim/world.hpp"
 
 #include <nlohmann/json.hpp>
@@ -35,8 +36,6 @@ FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model
 SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
                                    const GripperModel& model, std::vector<CagingFeature> features,
                                    const SceneSynthesisOptions& options) {
-  if (options.method != "region" && options.method != "loop")
-    throw InputError("synthesis: method must be region or loop, not " + options.method);
   SceneSynthesis s;
   s.features = std::move(features);
   s.method = options.method;
@@ -53,7 +52,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   const auto t0 = std::chrono::steady_clock::now();
   GripperWorld world(mesh, model);
   const SurfaceQueries queries(mesh);
-  s.synthesis = s.method == "region"
+  s.synthesis = s.method == SynthesisMethod::kRegion
                     ? region_certified_synthesis(world, queries, s.features, synthesis)
                     : loop_certified_synthesis(world, mesh, queries, s.features, synthesis);
   s.synthesis_ms = ms_since(t0);
@@ -76,13 +75,12 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   const CertifiedSynthesis& c = s.synthesis;
   const CagingFeature* feature = s.feature();
   json j;
-  j["method"] = s.method;
+  j["method"] = to_string(s.method);
   j["hands"] = s.hands;
   j["seed"] = s.seed;
   j["candidates"] = s.features.size();
-  j["feature"] = feature ? feature->kind : "none";
-  if (feature)
-    j["feature_value"] = feature->kind == "neck" ? to_json(feature->neck) : to_json(feature->fork);
+  j["feature"] = feature ? to_string(feature_kind(*feature)) : "none";
+  if (feature) j["feature_value"] = std::visit([](const auto& f) { return to_json(f); }, *feature);
   j["caged"] = c.result.caged;
   const json result = to_json(model, c.result);
   j["poses"] = result["poses"];
@@ -97,7 +95,7 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
     if (site < c.site_feature.size()) a["feature"] = c.site_feature[site];
     const int k = i < c.certificate_of.size() ? c.certificate_of[i] : -1;
     if (k >= 0) {
-      a["verdict"] = c.certificates[k].verdict;
+      a["verdict"] = to_string(c.certificates[k].verdict);
       a["reasons"] = c.certificates[k].reasons;
     }
     j["attempts"].push_back(a);

@@ -17,17 +17,17 @@
 namespace cagebench {
 
 struct SceneSynthesisOptions {
-  std::string method = "region";  // "region" or "loop"
-  int hands = 0;                  // 1 or 2; 0: the scene's
-  std::int64_t seed = -1;         // negative: the scene's
-  int tries_per_edge = 50;        // Algorithm 6
-  bool paper_gap = false;         // gaps held to the paper's epsilon' < epsilon
+  SynthesisMethod method = SynthesisMethod::kRegion;
+  int hands = 0;            // 1 or 2; 0: the scene's
+  std::int64_t seed = -1;   // negative: the scene's
+  int tries_per_edge = 50;  // Algorithm 6
+  bool paper_gap = false;   // gaps held to the paper's epsilon' < epsilon
 };
 
 struct SceneSynthesis {
   std::vector<CagingFeature> features;  // the candidates, in search order
   CertifiedSynthesis synthesis;
-  std::string method;
+  SynthesisMethod method = SynthesisMethod::kRegion;
   int hands = 1;
   std::uint64_t seed = 0;
   double features_ms = 0;   // feature detection
@@ -41,7 +41,7 @@ struct SceneSynthesis {
 FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model);
 
 // Detects the features of `mesh` (the scene's object) and runs the synthesis. InputError for a
-// bad method or hand count.
+// bad hand count.
 SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
                                 const GripperModel& model, const SceneSynthesisOptions& options);
 

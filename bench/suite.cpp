@@ -1,11 +1,12 @@
 #include "cagebench/bench/suite.hpp"
 
-#include "cagebench/bench/pipeline.hpp"
-#include "cagebench/bench/progress.hpp"
-#include "cagebench/bench/table.hpp"
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/bench/pipeline.hpp"
+#include "cagebench/bench/progress.hpp"
+#include "cagebench/bench/table.hpp"
 #include "cagebench/bench/versions.hpp"
 
 #include <oneapi/tbb/parallel_for.h>
@@ -85,13 +86,13 @@ std::size_t list_size(const json& j) {
 
 // The loop of the given feature kind that the tables show: the first verified one, else the
 // first one tried.
-const json& first_loop(const json& scene, const std::string& kind) {
+const json& first_loop(const json& scene, FeatureKind kind) {
   static const json null_value;
   const json& loops = at(scene, {"loops", "loops"});
   if (!loops.is_array()) return null_value;
   const json* first = &null_value;
   for (const json& l : loops) {
-    if (l.value("kind", "") != kind) continue;
+    if (l.value("kind", "") != short_name(kind)) continue;
     if (l.value("found", false)) return l;
     if (first->is_null()) first = &l;
   }
@@ -127,7 +128,7 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
     const json& f = at(s, {"features"});
     if (f.contains("necks")) {
       const json& first = list_size(f["necks"]) ? f["necks"][0] : json();
-      const json& loop = first_loop(s, "neck");
+      const json& loop = first_loop(s, FeatureKind::kNeck);
       necks.rows.push_back({model, cell(at(f, {"tet_vertices"})), cell(at(f, {"surface_vertices"})),
                             cell(json(list_size(f["necks"]))), cell(at(first, {"d"})),
                             cell(at(first, {"epsilon"})), cell(at(f, {"timing_ms", "necks"})),
@@ -137,7 +138,7 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
     }
     if (f.contains("forks")) {
       const json& first = list_size(f["forks"]) ? f["forks"][0] : json();
-      const json& loop = first_loop(s, "fork");
+      const json& loop = first_loop(s, FeatureKind::kDoubleFork);
       forks.rows.push_back({model, cell(at(f, {"skeleton_vertices"})),
                             cell(at(f, {"surface_vertices"})), cell(json(list_size(f["forks"]))),
                             cell(at(first, {"d"})), cell(at(f, {"timing_ms", "forks"})),

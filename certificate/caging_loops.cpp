@@ -66,11 +66,12 @@ Polyline straightened(const Polyline& closed, const SurfaceQueries& surface, dou
   return out.size() >= 4 ? out : closed;
 }
 
-FeatureLoop grow(const std::string& kind, const SurfaceGraph& graph, const SurfaceQueries& surface,
+FeatureLoop grow(FeatureKind kind, const SurfaceGraph& graph, const SurfaceQueries& surface,
                  const Vec3& start, const std::function<Certificate(const Loop&)>& certify,
                  const CagingLoopOptions& options) {
   FeatureLoop result;
   result.kind = kind;
+  result.certificate.feature = kind;  // also when no candidate loop is certified
   result.start = start;
   const SurfaceMesh& mesh = graph.mesh();
   const std::vector<Vec3> normals = vertex_normals(mesh);
@@ -126,7 +127,8 @@ Vec3 fork_loop_start(const SurfaceQueries& surface, const DoubleFork& fork) {
 FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const Neck& neck, const CagingLoopOptions& options) {
   return grow(
-      "neck", graph, surface, options.start ? *options.start : neck_loop_start(surface, neck),
+      FeatureKind::kNeck, graph, surface,
+      options.start ? *options.start : neck_loop_start(surface, neck),
       [&](const Loop& loop) { return verify_neck(surface, loop, neck, options.certificate); },
       options);
 }
@@ -134,7 +136,8 @@ FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& su
 FeatureLoop fork_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const DoubleFork& fork, const CagingLoopOptions& options) {
   return grow(
-      "fork", graph, surface, options.start ? *options.start : fork_loop_start(surface, fork),
+      FeatureKind::kDoubleFork, graph, surface,
+      options.start ? *options.start : fork_loop_start(surface, fork),
       [&](const Loop& loop) { return verify_fork(surface, loop, fork, options.certificate); },
       options);
 }

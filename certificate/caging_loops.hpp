@@ -27,7 +27,7 @@ struct CagingLoopOptions {
 
 // A surface loop around one feature and its certificate.
 struct FeatureLoop {
-  std::string kind;           // "neck" or "fork"
+  FeatureKind kind = FeatureKind::kNeck;
   bool found = false;         // a loop that verifies was found
   Loop loop;                  // the verified loop (or the best rejected candidate)
   double length = 0;          // metres

@@ -1,9 +1,9 @@
 #include "cagebench/certificate/certificate.hpp"
 
 #include "cagebench/base/error.hpp"
-#include "cagebench/geometry/linking.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/geometry/linking.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -79,24 +79,32 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
   return facts;
 }
 
+// p_aug by `preferred` (kRadial, else the scaled hull), else by the other construction; `used`
+// is set to the one that succeeded.
 std::optional<Polyline> augment(const LoopHull& hull, const Vec3& u, const Vec3& v,
-                                AugmentationMethod method, std::string& name) {
+                                AugmentationMethod preferred, AugmentationMethod& used) {
   for (int attempt = 0; attempt < 2; ++attempt) {
-    const bool scaled = (method == AugmentationMethod::ScaledHull) == (attempt == 0);
+    const bool scaled = (preferred != AugmentationMethod::kRadial) == (attempt == 0);
     std::optional<Polyline> path =
         scaled ? hull.scaled_hull_augmentation(u, v) : hull.radial_augmentation(u, v);
     if (path) {
-      name = scaled ? "scaled hull" : "radial";
+      used = scaled ? AugmentationMethod::kScaledHull : AugmentationMethod::kRadial;
       return path;
     }
   }
   return std::nullopt;
 }
 
-PathLinking check_path(const SurfaceQueries& object, const LoopFacts& loop, const std::string& name,
+// The path's name in the reasons.
+std::string path_label(FeaturePath which) {
+  return which == FeaturePath::kP ? "p" : "p_prime";
+}
+
+PathLinking check_path(const SurfaceQueries& object, const LoopFacts& loop, FeaturePath which,
                        const Polyline& path, const CertificateOptions& options, Certificate& c) {
   PathLinking link;
-  link.name = name;
+  link.path = which;
+  const std::string name = path_label(which);
   link.simple = is_simple_path(path);
   if (!link.simple) c.reasons.push_back("path " + name + " is not an embedding (it meets itself)");
   bool crosses = false;
@@ -161,10 +169,11 @@ double used(double claimed, double measured) {
   return claimed > 0 ? std::min(claimed, measured) : measured;
 }
 
-// Corollary 1 as the paper states it (epsilon' < epsilon), or in its sharp form when only that
-// holds: every gap point is within gap_reach < epsilon of the tool curves.
-std::string corollary_1_name(const Certificate& c) {
-  return c.paper_gap || c.gap < c.epsilon ? "Corollary 1" : "Corollary 1 (gap reach)";
+// Corollary 1 / Proposition 2 apply in their sharp form (every gap point within
+// gap_reach < epsilon of the tool curves) when the paper's epsilon' < epsilon does not hold and
+// the certificate was not held to it.
+bool sharp_gap_form(const Certificate& c) {
+  return !c.paper_gap && !(c.gap < c.epsilon);
 }
 
 // The gap condition of Corollary 1 / Proposition 2: in its sharp form (docs/conditions.md), or
@@ -183,7 +192,7 @@ void check_gap(Certificate& c, const std::string& result) {
 }
 
 void finish(Certificate& c) {
-  c.verdict = c.reasons.empty() ? "caged" : "undecided";
+  c.verdict = c.reasons.empty() ? Verdict::kCaged : Verdict::kUndecided;
 }
 
 }  // namespace
@@ -213,10 +222,10 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
   for (const Polyline& tool : loop.tools)
     if (tool.empty()) throw InputError("loop: a tool curve has no points");
   Certificate c;
-  c.feature = "neck";
+  c.feature = FeatureKind::kNeck;
   c.paper_gap = options.paper_gap;
   const LoopFacts facts = check_loop(object, loop, c);
-  c.paths.push_back(check_path(object, facts, "p", neck.path, options, c));
+  c.paths.push_back(check_path(object, facts, FeaturePath::kP, neck.path, options, c));
   PathLinking& p = c.paths.front();
   p.epsilon = path_epsilon(object, p, neck.path, neck.epsilon, options, 0);
   c.ends_outside_S = p.u_outside_S && p.v_outside_S;
@@ -252,11 +261,11 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
                           " (Theorem 2), nor is the reach bound rho(l) <= " + number(c.rho) +
                           " (reach condition)");
   }
-  c.theorem = theorem_2 ? "Theorem 2" : reach ? "Theorem 2 (reach)" : "Theorem 2";
-  if (c.augmented) {
-    c.theorem += " with " + corollary_1_name(c);
-    check_gap(c, "Corollary 1");
-  }
+  c.theorem.kind = TheoremKind::kTheorem2;
+  c.theorem.reach = !theorem_2 && reach;
+  c.theorem.corollary_1 = c.augmented;
+  c.theorem.gap_reach = c.augmented && sharp_gap_form(c);
+  if (c.augmented) check_gap(c, "Corollary 1");
   finish(c);
   return c;
 }
@@ -274,11 +283,11 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   for (const Polyline& tool : loop.tools)
     if (tool.empty()) throw InputError("loop: a tool curve has no points");
   Certificate c;
-  c.feature = "double fork";
+  c.feature = FeatureKind::kDoubleFork;
   c.paper_gap = options.paper_gap;
   const LoopFacts facts = check_loop(object, loop, c);
-  c.paths.push_back(check_path(object, facts, "p", fork.p, options, c));
-  c.paths.push_back(check_path(object, facts, "p_prime", fork.p_prime, options, c));
+  c.paths.push_back(check_path(object, facts, FeaturePath::kP, fork.p, options, c));
+  c.paths.push_back(check_path(object, facts, FeaturePath::kPPrime, fork.p_prime, options, c));
   c.paths[0].epsilon = path_epsilon(object, c.paths[0], fork.p, fork.epsilon, options, 0);
   c.paths[1].epsilon = path_epsilon(object, c.paths[1], fork.p_prime, fork.epsilon, options, 1);
   c.ends_outside_S = true;
@@ -299,11 +308,14 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   if (c.d <= 0) c.reasons.push_back("d = 0: an end of one path lies on the other path");
   if (c.epsilon <= 0 && c.paths[0].inside_object && c.paths[1].inside_object)
     c.reasons.push_back("epsilon = 0: a fork path touches the surface");
-  c.theorem = c.augmented ? "Proposition 2" : "Theorem 1";
-  if (c.augmented && !c.paper_gap && !(c.gap < c.epsilon)) c.theorem += " (gap reach)";
+  c.theorem.kind = c.augmented ? TheoremKind::kProposition2 : TheoremKind::kTheorem1;
+  c.theorem.gap_reach = c.augmented && sharp_gap_form(c);
+  const std::string theorem = !c.augmented          ? "Theorem 1"
+                              : c.theorem.gap_reach ? "Proposition 2 (gap reach)"
+                                                    : "Proposition 2";
   if (facts.hull && !(c.diam_S < c.d))
     c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
-                        " (" + c.theorem + ")");
+                        " (" + theorem + ")");
   if (c.augmented) check_gap(c, "Proposition 2");
   finish(c);
   return c;
@@ -313,6 +325,5 @@ Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const Doubl
                         const CertificateOptions& options) {
   return verify_fork(SurfaceQueries(object), loop, fork, options);
 }
-
 
 }  // namespace cagebench

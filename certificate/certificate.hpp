@@ -14,12 +14,41 @@ namespace cagebench {
 
 // How p_aug, the path from u to v outside S(l), is built.
 enum class AugmentationMethod {
-  ScaledHull,  // Algorithm 7: over the edges of the hull scaled by 2
-  Radial,      // out from the hull's centroid, around a far sphere, back in
+  kNone,        // none: not tried (an end point lies in S(l)) or neither construction succeeded
+  kScaledHull,  // Algorithm 7: over the edges of the hull scaled by 2
+  kRadial,      // out from the hull's centroid, around a far sphere, back in
+};
+
+// The paths of a feature: a neck's p, a double fork's p and p'.
+enum class FeaturePath { kP, kPPrime };
+
+enum class Verdict {
+  kCaged,      // every condition of the certificate's theorem holds
+  kUndecided,  // some condition fails (listed in Certificate::reasons)
+};
+
+// The result a certificate applies.
+enum class TheoremKind {
+  kNone,          // none was tried
+  kTheorem1,      // a double fork and a closed loop
+  kTheorem2,      // a neck
+  kProposition2,  // a double fork and an augmented loop
+  kCorollary1,    // a neck's augmented loop refused by the gap condition alone
+};
+
+// A theorem and its qualifiers, as a certificate applies it.
+struct Theorem {
+  TheoremKind kind = TheoremKind::kNone;
+  bool reach = false;        // Theorem 2 by the reach condition rho(l) < d, not diam(S(l)) < d
+  bool corollary_1 = false;  // Theorem 2 with Corollary 1: the loop is augmented
+  // Corollary 1 / Proposition 2 by the sharp gap condition gap_reach < epsilon, where the
+  // paper's epsilon' < epsilon does not hold (docs/conditions.md).
+  bool gap_reach = false;
+  bool operator==(const Theorem&) const = default;
 };
 
 struct CertificateOptions {
-  AugmentationMethod augmentation = AugmentationMethod::ScaledHull;  // the other is the fallback
+  AugmentationMethod augmentation = AugmentationMethod::kScaledHull;  // the other: the fallback
   // rho(l) is bounded to within this (metres); 0 = 1e-3 * diam(S(l)). Refinement also stops
   // as soon as rho(l) < d or rho(l) >= d is settled.
   double reach_tolerance = 0;
@@ -33,26 +62,26 @@ struct CertificateOptions {
 
 // One path of the feature (p, or p' of a double fork) and its linking with the loop.
 struct PathLinking {
-  std::string name;                 // "p" or "p_prime"
-  bool simple = false;              // the path is an embedding (no self-intersection)
-  bool inside_object = false;       // starts inside the object and never meets its surface
-  double epsilon = 0;               // proven lower bound on the path's distance to the surface:
-                                    // the feature's epsilon or 3/4, 1/2, 1/4 of it, whichever
-                                    // ball tests prove first, else the distance itself (0 when
-                                    // the path leaves the object)
-  bool u_outside_S = false;         // first end point outside S(l)
-  bool v_outside_S = false;         // last end point outside S(l)
-  std::string augmentation_method;  // "scaled hull", "radial" or "" when none was found
-  Polyline augmentation;            // p_aug from u to v, outside S(l)
-  bool curves_intersect = false;    // l meets p o -p_aug: no linking number
-  int lk = 0;                       // lk(l, p o -p_aug)
+  FeaturePath path = FeaturePath::kP;
+  bool simple = false;         // the path is an embedding (no self-intersection)
+  bool inside_object = false;  // starts inside the object and never meets its surface
+  double epsilon = 0;          // proven lower bound on the path's distance to the surface:
+                               // the feature's epsilon or 3/4, 1/2, 1/4 of it, whichever
+                               // ball tests prove first, else the distance itself (0 when
+                               // the path leaves the object)
+  bool u_outside_S = false;    // first end point outside S(l)
+  bool v_outside_S = false;    // last end point outside S(l)
+  AugmentationMethod augmentation_method = AugmentationMethod::kNone;  // that built p_aug
+  Polyline augmentation;          // p_aug from u to v, outside S(l)
+  bool curves_intersect = false;  // l meets p o -p_aug: no linking number
+  int lk = 0;                     // lk(l, p o -p_aug)
 };
 
 struct Certificate {
-  std::string feature;                // "neck" or "double fork"
-  std::string verdict = "undecided";  // "caged" only when every condition of `theorem` holds
-  std::string theorem;                // e.g. "Theorem 2 (reach)"; for undecided, the one tried
-  std::vector<std::string> reasons;   // every condition that fails, named (empty when caged)
+  FeatureKind feature = FeatureKind::kNeck;
+  Verdict verdict = Verdict::kUndecided;  // kCaged only when every condition of `theorem` holds
+  Theorem theorem;                        // for undecided, the one tried
+  std::vector<std::string> reasons;       // every condition that fails, named (empty when caged)
 
   std::vector<PathLinking> paths;  // p (and p_prime)
 
@@ -87,7 +116,7 @@ struct Certificate {
   bool paths_meet = true;       // double fork: p and p' share a point (Definition 12)
   bool ends_outside_S = false;  // every end point of every path lies outside S(l)
 
-  bool caged() const { return verdict == "caged"; }
+  bool caged() const { return verdict == Verdict::kCaged; }
 };
 
 // The epsilon a certificate uses for `path` when the path lies inside the object: `claimed` when
@@ -114,6 +143,5 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
 
 // The closed curve p o -p_aug: the path from u to v, then the augmentation back from v to u.
 Polyline close_with_augmentation(const Polyline& path, const Polyline& augmentation);
-
 
 }  // namespace cagebench

@@ -58,4 +58,7 @@ struct DoubleFork {
   std::vector<Vec3> central;  // skeleton vertices shared by p and p_prime
 };
 
+// The kinds of feature a loop cages.
+enum class FeatureKind { kNeck, kDoubleFork };
+
 }  // namespace cagebench

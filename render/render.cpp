@@ -387,7 +387,7 @@ void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPos
 
 void add_loop(RenderScene& scene, const Loop& loop, LoopKind kind) {
   scene.loops.push_back({loop,
-                         kind == LoopKind::surface ? palette::surface_loop : palette::caging_loop,
+                         kind == LoopKind::kSurface ? palette::surface_loop : palette::caging_loop,
                          palette::gap, 3});
 }
 

@@ -80,7 +80,7 @@ void add_fork(RenderScene& scene, const DoubleFork& fork);
 // caging loop inside the fingers shows.
 void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose);
 
-enum class LoopKind { surface, caging };
+enum class LoopKind { kSurface, kCaging };
 
 // Adds a loop: a surface loop in blue, a caging loop in violet; gap segments dashed green.
 void add_loop(RenderScene& scene, const Loop& loop, LoopKind kind);

@@ -636,7 +636,8 @@ json pose_to_json(const GripperModel& model, const GripperPose& pose) {
   const Eigen::Quaterniond q(r);
   json rows = json::array();
   for (int i = 0; i < 3; ++i) rows.push_back({r(i, 0), r(i, 1), r(i, 2)});
-  return {{"position", {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
+  return {{"position",
+           {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
           {"rotation", rows},
           {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
           {"phi", pose.phi},
@@ -790,6 +791,16 @@ Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const Grippe
                              : sub_line(tb, second.second, first.second);
   if (straight) std::reverse(tool_b.begin(), tool_b.end());
   return Loop{{tool_a, tool_b}};
+}
+
+double closed_loop_diameter(const GripperModel& model) {
+  GripperPose closed;
+  closed.phi = model.phi_min;
+  double diameter = 0;
+  const Polyline curve = caging_loop(model, closed).tools.front();
+  for (const Vec3& a : curve)
+    for (const Vec3& b : curve) diameter = std::max(diameter, (a - b).norm());
+  return diameter;
 }
 
 }  // namespace cagebench

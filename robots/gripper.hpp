@@ -151,4 +151,9 @@ GripperPose pose_from_json(const nlohmann::json& j, const std::string& what);
 // to the part between its two joins, which holds its middle (the palm).
 Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const GripperPose& b);
 
+// The diameter of the gripper's caging loop when fully closed (phi_min). Every loop of the
+// gripper is at least this wide, so a double fork with d not above it cannot satisfy Theorem 1's
+// diam(S(l)) < d: a natural FeatureSearch::fork_min_d.
+double closed_loop_diameter(const GripperModel& model);
+
 }  // namespace cagebench

@@ -1,78 +1,21 @@
 #include "cagebench/sim/certified_synthesis.hpp"
 
 #include "cagebench/certificate/caging_loops.hpp"
-#include "cagebench/features/double_fork.hpp"
 #include "cagebench/certificate/loop.hpp"
-#include "cagebench/features/necks.hpp"
 #include "cagebench/certificate/surface_loops.hpp"
+#include "cagebench/features/double_fork.hpp"
+#include "cagebench/features/necks.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <variant>
 
 namespace cagebench {
-
-std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
-                                             const FeatureSearch& search) {
-  std::vector<CagingFeature> features;
-  if (search.necks && analysis.necks)
-    for (const Neck& neck : analysis.necks->necks) features.push_back({"neck", neck, {}});
-  if (!features.empty() || !search.forks || !analysis.forks) return features;
-  const DoubleForkAnalysis& forks = *analysis.forks;
-  if (search.fork_min_d < 0) {
-    for (const DoubleFork& fork : forks.forks) features.push_back({"double fork", {}, fork});
-    return features;
-  }
-  // Every fork wider than fork_min_d, widest first; forks sharing their central vertices are
-  // caged around the same edges, so only the widest of each central set is kept.
-  ForkSearchOptions options;
-  options.min_d = search.fork_min_d;
-  options.max_forks = std::numeric_limits<std::size_t>::max();
-  std::set<std::vector<int>> centres;
-  for (const SkeletonFork& f : find_double_forks(forks.skeleton, options)) {
-    std::vector<int> central = f.central;
-    std::sort(central.begin(), central.end());
-    if (!centres.insert(central).second) continue;
-    features.push_back({"double fork", {}, to_double_fork(forks.skeleton, f)});
-    if (features.size() >= search.max_forks) break;
-  }
-  return features;
-}
-
-std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
-                                                  const FeatureSearch& search) {
-  FeatureAnalysis analysis;
-  if (search.necks) {
-    NeckOptions options;
-    options.min_d = search.min_d;
-    analysis.necks = find_necks(object, options);
-  }
-  const bool found_necks = analysis.necks && !analysis.necks->necks.empty();
-  if (!found_necks && search.forks) analysis.forks = analyze_double_forks(object);
-  return caging_candidates(analysis, search);
-}
-
-std::optional<CagingFeature> detect_caging_feature(const SurfaceMesh& object,
-                                                   const FeatureSearch& search) {
-  auto features = detect_caging_features(object, search);
-  if (features.empty()) return std::nullopt;
-  return features.front();
-}
-
-double closed_loop_diameter(const GripperModel& model) {
-  GripperPose closed;
-  closed.phi = model.phi_min;
-  double diameter = 0;
-  const Polyline curve = caging_loop(model, closed).tools.front();
-  for (const Vec3& a : curve)
-    for (const Vec3& b : curve) diameter = std::max(diameter, (a - b).norm());
-  return diameter;
-}
 
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
                          const CagingFeature& feature, const std::vector<double>& path_epsilons,
@@ -82,11 +25,11 @@ Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
   CertificateOptions options;
   options.path_epsilons = path_epsilons;
   options.paper_gap = paper_gap;
-  if (feature.kind == "neck") {
-    options.reach_tolerance = 0.05 * feature.neck.d;
-    return verify_neck(object, loop, feature.neck, options);
+  if (const Neck* neck = std::get_if<Neck>(&feature)) {
+    options.reach_tolerance = 0.05 * neck->d;
+    return verify_neck(object, loop, *neck, options);
   }
-  return verify_fork(object, loop, feature.fork, options);
+  return verify_fork(object, loop, std::get<DoubleFork>(feature), options);
 }
 
 namespace {
@@ -98,20 +41,22 @@ namespace {
 LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeature& feature,
                                 std::vector<Certificate>& certificates, bool paper_gap) {
   std::vector<double> path_epsilons;
-  if (feature.kind == "neck") {
-    path_epsilons.push_back(proven_path_epsilon(object, feature.neck.path, feature.neck.epsilon));
+  if (const Neck* neck = std::get_if<Neck>(&feature)) {
+    path_epsilons.push_back(proven_path_epsilon(object, neck->path, neck->epsilon));
   } else {
-    path_epsilons.push_back(proven_path_epsilon(object, feature.fork.p, feature.fork.epsilon));
-    path_epsilons.push_back(
-        proven_path_epsilon(object, feature.fork.p_prime, feature.fork.epsilon));
+    const DoubleFork& fork = std::get<DoubleFork>(feature);
+    path_epsilons.push_back(proven_path_epsilon(object, fork.p, fork.epsilon));
+    path_epsilons.push_back(proven_path_epsilon(object, fork.p_prime, fork.epsilon));
   }
   const double epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
   return [&object, &feature, &certificates, epsilon, path_epsilons, paper_gap](const Loop& loop) {
     const double reach = gap_reach(loop);
     if (reach >= epsilon || (paper_gap && longest_gap(loop) >= epsilon)) {
+      const bool neck = std::holds_alternative<Neck>(feature);
+      const std::string result = neck ? "Corollary 1" : "Proposition 2";
       Certificate refused;
-      refused.feature = feature.kind;
-      refused.theorem = feature.kind == "neck" ? "Corollary 1" : "Proposition 2";
+      refused.feature = feature_kind(feature);
+      refused.theorem.kind = neck ? TheoremKind::kCorollary1 : TheoremKind::kProposition2;
       refused.gap = longest_gap(loop);
       refused.gap_reach = reach;
       refused.paper_gap = paper_gap;
@@ -121,11 +66,11 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
       refused.reasons.push_back(reach < epsilon
                                     ? "gap epsilon' = " + std::to_string(refused.gap) +
                                           " is not below epsilon = " + std::to_string(epsilon) +
-                                          " (" + refused.theorem + " as the paper states it)"
+                                          " (" + result + " as the paper states it)"
                                     : "gap epsilon' = " + std::to_string(refused.gap) +
                                           " reaches " + std::to_string(reach) +
                                           " from the tool curves, not below epsilon = " +
-                                          std::to_string(epsilon) + " (" + refused.theorem + ")");
+                                          std::to_string(epsilon) + " (" + result + ")");
       certificates.push_back(refused);
       return false;
     }
@@ -204,24 +149,26 @@ double fingertip_half_thickness(const GripperModel& model) {
 
 // The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
 std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
-  return f.kind == "neck" ? cageable_edges(f.neck.path, {})
-                          : cageable_edges(f.fork.p, f.fork.p_prime);
+  if (const Neck* neck = std::get_if<Neck>(&f)) return cageable_edges(neck->path, {});
+  const DoubleFork& fork = std::get<DoubleFork>(f);
+  return cageable_edges(fork.p, fork.p_prime);
 }
 
 // The sites around which the region-based method closes the gripper: the edges G_c, a neck's
 // cut into pieces no longer than epsilon / 2, each turned to its path's direction at the scale
 // of the feature (smoothed_edge: d for a neck, epsilon for a fork).
 std::vector<std::pair<Vec3, Vec3>> region_sites(const CagingFeature& f) {
-  if (f.kind == "neck") {
-    const Polyline path = refined_path(f.neck.path, f.neck.epsilon / 2);
+  if (const Neck* neck = std::get_if<Neck>(&f)) {
+    const Polyline path = refined_path(neck->path, neck->epsilon / 2);
     auto edges = cageable_edges(path, {});
-    for (auto& e : edges) e = smoothed_edge(path, e, f.neck.d);
+    for (auto& e : edges) e = smoothed_edge(path, e, neck->d);
     return edges;
   }
+  const DoubleFork& fork = std::get<DoubleFork>(f);
   auto edges = feature_edges(f);
   for (auto& e : edges) {
-    const auto along_p = smoothed_edge(f.fork.p, e, f.fork.epsilon);
-    e = along_p != e ? along_p : smoothed_edge(f.fork.p_prime, e, f.fork.epsilon);
+    const auto along_p = smoothed_edge(fork.p, e, fork.epsilon);
+    e = along_p != e ? along_p : smoothed_edge(fork.p_prime, e, fork.epsilon);
   }
   return edges;
 }
@@ -265,7 +212,7 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   std::vector<std::tuple<bool, double, std::size_t>> keyed;
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const auto& [a, b] = edges[i];
-    const bool fork = features[edge_feature[i]].kind != "neck";
+    const bool fork = feature_kind(features[edge_feature[i]]) != FeatureKind::kNeck;
     double key = 0;
     if (fork) {
       key = cross_section_width(world, a, b);
@@ -334,9 +281,10 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
         loop_options.start = 0.5 * (a + b);
       }
     }
-    const FeatureLoop surface = f.kind == "neck"
-                                    ? neck_caging_loop(graph, object, f.neck, loop_options)
-                                    : fork_caging_loop(graph, object, f.fork, loop_options);
+    const FeatureLoop surface =
+        std::holds_alternative<Neck>(f)
+            ? neck_caging_loop(graph, object, std::get<Neck>(f), loop_options)
+            : fork_caging_loop(graph, object, std::get<DoubleFork>(f), loop_options);
     if (surface.loop.tools.empty() || surface.loop.tools.front().size() < 3) continue;
     Polyline approximate = surface.loop.tools.front();
     if (approximate.size() > 1 && (approximate.front() - approximate.back()).norm() < 1e-12)

@@ -1,14 +1,15 @@
 // Caging loops on the surface (Algorithm 3): around the dumbbell's bar, the queen's waist and the
 // bear's neck, certified, and short compared with a brute-force search for verifying loops.
 
+#include "cagebench/bench/names.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/certificate/caging_loops.hpp"
-#include "cagebench/mesh/packaged.hpp"
+#include "cagebench/features/necks.hpp"
 #include "cagebench/geometry/linking.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/procedural.hpp"
-#include "cagebench/bench/scene.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -122,7 +123,7 @@ TEST(CagingLoops, DumbbellLoopHugsTheBarAndIsCagedByTheorem2) {
   const FeatureLoop loop = neck_caging_loop(graph, surface, necks.necks[0]);
   ASSERT_TRUE(loop.found) << loop.reason;
   EXPECT_TRUE(loop.certificate.caged());
-  EXPECT_EQ(loop.certificate.theorem, "Theorem 2");
+  EXPECT_EQ(to_string(loop.certificate.theorem), "Theorem 2");
   EXPECT_NEAR(loop.length, 2 * M_PI * r, 0.15 * 2 * M_PI * r);
   // On the bar: the balls' centres are at z = R and z = R + 2R + L... the bar spans the gap
   // between the two balls along the z axis.
@@ -148,8 +149,8 @@ TEST(CagingLoops, LoopsCommandPrintsALoopThatVerifyReChecks) {
       cagebench::testing::run_cagebench("object " + scene + " --out " + dir + "/dumbbell.off");
   ASSERT_EQ(obj.exit_code, 0) << obj.err;
   const auto v =
-      cagebench::testing::run_cagebench("verify --json --mesh " + dir + "/dumbbell.off --loop " + dir +
-                                   "/loops.json --neck " + dir + "/loops.json");
+      cagebench::testing::run_cagebench("verify --json --mesh " + dir + "/dumbbell.off --loop " +
+                                        dir + "/loops.json --neck " + dir + "/loops.json");
   ASSERT_EQ(v.exit_code, 0) << v.err;
   EXPECT_EQ(nlohmann::json::parse(v.out)["verdict"], "caged");
   EXPECT_EQ(cagebench::testing::run_cagebench("loops " + dir + "/missing.off").exit_code, 2);
@@ -193,7 +194,7 @@ TEST(CagingLoops, BearNeckLoopIsCertifiedByReachAndShort) {
   const SurfaceQueries surface(mesh);
   const FeatureLoop loop = neck_caging_loop(graph, surface, *head);
   ASSERT_TRUE(loop.found) << loop.reason;
-  EXPECT_EQ(loop.certificate.theorem, "Theorem 2 (reach)");
+  EXPECT_EQ(to_string(loop.certificate.theorem), "Theorem 2 (reach)");
   expect_short_verified_loop(mesh, *head, "bear");
 }
 

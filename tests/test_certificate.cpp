@@ -1,12 +1,13 @@
 // Certificates on the procedural dumbbell (R = 0.05, r = 0.015), whose neck is known exactly:
 // the bar's axis from ball centre to ball centre, d = R, epsilon = r.
 
-#include "cagebench/certificate/certificate.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
-#include "cagebench/geometry/linking.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/certificate/certificate.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/geometry/linking.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
@@ -27,6 +28,7 @@ using cagebench::Certificate;
 using cagebench::Loop;
 using cagebench::Polyline;
 using cagebench::Vec3;
+using cagebench::Verdict;
 
 constexpr double kR = 0.05, kr = 0.015;
 
@@ -94,10 +96,10 @@ TEST(Certificate, DumbbellIsAValidSolidWithTheExpectedBallCentres) {
 }
 
 TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2");
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2");
   EXPECT_TRUE(c.reasons.empty());
   ASSERT_EQ(c.paths.size(), 1u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
@@ -154,21 +156,21 @@ TEST(Certificate, ReachBoundOfANearlyFlatLoopIsAsTightAsTheFlatOne) {
 }
 
 TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), bar_neck());
   EXPECT_NEAR(c.diam_S, 0.06, 1e-9);
   EXPECT_GT(c.diam_S, c.d);
   EXPECT_NEAR(c.rho, 0.03, 1e-4);
   EXPECT_GE(c.rho, 0.03 * std::cos(M_PI / 64));
   EXPECT_LT(c.rho, c.d);
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2 (reach)");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 (reach)");
 }
 
 TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "reach"));
   EXPECT_GE(c.rho, 0.06 * std::cos(M_PI / 64));
@@ -176,9 +178,9 @@ TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
 }
 
 TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_EQ(c.paths[0].lk, 0);
   EXPECT_FALSE(c.penetrates);
   EXPECT_TRUE(has_reason(c, "lk(l, p o -p_aug) = 0"));
@@ -186,9 +188,9 @@ TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
 }
 
 TEST(Certificate, CircleCuttingTheObjectIsUndecidedForPenetration) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_TRUE(c.penetrates);
   EXPECT_EQ(c.clearance, 0);
   EXPECT_TRUE(has_reason(c, "O n Gamma"));
@@ -215,8 +217,8 @@ TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonButNotItsReachIsCaged) {
   EXPECT_NEAR(c.gap, 0.02, 1e-12);
   EXPECT_GT(c.gap, c.epsilon);
   EXPECT_NEAR(c.gap_reach, 0.01, 1e-9);  // the chord's middle, half the chord from its ends
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1 (gap reach)");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 with Corollary 1 (gap reach)");
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
 }
 
@@ -225,13 +227,13 @@ TEST(Certificate, ThePapersGapConditionRefusesAGapAboveEpsilonWhenAskedFor) {
   options.paper_gap = true;
   const Certificate c = cagebench::verify_neck(queries(), two_tools(60), bar_neck(), options);
   EXPECT_TRUE(c.paper_gap);
-  EXPECT_EQ(c.verdict, "undecided");
-  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 with Corollary 1");
   ASSERT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "as the paper states it"));
   const Certificate small = cagebench::verify_neck(queries(), two_tools(20), bar_neck(), options);
-  EXPECT_EQ(small.verdict, "caged") << (small.reasons.empty() ? "" : small.reasons.front());
-  EXPECT_EQ(small.theorem, "Theorem 2 with Corollary 1");
+  EXPECT_EQ(small.verdict, Verdict::kCaged) << (small.reasons.empty() ? "" : small.reasons.front());
+  EXPECT_EQ(cagebench::to_string(small.theorem), "Theorem 2 with Corollary 1");
 }
 
 TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
@@ -240,7 +242,7 @@ TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
   EXPECT_NEAR(c.gap, 0.04 * std::sin(M_PI / 3), 1e-12);
   EXPECT_NEAR(c.gap_reach, 0.02 * std::sin(M_PI / 3), 1e-9);
   EXPECT_GT(c.gap_reach, c.epsilon);
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_TRUE(has_reason(c, "Corollary 1"));
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
@@ -263,8 +265,8 @@ TEST(Certificate, GapReachIsHalfTheGapAwayFromOtherTools) {
 TEST(Certificate, AugmentedLoopWithASmallGapIsCagedByTheorem2WithCorollary1) {
   const Loop loop = two_tools(20);  // chord 0.04 * sin(10 deg) = 0.0069 < 0.015
   const Certificate c = cagebench::verify_neck(queries(), loop, bar_neck());
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 with Corollary 1");
   // rho is measured to the tools only: the gaps make it larger than for the closed circle.
   EXPECT_GT(c.rho, 0.02 * std::cos(M_PI / 64));
 }
@@ -273,10 +275,11 @@ TEST(Certificate, EndPointInsideTheHullIsUndecided) {
   // A solid loop around the lower ball whose hull contains the ball centre: a zig-zag in z.
   Polyline zigzag = circle(dumbbell().low, 0.08, 32);
   for (std::size_t i = 0; i < zigzag.size(); ++i) zigzag[i].z() += (i % 2 ? 0.01 : -0.01);
-  const Certificate c = cagebench::verify_neck(queries(), cagebench::plain_loop(zigzag), bar_neck());
+  const Certificate c =
+      cagebench::verify_neck(queries(), cagebench::plain_loop(zigzag), bar_neck());
   EXPECT_EQ(c.hull_dimension, 3);
   EXPECT_FALSE(c.ends_outside_S);
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_TRUE(has_reason(c, "first end point of p lies in S(l)"));
 }
 
@@ -309,14 +312,14 @@ TEST(Certificate, BothAugmentationsLieOutsideTheHullAndGiveTheSameLinkingNumber)
 
 TEST(Certificate, RadialAugmentationIsUsedWhenAskedAndAgrees) {
   cagebench::CertificateOptions options;
-  options.augmentation = cagebench::AugmentationMethod::Radial;
+  options.augmentation = cagebench::AugmentationMethod::kRadial;
   const Loop loop = cagebench::plain_loop(circle(bar_centre(), 0.02));
   const Certificate radial = cagebench::verify_neck(queries(), loop, bar_neck(), options);
   const Certificate scaled = cagebench::verify_neck(queries(), loop, bar_neck());
-  EXPECT_EQ(radial.paths[0].augmentation_method, "radial");
-  EXPECT_EQ(scaled.paths[0].augmentation_method, "scaled hull");
+  EXPECT_EQ(radial.paths[0].augmentation_method, cagebench::AugmentationMethod::kRadial);
+  EXPECT_EQ(scaled.paths[0].augmentation_method, cagebench::AugmentationMethod::kScaledHull);
   EXPECT_EQ(radial.paths[0].lk, scaled.paths[0].lk);
-  EXPECT_EQ(radial.verdict, "caged");
+  EXPECT_EQ(radial.verdict, Verdict::kCaged);
 }
 
 TEST(Certificate, ReachBoundIsAboveTheDistanceAtEveryPointOfTheHull) {
@@ -376,8 +379,8 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
   const cagebench::DoubleFork fork = bar_fork();
   const Certificate c =
       cagebench::verify_fork(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), fork);
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 1");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 1");
   ASSERT_EQ(c.paths.size(), 2u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
   EXPECT_EQ(std::abs(c.paths[1].lk), 1);
@@ -389,13 +392,13 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
 
   const Certificate wide = cagebench::verify_fork(queries(), two_tools(120), fork);
   EXPECT_GT(wide.gap_reach, wide.epsilon);
-  EXPECT_EQ(wide.verdict, "undecided");
-  EXPECT_EQ(wide.theorem, "Proposition 2 (gap reach)");
+  EXPECT_EQ(wide.verdict, Verdict::kUndecided);
+  EXPECT_EQ(cagebench::to_string(wide.theorem), "Proposition 2 (gap reach)");
   EXPECT_TRUE(has_reason(wide, "Proposition 2"));
 
   const Certificate big =
       cagebench::verify_fork(queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), fork);
-  EXPECT_EQ(big.verdict, "undecided");  // diam 0.06 > d; no reach condition for forks
+  EXPECT_EQ(big.verdict, Verdict::kUndecided);  // diam 0.06 > d; no reach condition for forks
   EXPECT_TRUE(has_reason(big, "diam(S(l))"));
 }
 
@@ -407,8 +410,8 @@ TEST(Certificate, ALoopWithAnEmptyToolCurveIsRefusedAsBadInput) {
 }
 
 TEST(Certificate, JsonHoldsEveryNumber) {
-  const Certificate c =
-      cagebench::verify_neck(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
+  const Certificate c = cagebench::verify_neck(
+      queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
   const nlohmann::json j = cagebench::to_json(c);
   for (const char* key : {"verdict", "theorem", "reasons", "lk", "diam_S", "rho", "d", "epsilon",
                           "gap", "gap_reach", "clearance", "ends_outside_S", "paths"})
@@ -437,7 +440,8 @@ TEST(VerifyCommand, PrintsTheCertificateAsJsonAndRefusesBadInput) {
   const std::string mesh = temp_path("dumbbell.off"), loop = temp_path("loop.json");
   const std::string necks = temp_path("necks.json"), out = temp_path("out.json");
   cagebench::write_mesh(mesh, dumbbell().mesh);
-  std::ofstream(loop) << cagebench::to_json(cagebench::plain_loop(circle(bar_centre(), 0.03))).dump();
+  std::ofstream(loop)
+      << cagebench::to_json(cagebench::plain_loop(circle(bar_centre(), 0.03))).dump();
   std::ofstream(necks) << nlohmann::json{{"necks", {cagebench::to_json(bar_neck())}}}.dump();
   ASSERT_EQ(run("verify --mesh " + mesh + " --loop " + loop + " --neck " + necks + " --json", out),
             0);

@@ -4,11 +4,12 @@
 // the opened-gripper control lets it go; wide parts too soft to keep their size (outside the
 // neck's deformation class) let the soft dumbbell squeeze through, and the report says so.
 
+#include "cagebench/bench/escape_scene.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -85,7 +86,7 @@ TEST(EscapeScene, DumbbellCertifiedCageHoldsRigidAndTheOpenedGripperLetsGo) {
   const EscapeConfiguration config = escape_configuration(s.synthesis);
   ASSERT_TRUE(config.certified);
   ASSERT_EQ(config.poses.size(), 1u);
-  EXPECT_EQ(config.certificate->verdict, "caged");
+  EXPECT_EQ(config.certificate->verdict, Verdict::kCaged);
 
   const EscapeSetup caged = synthesis_escape_setup(s.mesh, s.tets, s.model, s.synthesis);
   ASSERT_FALSE(caged.obstacles.empty());
@@ -152,7 +153,7 @@ TEST(EscapeScene, MonitorTwoHandCageHoldsRigidAndLettingGoReleasesIt) {
   const EscapeConfiguration config = escape_configuration(s.synthesis);
   ASSERT_TRUE(config.certified);
   ASSERT_EQ(config.poses.size(), 2u);
-  EXPECT_EQ(config.certificate->theorem, "Proposition 2");
+  EXPECT_EQ(to_string(config.certificate->theorem), "Proposition 2");
   const EscapeSetup caged = synthesis_escape_setup(s.mesh, s.tets, s.model, s.synthesis);
   EXPECT_EQ(caged.features.size(), 2u);  // the fork's two paths
   const EscapeReport held = run_escape_trials(caged, rigid_options(3));
@@ -167,8 +168,8 @@ TEST(EscapeScene, MonitorTwoHandCageHoldsRigidAndLettingGoReleasesIt) {
 
 TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
-  const auto run = cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) +
-                                                " --trials 2 --sim-time 1.5 --json");
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(scene) + " --trials 2 --sim-time 1.5 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["certified"], true);
@@ -180,19 +181,18 @@ TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   EXPECT_EQ(j["opened"]["escape_seeds"].size(), j["opened"]["escapes"].get<std::size_t>());
   EXPECT_GT(j["caged"]["sim_time_per_trial"].get<double>(), 0);
 
-  const auto bad =
-      cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
+  const auto bad = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
   EXPECT_EQ(bad.exit_code, 2);
 }
 
 TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
   const GripperModel model = load_gripper(default_gripper_path());
   SceneSynthesis s;
-  CagingFeature neck;
-  neck.kind = "neck";
-  neck.neck.path = {Vec3(0, 0, -0.1), Vec3(0, 0, 0.1)};
-  neck.neck.epsilon = 0.01;
-  neck.neck.d = 0.04;
+  Neck neck;
+  neck.path = {Vec3(0, 0, -0.1), Vec3(0, 0, 0.1)};
+  neck.epsilon = 0.01;
+  neck.d = 0.04;
   s.features = {neck};
   GripperPose pose;
   pose.palm.translation() = Vec3(-0.14, 0, 0);
@@ -202,7 +202,7 @@ TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
   s.synthesis.result.attempts = {verified, refused_start};  // the second has no configuration
   s.synthesis.certificate_of = {0, -1};
   Certificate refusal;
-  refusal.theorem = "Theorem 2";
+  refusal.theorem.kind = TheoremKind::kTheorem2;
   refusal.reasons = {"gap epsilon' = 0.02 is not below epsilon = 0.01 (Corollary 1)"};
   s.synthesis.certificates = {refusal};
   s.synthesis.site_feature = {0};
@@ -212,7 +212,7 @@ TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
   EXPECT_EQ(config.attempt, 0);
   ASSERT_EQ(config.poses.size(), 1u);
   ASSERT_NE(config.certificate, nullptr);
-  EXPECT_EQ(config.certificate->verdict, "undecided");
+  EXPECT_EQ(config.certificate->verdict, Verdict::kUndecided);
   EXPECT_EQ(config.feature, &s.features[0]);
   const TetData tets{{Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)},
                      {{0, 1, 2, 3}}};

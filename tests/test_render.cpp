@@ -2,11 +2,11 @@
 // image is deterministic, and the PNG decodes to the same pixels.
 
 #include "cagebench/base/error.hpp"
-#include "cagebench/mesh/procedural.hpp"
 #include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
-#include "cagebench/render/render.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/render/render.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <gtest/gtest.h>
 
@@ -385,7 +385,8 @@ TEST(Render, BadOptionsAndEmptyScenesAreInputErrors) {
   o = small_options(1);
   o.up = Vec3::Zero();
   EXPECT_THROW(render::render_scene(scene, o), cagebench::InputError);
-  EXPECT_THROW(render::render_scene(render::RenderScene{}, small_options(1)), cagebench::InputError);
+  EXPECT_THROW(render::render_scene(render::RenderScene{}, small_options(1)),
+               cagebench::InputError);
   // A scene of a single point still renders, the point in the middle of the view.
   render::RenderScene point;
   point.paths.push_back({{Vec3(1, 2, 3)}, kPathColour, 3, true});
@@ -422,7 +423,7 @@ TEST(Render, SynthesisedGripperAndItsCagingLoopShowWhereTheyProject) {
   render::RenderScene scene;
   scene.object = mesh;
   render::add_gripper(scene, model, pose);
-  render::add_loop(scene, s.synthesis.result.loop, render::LoopKind::caging);
+  render::add_loop(scene, s.synthesis.result.loop, render::LoopKind::kCaging);
   // The same gripper opened: its loop has a gap segment between the pads, drawn dashed green.
   cagebench::GripperPose open = pose;
   open.phi = model.phi_max;
@@ -430,7 +431,7 @@ TEST(Render, SynthesisedGripperAndItsCagingLoopShowWhereTheyProject) {
   ASSERT_EQ(open_loop.tools.size(), 1u);
   const Vec3 gap_a = open_loop.tools[0].back(), gap_b = open_loop.tools[0].front();
   ASSERT_GT((gap_a - gap_b).norm(), 0.02);
-  render::add_loop(scene, open_loop, render::LoopKind::caging);
+  render::add_loop(scene, open_loop, render::LoopKind::kCaging);
   ASSERT_EQ(scene.boxes.size(), cagebench::link_boxes(model, pose).size());
 
   render::RenderOptions options;

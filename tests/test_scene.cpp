@@ -2,10 +2,10 @@
 // field path; the object mesh comes out in metres, scaled and posed.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
-#include "cagebench/bench/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -98,7 +98,8 @@ TEST(SceneFiles, PackagedSuiteLoadsItsScenes) {
 
 TEST(SceneFiles, SuiteStageOptionsAreRead) {
   const Suite paper = load_suite((kScenes / "paper.suite.json").string());
-  EXPECT_EQ(paper.synthesis.methods, (std::vector<std::string>{"region", "loop"}));
+  EXPECT_EQ(paper.synthesis.methods,
+            (std::vector<SynthesisMethod>{SynthesisMethod::kRegion, SynthesisMethod::kLoop}));
   EXPECT_EQ(paper.synthesis.seeds, 3);
   EXPECT_EQ(paper.synthesis.scenes,
             (std::vector<std::string>{"queen", "monitor_two_hands", "bear_synth"}));
@@ -330,6 +331,10 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
       {R"({"scenes": ["ok.json"], "stages": ["loops", "loops"]})",
        "stages[1]: \"loops\" listed twice"},
       {R"({"scenes": ["ok.json"], "stage": ["loops"]})", "stage: unknown key"},
+      {R"({"scenes": ["ok.json"], "synthesis": {"methods": ["region", "grid"]}})",
+       "synthesis.methods[1]: expected one of \"region\", \"loop\""},
+      {R"({"scenes": ["ok.json"], "synthesis": {"methods": ["loop", "loop"]}})",
+       "synthesis.methods[1]: \"loop\" listed twice"},
       {R"({"scenes": ["ok.json", {"name": "ok", "object": {"recipe": "mug"}}]})",
        "scenes[1]: scene name \"ok\" already used by scenes[0]"},
   };

@@ -4,10 +4,11 @@
 // link penetrates the object by more than 1 mm, and the same seed gives the same configuration
 // bit for bit. Bad input to the command exits 2.
 
-#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/world.hpp"
 #include "cagebench/tests/cli_runner.hpp"
 
@@ -41,7 +42,7 @@ Prepared prepare(const std::string& scene_name) {
 }
 
 SceneSynthesis synthesize(const Prepared& p, std::uint64_t seed,
-                          const std::string& method = "region") {
+                          SynthesisMethod method = SynthesisMethod::kRegion) {
   SceneSynthesisOptions options;
   options.seed = static_cast<std::int64_t>(seed);
   options.method = method;
@@ -63,14 +64,15 @@ void expect_certified_cage(const Prepared& p, const SceneSynthesis& synthesis) {
     ASSERT_EQ(loop.tools[t], s.result.loop.tools[t]);
   const CagingFeature& feature = *synthesis.feature();
   CertificateOptions options;
-  options.reach_tolerance = 0.05 * (feature.kind == "neck" ? feature.neck.d : 0.0);
-  const Certificate c = feature.kind == "neck" ? verify_neck(p.mesh, loop, feature.neck, options)
-                                               : verify_fork(p.mesh, loop, feature.fork, options);
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
+  const Neck* neck = std::get_if<Neck>(&feature);
+  options.reach_tolerance = 0.05 * (neck ? neck->d : 0.0);
+  const Certificate c = neck ? verify_neck(p.mesh, loop, *neck, options)
+                             : verify_fork(p.mesh, loop, std::get<DoubleFork>(feature), options);
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
   EXPECT_FALSE(c.penetrates);
   EXPECT_LT(c.gap_reach, c.epsilon);
   EXPECT_LE(c.gap_reach, c.gap / 2 * (1 + 1e-8));  // half the gap, plus the rounding margin
-  EXPECT_EQ(s.certificate.verdict, "caged");
+  EXPECT_EQ(s.certificate.verdict, Verdict::kCaged);
   GripperWorld world(p.mesh, pr2());
   for (const GripperPose& pose : s.result.poses) EXPECT_LE(penetration_depth(world, pose), 1e-3);
   if (s.result.poses.size() == 2) {
@@ -80,7 +82,7 @@ void expect_certified_cage(const Prepared& p, const SceneSynthesis& synthesis) {
 
 TEST(Synth, DumbbellNeckIsCagedAndTheSameSeedGivesTheSameConfiguration) {
   const Prepared p = prepare("dumbbell");
-  ASSERT_EQ(p.features.front().kind, "neck");
+  ASSERT_EQ(feature_kind(p.features.front()), FeatureKind::kNeck);
   const SceneSynthesis a = synthesize(p, 1), b = synthesize(p, 1);
   expect_certified_cage(p, a);
   const SynthesisResult& ra = a.synthesis.result;
@@ -99,7 +101,7 @@ TEST(Synth, DumbbellNeckIsCagedAndTheSameSeedGivesTheSameConfiguration) {
 
 TEST(Synth, QueenWaistIsCaged) {
   const Prepared p = prepare("queen");
-  ASSERT_EQ(p.features.front().kind, "neck");
+  ASSERT_EQ(feature_kind(p.features.front()), FeatureKind::kNeck);
   expect_certified_cage(p, synthesize(p, 1));
 }
 
@@ -108,7 +110,7 @@ TEST(Synth, MonitorColumnIsCagedByTwoHands) {
   ASSERT_EQ(p.scene.grippers.front().hands, 2);
   const SceneSynthesis a = synthesize(p, 1), b = synthesize(p, 1);
   expect_certified_cage(p, a);
-  EXPECT_EQ(a.feature()->kind, "double fork");
+  EXPECT_EQ(feature_kind(*a.feature()), FeatureKind::kDoubleFork);
   ASSERT_TRUE(b.synthesis.result.caged);
   for (int h = 0; h < 2; ++h)
     EXPECT_TRUE((a.synthesis.result.poses[h].palm.matrix().array() ==
@@ -122,13 +124,14 @@ TEST(Synth, MonitorColumnIsCagedByTwoHands) {
 TEST(Synth, BearNeckIsCagedByTwoHandsAndTheSameSeedGivesTheSameConfiguration) {
   const Prepared p = prepare("bear_synth");
   ASSERT_EQ(p.scene.grippers.front().hands, 2);
-  ASSERT_EQ(p.features.front().kind, "neck");
+  ASSERT_EQ(feature_kind(p.features.front()), FeatureKind::kNeck);
   SceneSynthesisOptions options;
   options.seed = 1;
   const SceneSynthesis a = synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
   const SceneSynthesis b = synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
   expect_certified_cage(p, a);
-  EXPECT_EQ(a.synthesis.certificate.theorem, "Theorem 2 (reach) with Corollary 1 (gap reach)");
+  EXPECT_EQ(to_string(a.synthesis.certificate.theorem),
+            "Theorem 2 (reach) with Corollary 1 (gap reach)");
   EXPECT_LT(a.synthesis.certificate.rho, a.synthesis.certificate.d);
   ASSERT_TRUE(b.synthesis.result.caged);
   ASSERT_EQ(a.synthesis.result.attempts.size(), b.synthesis.result.attempts.size());
@@ -142,9 +145,9 @@ TEST(Synth, BearNeckIsCagedByTwoHandsAndTheSameSeedGivesTheSameConfiguration) {
 
 TEST(Synth, DumbbellIsCagedByTheLoopMethod) {
   const Prepared p = prepare("dumbbell");
-  const SceneSynthesis s = synthesize(p, 1, "loop");
+  const SceneSynthesis s = synthesize(p, 1, SynthesisMethod::kLoop);
   expect_certified_cage(p, s);
-  EXPECT_EQ(s.method, "loop");
+  EXPECT_EQ(s.method, SynthesisMethod::kLoop);
 }
 
 TEST(SynthCommand, PaperGapHoldsTheCertificateToThePapersCondition) {

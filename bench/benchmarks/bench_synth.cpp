@@ -4,9 +4,10 @@
 // cage (seconds, successful seeds only: approach, close and certify, every attempt), the success
 // rate over the 20 seeds and the median number of attempts.
 
+#include "cagebench/bench/names.hpp"
 #include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -34,7 +35,8 @@ struct PreparedScene {
 };
 
 const cagebench::GripperModel& pr2() {
-  static const cagebench::GripperModel model = cagebench::load_gripper(cagebench::default_gripper_path());
+  static const cagebench::GripperModel model =
+      cagebench::load_gripper(cagebench::default_gripper_path());
   return model;
 }
 
@@ -46,7 +48,8 @@ const PreparedScene& prepared(const std::string& name) {
   p.scene = cagebench::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
   p.mesh = cagebench::scene_object_mesh(p.scene);
   const auto t0 = std::chrono::steady_clock::now();
-  p.features = cagebench::detect_caging_features(p.mesh, cagebench::scene_feature_search(p.scene, pr2()));
+  p.features =
+      cagebench::detect_caging_features(p.mesh, cagebench::scene_feature_search(p.scene, pr2()));
   p.features_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return cache.emplace(name, std::move(p)).first->second;
@@ -59,6 +62,8 @@ void BM_Synthesis(benchmark::State& state, const std::string& scene_name,
     state.SkipWithError("no feature");
     return;
   }
+  const cagebench::SynthesisMethod synthesis_method =
+      cagebench::synthesis_method_from_string(method);
   constexpr int kSeeds = 20;
   std::vector<double> seconds, attempts;
   for (auto _ : state) {
@@ -66,7 +71,7 @@ void BM_Synthesis(benchmark::State& state, const std::string& scene_name,
     attempts.clear();
     for (int seed = 1; seed <= kSeeds; ++seed) {
       cagebench::SceneSynthesisOptions options;
-      options.method = method;
+      options.method = synthesis_method;
       options.seed = seed;
       const cagebench::SceneSynthesis s =
           cagebench::synthesize_features(p.scene, p.mesh, pr2(), p.features, options);

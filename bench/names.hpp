@@ -1,0 +1,42 @@
+#pragma once
+// The names that reports, tables and captions print for the outcome types, and the parsing of
+// the names a user writes (command-line options, suite files).
+
+#include "cagebench/certificate/certificate.hpp"
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/sim/certified_synthesis.hpp"
+
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+// "neck" or "double fork".
+std::string to_string(FeatureKind kind);
+
+// "neck" or "fork": a surface loop's kind in the loops reports.
+std::string short_name(FeatureKind kind);
+
+// "caged" or "undecided".
+std::string to_string(Verdict verdict);
+
+// The theorem with its qualifiers, e.g. "Theorem 2", "Theorem 2 (reach) with Corollary 1 (gap
+// reach)", "Proposition 2 (gap reach)"; "" for TheoremKind::kNone.
+std::string to_string(const Theorem& theorem);
+
+// "p" or "p_prime".
+std::string to_string(FeaturePath path);
+
+// "scaled hull", "radial", or "" for kNone.
+std::string to_string(AugmentationMethod method);
+
+// "region" or "loop".
+std::string to_string(SynthesisMethod method);
+
+// The names synthesis_method_from_string accepts: "region", "loop".
+const std::vector<std::string>& synthesis_method_names();
+
+// The method named `name` (as to_string prints it); InputError for any other name.
+SynthesisMethod synthesis_method_from_string(const std::string& name);
+
+}  // namespace cagebench

@@ -1,0 +1,69 @@
+// The printed names of the outcome types, and the parsing of the names users write.
+
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/names.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cagebench {
+namespace {
+
+Theorem theorem(TheoremKind kind, bool reach = false, bool corollary_1 = false,
+                bool gap_reach = false) {
+  Theorem t;
+  t.kind = kind;
+  t.reach = reach;
+  t.corollary_1 = corollary_1;
+  t.gap_reach = gap_reach;
+  return t;
+}
+
+TEST(Names, EveryTheoremFormACertificateGives) {
+  EXPECT_EQ(to_string(theorem(TheoremKind::kNone)), "");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem1)), "Theorem 1");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem2)), "Theorem 2");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem2, true)), "Theorem 2 (reach)");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem2, false, true)), "Theorem 2 with Corollary 1");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem2, false, true, true)),
+            "Theorem 2 with Corollary 1 (gap reach)");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem2, true, true)),
+            "Theorem 2 (reach) with Corollary 1");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kTheorem2, true, true, true)),
+            "Theorem 2 (reach) with Corollary 1 (gap reach)");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kProposition2)), "Proposition 2");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kProposition2, false, false, true)),
+            "Proposition 2 (gap reach)");
+  EXPECT_EQ(to_string(theorem(TheoremKind::kCorollary1)), "Corollary 1");
+}
+
+TEST(Names, KindsVerdictsPathsAndAugmentations) {
+  EXPECT_EQ(to_string(FeatureKind::kNeck), "neck");
+  EXPECT_EQ(to_string(FeatureKind::kDoubleFork), "double fork");
+  EXPECT_EQ(short_name(FeatureKind::kNeck), "neck");
+  EXPECT_EQ(short_name(FeatureKind::kDoubleFork), "fork");
+  EXPECT_EQ(to_string(Verdict::kCaged), "caged");
+  EXPECT_EQ(to_string(Verdict::kUndecided), "undecided");
+  EXPECT_EQ(to_string(FeaturePath::kP), "p");
+  EXPECT_EQ(to_string(FeaturePath::kPPrime), "p_prime");
+  EXPECT_EQ(to_string(AugmentationMethod::kScaledHull), "scaled hull");
+  EXPECT_EQ(to_string(AugmentationMethod::kRadial), "radial");
+  EXPECT_EQ(to_string(AugmentationMethod::kNone), "");
+}
+
+TEST(Names, SynthesisMethodsRoundTripAndABadNameIsAnInputError) {
+  for (SynthesisMethod method : {SynthesisMethod::kRegion, SynthesisMethod::kLoop})
+    EXPECT_EQ(synthesis_method_from_string(to_string(method)), method);
+  EXPECT_EQ(synthesis_method_names(), (std::vector<std::string>{"region", "loop"}));
+  for (const std::string& name : synthesis_method_names())
+    EXPECT_EQ(to_string(synthesis_method_from_string(name)), name);
+  try {
+    synthesis_method_from_string("Region");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "synthesis: method must be region or loop, not Region");
+  }
+  EXPECT_THROW(synthesis_method_from_string(""), InputError);
+}
+
+}  // namespace
+}  // namespace cagebench
