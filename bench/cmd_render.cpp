@@ -8,6 +8,7 @@
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/pipeline.hpp"
+#include "cagebench/certificate/loop.hpp"
 #include "cagebench/render/render.hpp"
 
 #include <nlohmann/json.hpp>
@@ -138,8 +139,8 @@ const CommandRegistration registration{Command{
           const nlohmann::json j = read_json_file(file);
           for (std::size_t i = 0, n = entry_count(j, "loops", {"tools", "points"}); i < n; ++i) {
             const Loop loop = loop_from_json(j, file, i);
-            const double gap = to_json(loop)["gap"].get<double>();
-            const bool augmented = gap > 0;
+            const double gap = longest_gap(loop);
+            const bool augmented = is_augmented(loop);
             render::add_loop(scene, loop,
                              augmented ? render::LoopKind::kCaging : render::LoopKind::kSurface);
             lines.push_back("loop " + std::to_string(scene.loops.size()) + ": " +

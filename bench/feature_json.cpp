@@ -3,6 +3,7 @@
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/names.hpp"
+#include "cagebench/certificate/loop.hpp"
 
 #include <cmath>
 
@@ -52,12 +53,13 @@ json to_json(const Loop& loop) {
   json tools = json::array();
   json gaps = json::array();
   double longest = 0;
+  const double tolerance = gap_tolerance(loop);  // shorter gaps leave the loop closed
   for (std::size_t i = 0; i < loop.tools.size(); ++i) {
     tools.push_back(to_json(loop.tools[i]));
     const Polyline& next = loop.tools[(i + 1) % loop.tools.size()];
     if (loop.tools[i].empty() || next.empty()) continue;
     const double gap = (next.front() - loop.tools[i].back()).norm();
-    if (gap > 0)
+    if (gap > tolerance)
       gaps.push_back(json::array({to_json(loop.tools[i].back()), to_json(next.front())}));
     longest = std::max(longest, gap);
   }

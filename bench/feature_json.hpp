@@ -24,8 +24,9 @@ nlohmann::json to_json(const Neck& neck);
 //  "u", "v", "u_prime", "v_prime"}
 nlohmann::json to_json(const DoubleFork& fork);
 
-// {"tools": [[points], ...], "gaps": [[a, b], ...], "gap": longest gap}. A plain loop may also
-// be read from {"points": [...]} (closed implicitly).
+// {"tools": [[points], ...], "gaps": [[a, b], ...], "gap": longest gap}: the gaps longer than
+// gap_tolerance(loop) (shorter ones leave the loop closed); "gap" is the longest of every gap. A
+// plain loop may also be read from {"points": [...]} (closed implicitly).
 nlohmann::json to_json(const Loop& loop);
 
 // Readers accept the object itself, or a command's report holding a list ("necks", "forks",
@@ -36,7 +37,6 @@ Polyline polyline_from_json(const nlohmann::json& j, const std::string& what);
 Neck neck_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
 DoubleFork fork_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
 Loop loop_from_json(const nlohmann::json& j, const std::string& what, std::size_t index = 0);
-
 
 // Every number of the certificate (keys documented in docs/cli.md, section verify).
 nlohmann::json to_json(const Certificate& certificate);

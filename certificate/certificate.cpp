@@ -34,7 +34,7 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
   facts.gamma = gamma_segments(loop);
   c.gap = longest_gap(loop);
   c.gap_reach = gap_reach(loop);
-  c.augmented = c.gap > 0;
+  c.augmented = is_augmented(loop);
   c.loop_simple = is_simple_closed(facts.polygon);
   if (!c.loop_simple)
     c.reasons.push_back("the loop is not a simple closed curve (it meets itself)");
@@ -265,7 +265,8 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
   c.theorem.reach = !theorem_2 && reach;
   c.theorem.corollary_1 = c.augmented;
   c.theorem.gap_reach = c.augmented && sharp_gap_form(c);
-  if (c.augmented) check_gap(c, "Corollary 1");
+  // A gap within gap_tolerance leaves the loop closed, yet it is held to the gap condition too.
+  if (c.gap > 0) check_gap(c, "Corollary 1");
   finish(c);
   return c;
 }
@@ -316,7 +317,8 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
   if (facts.hull && !(c.diam_S < c.d))
     c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
                         " (" + theorem + ")");
-  if (c.augmented) check_gap(c, "Proposition 2");
+  // A gap within gap_tolerance leaves the loop closed, yet it is held to the gap condition too.
+  if (c.gap > 0) check_gap(c, "Proposition 2");
   finish(c);
   return c;
 }

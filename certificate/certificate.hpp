@@ -87,15 +87,19 @@ struct Certificate {
 
   // The loop.
   bool loop_simple = false;  // the loop is a simple closed curve
-  bool augmented = false;    // some gap segment has positive length
-  double gap = 0;            // epsilon': the longest gap segment
-  double gap_reach = 0;      // sound upper bound on max over gap points of dist(., Gamma),
-                             // at most gap / 2: Corollary 1 needs it below epsilon
-  bool paper_gap = false;    // the gap was held to the paper's epsilon' < epsilon instead
-  int hull_dimension = 0;    // 3, or 2 for a planar loop
-  double diam_S = 0;         // diam(S(l))
-  double clearance = 0;      // least distance between the tool curves and the object
-  bool penetrates = false;   // a tool curve meets the object (O n Gamma != empty)
+  // Some gap is longer than gap_tolerance(loop), 1e-9 of the diagonal of the loop's bounding
+  // box (certificate/loop.hpp). A shorter gap is rounding where two tool curves meet: the loop
+  // counts as closed and the theorem is named without Corollary 1 (Theorem 1, not
+  // Proposition 2, for a fork), but the gap condition is still checked (docs/conditions.md).
+  bool augmented = false;
+  double gap = 0;           // epsilon': the longest gap segment
+  double gap_reach = 0;     // sound upper bound on max over gap points of dist(., Gamma),
+                            // at most gap / 2: Corollary 1 needs it below epsilon
+  bool paper_gap = false;   // the gap was held to the paper's epsilon' < epsilon instead
+  int hull_dimension = 0;   // 3, or 2 for a planar loop
+  double diam_S = 0;        // diam(S(l))
+  double clearance = 0;     // least distance between the tool curves and the object
+  bool penetrates = false;  // a tool curve meets the object (O n Gamma != empty)
 
   // The reach rho(l) = max over S(l) of dist(., Gamma) (necks only).
   bool reach_checked = false;
@@ -128,14 +132,16 @@ double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, d
 
 // Certifies a neck caged by a loop (Theorem 2 for diam(S(l)) < d or the reach condition
 // rho(l) < d; with Corollary 1 for an augmented loop, which also needs every gap point closer
-// than epsilon to the tool curves: gap_reach < epsilon, implied by epsilon' < epsilon).
+// than epsilon to the tool curves: gap_reach < epsilon, implied by epsilon' < epsilon; that
+// condition is checked for every loop with a gap, augmented or not).
 // `object` must be a closed surface. Every failing condition is listed in `reasons`.
 Certificate verify_neck(const SurfaceMesh& object, const Loop& loop, const Neck& neck,
                         const CertificateOptions& options = {});
 Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Neck& neck,
                         const CertificateOptions& options = {});
 
-// Certifies a double fork caged by a loop (Theorem 1; Proposition 2 for an augmented loop).
+// Certifies a double fork caged by a loop (Theorem 1; Proposition 2 for an augmented loop; the
+// gap condition is checked for every loop with a gap).
 Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const DoubleFork& fork,
                         const CertificateOptions& options = {});
 Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const DoubleFork& fork,

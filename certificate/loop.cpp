@@ -84,8 +84,20 @@ double gap_reach(const Loop& loop) {
   return reach;
 }
 
+double gap_tolerance(const Loop& loop) {
+  constexpr double kRelativeGapTolerance = 1e-9;
+  const Polyline points = loop_points(loop);
+  if (points.empty()) return 0;
+  Vec3 low = points.front(), high = points.front();
+  for (const Vec3& p : points) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  return kRelativeGapTolerance * (high - low).norm();
+}
+
 bool is_augmented(const Loop& loop) {
-  return !gap_segments(loop).empty();
+  return longest_gap(loop) > gap_tolerance(loop);
 }
 
 }  // namespace cagebench

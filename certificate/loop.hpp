@@ -47,7 +47,13 @@ double longest_gap(const Loop& loop);
 // the gap for rounding).
 double gap_reach(const Loop& loop);
 
-// True when some gap has positive length (an epsilon'-augmented loop with epsilon' > 0).
+// The length up to which a gap is rounding where one tool curve ends and the next begins, not
+// a gap: 1e-9 of the diagonal of the bounding box of the loop's points (loop_points).
+double gap_tolerance(const Loop& loop);
+
+// True when some gap is longer than gap_tolerance(loop): an epsilon'-augmented loop
+// (Definition 18) whose certificate needs Corollary 1 or Proposition 2. A loop whose gaps are
+// all within the tolerance counts as closed.
 bool is_augmented(const Loop& loop);
 
 }  // namespace cagebench

@@ -60,7 +60,7 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
       refused.gap = longest_gap(loop);
       refused.gap_reach = reach;
       refused.paper_gap = paper_gap;
-      refused.augmented = true;
+      refused.augmented = is_augmented(loop);
       refused.epsilon_feature = epsilon;
       refused.epsilon = epsilon;
       refused.reasons.push_back(reach < epsilon

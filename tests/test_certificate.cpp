@@ -402,6 +402,50 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
   EXPECT_TRUE(has_reason(big, "diam(S(l))"));
 }
 
+// The circle around the bar as two half circles whose second starts 1e-17 m from where the
+// first ends: a loop closed up to rounding, as a closed gripper leaves its pads.
+Loop rounding_gap_loop() {
+  Loop loop = two_tools(0);
+  loop.tools[1].back() = loop.tools[0].front();
+  loop.tools[1].front() = loop.tools[0].back() + Vec3(1e-17, 0, 0);
+  return loop;
+}
+
+TEST(Certificate, ALoopClosedUpToRoundingIsNotAugmentedAndNamesTheTheoremAlone) {
+  const Loop loop = rounding_gap_loop();
+  const double gap = cagebench::longest_gap(loop);
+  ASSERT_GT(gap, 0);
+  ASSERT_LT(gap, 1e-16);
+  EXPECT_LT(gap, cagebench::gap_tolerance(loop));
+  EXPECT_FALSE(cagebench::is_augmented(loop));
+  const Certificate neck = cagebench::verify_neck(queries(), loop, bar_neck());
+  EXPECT_FALSE(neck.augmented);
+  EXPECT_EQ(neck.gap, gap);
+  EXPECT_LT(neck.gap_reach, neck.epsilon);
+  EXPECT_EQ(neck.verdict, Verdict::kCaged) << (neck.reasons.empty() ? "" : neck.reasons.front());
+  EXPECT_EQ(cagebench::to_string(neck.theorem), "Theorem 2");
+  const Certificate fork = cagebench::verify_fork(queries(), loop, bar_fork());
+  EXPECT_FALSE(fork.augmented);
+  EXPECT_EQ(fork.verdict, Verdict::kCaged) << (fork.reasons.empty() ? "" : fork.reasons.front());
+  EXPECT_EQ(cagebench::to_string(fork.theorem), "Theorem 1");
+  // Its JSON form lists no gap segment, yet gives the longest gap.
+  const nlohmann::json j = cagebench::to_json(loop);
+  EXPECT_TRUE(j["gaps"].empty());
+  EXPECT_EQ(j["gap"].get<double>(), gap);
+  EXPECT_EQ(cagebench::to_json(two_tools(20))["gaps"].size(), 2u);
+}
+
+TEST(Certificate, ALoopClosedUpToRoundingIsStillHeldToTheGapCondition) {
+  cagebench::Neck thin = bar_neck();
+  thin.epsilon = 1e-20;  // below the rounding gap's reach
+  const Certificate c = cagebench::verify_neck(queries(), rounding_gap_loop(), thin);
+  EXPECT_FALSE(c.augmented);
+  EXPECT_GT(c.gap_reach, c.epsilon);
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
+  EXPECT_TRUE(has_reason(c, "Corollary 1"));
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2");
+}
+
 TEST(Certificate, ALoopWithAnEmptyToolCurveIsRefusedAsBadInput) {
   Loop loop = two_tools(20);
   loop.tools.insert(loop.tools.begin() + 1, Polyline{});

@@ -174,7 +174,8 @@ TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["certified"], true);
   EXPECT_EQ(j["verdict"], "caged");
-  EXPECT_EQ(j["theorem"], "Theorem 2 with Corollary 1");
+  // The closed gripper's pads meet up to rounding: the loop is closed, no Corollary 1.
+  EXPECT_EQ(j["theorem"], "Theorem 2");
   EXPECT_EQ(j["caged"]["trials"], 2);
   EXPECT_EQ(j["caged"]["escapes"], 0);
   EXPECT_EQ(j["opened"]["trials"], 2);
