@@ -7,7 +7,8 @@ add_library(cagebench_app STATIC ${CAGEBENCH_APP_SOURCES})
 target_link_libraries(cagebench_app PUBLIC cagebench_core cagebench_robots cagebench_sim
   cagebench_render nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE cagebench_warnings TBB::tbb)
-target_compile_definitions(cagebench_app PRIVATE CAGEBENCH_VERSION="${PROJECT_VERSION}")
+set_source_files_properties(versions.cpp PROPERTIES
+  COMPILE_DEFINITIONS CAGEBENCH_VERSION="${PROJECT_VERSION}")
 # The headers almost every file of the program includes, parsed once (the CLI, the JSON library,
 # Eigen); the executable and the benchmarks reuse the same precompiled header.
 target_precompile_headers(cagebench_app PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>

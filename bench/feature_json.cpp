@@ -1,9 +1,11 @@
 #include "cagebench/bench/feature_json.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
+#include "cagebench/bench/names.hpp"
+#include "cagebench/certificate/loop.hpp"
 #include "cagebench/geometry/json_points.hpp"
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -55,12 +57,13 @@ json to_json(const Loop& loop) {
   json tools = json::array();
   json gaps = json::array();
   double longest = 0;
+  const double tolerance = gap_tolerance(loop);  // shorter gaps leave the loop closed
   for (std::size_t i = 0; i < loop.tools.size(); ++i) {
     tools.push_back(to_json(loop.tools[i]));
     const Polyline& next = loop.tools[(i + 1) % loop.tools.size()];
     if (loop.tools[i].empty() || next.empty()) continue;
     const double gap = (next.front() - loop.tools[i].back()).norm();
-    if (gap > 0)
+    if (gap > tolerance)
       gaps.push_back(json::array({to_json(loop.tools[i].back()), to_json(next.front())}));
     longest = std::max(longest, gap);
   }
@@ -138,19 +141,19 @@ json to_json(const Certificate& c) {
   using nlohmann::json;
   json paths = json::array();
   for (const PathLinking& p : c.paths)
-    paths.push_back({{"name", p.name},
+    paths.push_back({{"name", to_string(p.path)},
                      {"simple", p.simple},
                      {"inside_object", p.inside_object},
                      {"epsilon", p.epsilon},
                      {"u_outside_S", p.u_outside_S},
                      {"v_outside_S", p.v_outside_S},
-                     {"augmentation_method", p.augmentation_method},
+                     {"augmentation_method", to_string(p.augmentation_method)},
                      {"augmentation", to_json(p.augmentation)},
                      {"curves_intersect", p.curves_intersect},
                      {"lk", p.lk}});
-  json j = {{"feature", c.feature},
-            {"verdict", c.verdict},
-            {"theorem", c.theorem},
+  json j = {{"feature", to_string(c.feature)},
+            {"verdict", to_string(c.verdict)},
+            {"theorem", to_string(c.theorem)},
             {"reasons", c.reasons},
             {"paths", paths},
             {"lk", c.paths.empty() ? 0 : c.paths[0].lk},

@@ -3,6 +3,7 @@
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
@@ -237,10 +238,11 @@ Suite load_suite(const std::string& path) {
     if (s.has("methods")) {
       suite.synthesis.methods.clear();
       for (const Field& item : s.member("methods").elements(true)) {
-        const std::string method = item.one_of({"region", "loop"});
+        const std::string name = item.one_of(synthesis_method_names());
+        const SynthesisMethod method = synthesis_method_from_string(name);
         if (std::find(suite.synthesis.methods.begin(), suite.synthesis.methods.end(), method) !=
             suite.synthesis.methods.end())
-          item.fail("\"" + method + "\" listed twice");
+          item.fail("\"" + name + "\" listed twice");
         suite.synthesis.methods.push_back(method);
       }
     }

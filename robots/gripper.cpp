@@ -741,4 +741,14 @@ Loop two_hand_loop(const GripperModel& model, const GripperPose& a, const Grippe
   return Loop{{tool_a, tool_b}};
 }
 
+double closed_loop_diameter(const GripperModel& model) {
+  GripperPose closed;
+  closed.phi = model.phi_min;
+  double diameter = 0;
+  const Polyline curve = caging_loop(model, closed).tools.front();
+  for (const Vec3& a : curve)
+    for (const Vec3& b : curve) diameter = std::max(diameter, (a - b).norm());
+  return diameter;
+}
+
 }  // namespace cagebench

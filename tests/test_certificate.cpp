@@ -3,6 +3,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
@@ -29,6 +30,7 @@ using cagebench::Certificate;
 using cagebench::Loop;
 using cagebench::Polyline;
 using cagebench::Vec3;
+using cagebench::Verdict;
 
 constexpr double kR = 0.05, kr = 0.015;
 
@@ -98,8 +100,8 @@ TEST(Certificate, DumbbellIsAValidSolidWithTheExpectedBallCentres) {
 TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
   const Certificate c = cagebench::verify_neck(
       queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), bar_neck());
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2");
   EXPECT_TRUE(c.reasons.empty());
   ASSERT_EQ(c.paths.size(), 1u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
@@ -163,14 +165,14 @@ TEST(Certificate, CircleOfRadius003FailsTheorem2ButIsCagedByTheReachCondition) {
   EXPECT_NEAR(c.rho, 0.03, 1e-4);
   EXPECT_GE(c.rho, 0.03 * std::cos(M_PI / 64));
   EXPECT_LT(c.rho, c.d);
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2 (reach)");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 (reach)");
 }
 
 TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
   const Certificate c = cagebench::verify_neck(
       queries(), cagebench::plain_loop(circle(bar_centre(), 0.06)), bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "reach"));
   EXPECT_GE(c.rho, 0.06 * std::cos(M_PI / 64));
@@ -180,7 +182,7 @@ TEST(Certificate, CircleOfRadius006IsUndecidedBecauseRhoIsNotBelowD) {
 TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
   const Certificate c = cagebench::verify_neck(
       queries(), cagebench::plain_loop(circle(bar_centre(0.05), 0.02)), bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_EQ(c.paths[0].lk, 0);
   EXPECT_FALSE(c.penetrates);
   EXPECT_TRUE(has_reason(c, "lk(l, p o -p_aug) = 0"));
@@ -190,7 +192,7 @@ TEST(Certificate, CircleBesideTheBarIsUndecidedWithLinkingNumberZero) {
 TEST(Certificate, CircleCuttingTheObjectIsUndecidedForPenetration) {
   const Certificate c = cagebench::verify_neck(
       queries(), cagebench::plain_loop(circle(bar_centre(0.015), 0.02)), bar_neck());
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_TRUE(c.penetrates);
   EXPECT_EQ(c.clearance, 0);
   EXPECT_TRUE(has_reason(c, "O n Gamma"));
@@ -217,8 +219,8 @@ TEST(Certificate, AugmentedLoopWhoseGapExceedsEpsilonButNotItsReachIsCaged) {
   EXPECT_NEAR(c.gap, 0.02, 1e-12);
   EXPECT_GT(c.gap, c.epsilon);
   EXPECT_NEAR(c.gap_reach, 0.01, 1e-9);  // the chord's middle, half the chord from its ends
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1 (gap reach)");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 with Corollary 1 (gap reach)");
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
 }
 
@@ -227,13 +229,13 @@ TEST(Certificate, ThePapersGapConditionRefusesAGapAboveEpsilonWhenAskedFor) {
   options.paper_gap = true;
   const Certificate c = cagebench::verify_neck(queries(), two_tools(60), bar_neck(), options);
   EXPECT_TRUE(c.paper_gap);
-  EXPECT_EQ(c.verdict, "undecided");
-  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 with Corollary 1");
   ASSERT_EQ(c.reasons.size(), 1u);
   EXPECT_TRUE(has_reason(c, "as the paper states it"));
   const Certificate small = cagebench::verify_neck(queries(), two_tools(20), bar_neck(), options);
-  EXPECT_EQ(small.verdict, "caged") << (small.reasons.empty() ? "" : small.reasons.front());
-  EXPECT_EQ(small.theorem, "Theorem 2 with Corollary 1");
+  EXPECT_EQ(small.verdict, Verdict::kCaged) << (small.reasons.empty() ? "" : small.reasons.front());
+  EXPECT_EQ(cagebench::to_string(small.theorem), "Theorem 2 with Corollary 1");
 }
 
 TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
@@ -242,7 +244,7 @@ TEST(Certificate, AugmentedLoopWhoseGapReachExceedsEpsilonIsUndecided) {
   EXPECT_NEAR(c.gap, 0.04 * std::sin(M_PI / 3), 1e-12);
   EXPECT_NEAR(c.gap_reach, 0.02 * std::sin(M_PI / 3), 1e-9);
   EXPECT_GT(c.gap_reach, c.epsilon);
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_TRUE(has_reason(c, "Corollary 1"));
   EXPECT_EQ(c.reasons.size(), 1u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
@@ -265,8 +267,8 @@ TEST(Certificate, GapReachIsHalfTheGapAwayFromOtherTools) {
 TEST(Certificate, AugmentedLoopWithASmallGapIsCagedByTheorem2WithCorollary1) {
   const Loop loop = two_tools(20);  // chord 0.04 * sin(10 deg) = 0.0069 < 0.015
   const Certificate c = cagebench::verify_neck(queries(), loop, bar_neck());
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 2 with Corollary 1");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2 with Corollary 1");
   // rho is measured to the tools only: the gaps make it larger than for the closed circle.
   EXPECT_GT(c.rho, 0.02 * std::cos(M_PI / 64));
 }
@@ -279,7 +281,7 @@ TEST(Certificate, EndPointInsideTheHullIsUndecided) {
       cagebench::verify_neck(queries(), cagebench::plain_loop(zigzag), bar_neck());
   EXPECT_EQ(c.hull_dimension, 3);
   EXPECT_FALSE(c.ends_outside_S);
-  EXPECT_EQ(c.verdict, "undecided");
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
   EXPECT_TRUE(has_reason(c, "first end point of p lies in S(l)"));
 }
 
@@ -312,14 +314,14 @@ TEST(Certificate, BothAugmentationsLieOutsideTheHullAndGiveTheSameLinkingNumber)
 
 TEST(Certificate, RadialAugmentationIsUsedWhenAskedAndAgrees) {
   cagebench::CertificateOptions options;
-  options.augmentation = cagebench::AugmentationMethod::Radial;
+  options.augmentation = cagebench::AugmentationMethod::kRadial;
   const Loop loop = cagebench::plain_loop(circle(bar_centre(), 0.02));
   const Certificate radial = cagebench::verify_neck(queries(), loop, bar_neck(), options);
   const Certificate scaled = cagebench::verify_neck(queries(), loop, bar_neck());
-  EXPECT_EQ(radial.paths[0].augmentation_method, "radial");
-  EXPECT_EQ(scaled.paths[0].augmentation_method, "scaled hull");
+  EXPECT_EQ(radial.paths[0].augmentation_method, cagebench::AugmentationMethod::kRadial);
+  EXPECT_EQ(scaled.paths[0].augmentation_method, cagebench::AugmentationMethod::kScaledHull);
   EXPECT_EQ(radial.paths[0].lk, scaled.paths[0].lk);
-  EXPECT_EQ(radial.verdict, "caged");
+  EXPECT_EQ(radial.verdict, Verdict::kCaged);
 }
 
 TEST(Certificate, ReachBoundIsAboveTheDistanceAtEveryPointOfTheHull) {
@@ -379,8 +381,8 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
   const cagebench::DoubleFork fork = bar_fork();
   const Certificate c =
       cagebench::verify_fork(queries(), cagebench::plain_loop(circle(bar_centre(), 0.02)), fork);
-  EXPECT_EQ(c.verdict, "caged") << (c.reasons.empty() ? "" : c.reasons.front());
-  EXPECT_EQ(c.theorem, "Theorem 1");
+  EXPECT_EQ(c.verdict, Verdict::kCaged) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 1");
   ASSERT_EQ(c.paths.size(), 2u);
   EXPECT_EQ(std::abs(c.paths[0].lk), 1);
   EXPECT_EQ(std::abs(c.paths[1].lk), 1);
@@ -392,14 +394,58 @@ TEST(Certificate, DoubleForkIsCagedByTheorem1AndAWideGapFailsProposition2) {
 
   const Certificate wide = cagebench::verify_fork(queries(), two_tools(120), fork);
   EXPECT_GT(wide.gap_reach, wide.epsilon);
-  EXPECT_EQ(wide.verdict, "undecided");
-  EXPECT_EQ(wide.theorem, "Proposition 2 (gap reach)");
+  EXPECT_EQ(wide.verdict, Verdict::kUndecided);
+  EXPECT_EQ(cagebench::to_string(wide.theorem), "Proposition 2 (gap reach)");
   EXPECT_TRUE(has_reason(wide, "Proposition 2"));
 
   const Certificate big =
       cagebench::verify_fork(queries(), cagebench::plain_loop(circle(bar_centre(), 0.03)), fork);
-  EXPECT_EQ(big.verdict, "undecided");  // diam 0.06 > d; no reach condition for forks
+  EXPECT_EQ(big.verdict, Verdict::kUndecided);  // diam 0.06 > d; no reach condition for forks
   EXPECT_TRUE(has_reason(big, "diam(S(l))"));
+}
+
+// The circle around the bar as two half circles whose second starts 1e-17 m from where the
+// first ends: a loop closed up to rounding, as a closed gripper leaves its pads.
+Loop rounding_gap_loop() {
+  Loop loop = two_tools(0);
+  loop.tools[1].back() = loop.tools[0].front();
+  loop.tools[1].front() = loop.tools[0].back() + Vec3(1e-17, 0, 0);
+  return loop;
+}
+
+TEST(Certificate, ALoopClosedUpToRoundingIsNotAugmentedAndNamesTheTheoremAlone) {
+  const Loop loop = rounding_gap_loop();
+  const double gap = cagebench::longest_gap(loop);
+  ASSERT_GT(gap, 0);
+  ASSERT_LT(gap, 1e-16);
+  EXPECT_LT(gap, cagebench::gap_tolerance(loop));
+  EXPECT_FALSE(cagebench::is_augmented(loop));
+  const Certificate neck = cagebench::verify_neck(queries(), loop, bar_neck());
+  EXPECT_FALSE(neck.augmented);
+  EXPECT_EQ(neck.gap, gap);
+  EXPECT_LT(neck.gap_reach, neck.epsilon);
+  EXPECT_EQ(neck.verdict, Verdict::kCaged) << (neck.reasons.empty() ? "" : neck.reasons.front());
+  EXPECT_EQ(cagebench::to_string(neck.theorem), "Theorem 2");
+  const Certificate fork = cagebench::verify_fork(queries(), loop, bar_fork());
+  EXPECT_FALSE(fork.augmented);
+  EXPECT_EQ(fork.verdict, Verdict::kCaged) << (fork.reasons.empty() ? "" : fork.reasons.front());
+  EXPECT_EQ(cagebench::to_string(fork.theorem), "Theorem 1");
+  // Its JSON form lists no gap segment, yet gives the longest gap.
+  const nlohmann::json j = cagebench::to_json(loop);
+  EXPECT_TRUE(j["gaps"].empty());
+  EXPECT_EQ(j["gap"].get<double>(), gap);
+  EXPECT_EQ(cagebench::to_json(two_tools(20))["gaps"].size(), 2u);
+}
+
+TEST(Certificate, ALoopClosedUpToRoundingIsStillHeldToTheGapCondition) {
+  cagebench::Neck thin = bar_neck();
+  thin.epsilon = 1e-20;  // below the rounding gap's reach
+  const Certificate c = cagebench::verify_neck(queries(), rounding_gap_loop(), thin);
+  EXPECT_FALSE(c.augmented);
+  EXPECT_GT(c.gap_reach, c.epsilon);
+  EXPECT_EQ(c.verdict, Verdict::kUndecided);
+  EXPECT_TRUE(has_reason(c, "Corollary 1"));
+  EXPECT_EQ(cagebench::to_string(c.theorem), "Theorem 2");
 }
 
 TEST(Certificate, ALoopWithAnEmptyToolCurveIsRefusedAsBadInput) {

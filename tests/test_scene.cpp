@@ -98,7 +98,8 @@ TEST(SceneFiles, PackagedSuiteLoadsItsScenes) {
 
 TEST(SceneFiles, SuiteStageOptionsAreRead) {
   const Suite paper = load_suite((kScenes / "paper.suite.json").string());
-  EXPECT_EQ(paper.synthesis.methods, (std::vector<std::string>{"region", "loop"}));
+  EXPECT_EQ(paper.synthesis.methods,
+            (std::vector<SynthesisMethod>{SynthesisMethod::kRegion, SynthesisMethod::kLoop}));
   EXPECT_EQ(paper.synthesis.seeds, 3);
   EXPECT_EQ(paper.synthesis.scenes,
             (std::vector<std::string>{"queen", "monitor_two_hands", "bear_synth"}));
@@ -340,6 +341,10 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
       {R"({"scenes": ["ok.json"], "stages": ["loops", "loops"]})",
        "stages[1]: \"loops\" listed twice"},
       {R"({"scenes": ["ok.json"], "stage": ["loops"]})", "stage: unknown key"},
+      {R"({"scenes": ["ok.json"], "synthesis": {"methods": ["region", "grid"]}})",
+       "synthesis.methods[1]: expected one of \"region\", \"loop\""},
+      {R"({"scenes": ["ok.json"], "synthesis": {"methods": ["loop", "loop"]}})",
+       "synthesis.methods[1]: \"loop\" listed twice"},
       {R"({"scenes": ["ok.json", {"name": "ok", "object": {"recipe": "mug"}}]})",
        "scenes[1]: scene name \"ok\" already used by scenes[0]"},
   };
