@@ -1,8 +1,8 @@
 // `cagebench gripper [DESCRIPTION]`: checks a gripper description and shows its kinematics and
 // caging loop at one finger angle (or gap), in the palm frame.
 
-#include "cagebench/bench/command.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/robots/gripper.hpp"
 
@@ -64,12 +64,12 @@ const CommandRegistration registration{Command{
           for (const LinkBox& b : boxes) {
             nlohmann::json rot = nlohmann::json::array();
             for (int r = 0; r < 3; ++r)
-              rot.push_back({b.rotation(r, 0), b.rotation(r, 1), b.rotation(r, 2)});
+              rot.push_back({b.box.rotation(r, 0), b.box.rotation(r, 1), b.box.rotation(r, 2)});
             jb.push_back({{"link", b.link},
                           {"part", b.part},
-                          {"center", to_json(b.center)},
+                          {"center", to_json(b.box.center)},
                           {"rotation", rot},
-                          {"half_extents", to_json(b.half_extents)}});
+                          {"half_extents", to_json(b.box.half_extents)}});
           }
           const nlohmann::json j = {
               {"file", path},

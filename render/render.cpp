@@ -45,10 +45,11 @@ std::vector<Vec3> scene_points(const RenderScene& scene) {
     points.insert(points.end(), p.points.begin(), p.points.end());
   for (const LoopDrawing& l : scene.loops)
     for (const Polyline& t : l.loop.tools) points.insert(points.end(), t.begin(), t.end());
-  for (const OrientedBox& b : scene.boxes)
+  for (const ColouredBox& drawn : scene.boxes)
     for (int c = 0; c < 8; ++c) {
+      const OrientedBox& b = drawn.box;
       const Vec3 corner((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
-      points.push_back(b.centre + b.rotation * corner.cwiseProduct(b.half_extents));
+      points.push_back(b.center + b.rotation * corner.cwiseProduct(b.half_extents));
     }
   return points;
 }
@@ -213,7 +214,8 @@ void draw_dashed(const Vec3& a, const Vec3& b, double dash, float width) {
   glEnd();
 }
 
-void draw_box(const OrientedBox& box) {
+void draw_box(const ColouredBox& drawn) {
+  const OrientedBox& box = drawn.box;
   static const int quads[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
                                   {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
   static const double normals[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
@@ -221,9 +223,9 @@ void draw_box(const OrientedBox& box) {
   Vec3 corner[8];
   for (int c = 0; c < 8; ++c) {
     const Vec3 l((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
-    corner[c] = box.centre + box.rotation * l.cwiseProduct(box.half_extents);
+    corner[c] = box.center + box.rotation * l.cwiseProduct(box.half_extents);
   }
-  set_colour(box.colour, box.colour.a);
+  set_colour(drawn.colour, drawn.colour.a);
   glBegin(GL_QUADS);
   for (int q = 0; q < 6; ++q) {
     const Vec3 n = box.rotation * Vec3(normals[q][0], normals[q][1], normals[q][2]);
@@ -382,7 +384,7 @@ void add_fork(RenderScene& scene, const DoubleFork& fork) {
 
 void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose) {
   for (const LinkBox& b : link_boxes(model, pose))
-    scene.boxes.push_back({b.center, b.rotation, b.half_extents, palette::gripper_translucent});
+    scene.boxes.push_back({b.box, palette::gripper_translucent});
 }
 
 void add_loop(RenderScene& scene, const Loop& loop, LoopKind kind) {
@@ -557,7 +559,7 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
 
       // Opaque things first: gripper links (lit), then paths and loops (unlit).
       glEnable(GL_LIGHTING);
-      for (const OrientedBox& b : scene.boxes)
+      for (const ColouredBox& b : scene.boxes)
         if (b.colour.a >= 1) draw_box(b);
       glDisable(GL_LIGHTING);
       draw_lines(1);
@@ -565,7 +567,7 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
       glEnable(GL_LIGHTING);
       glEnable(GL_BLEND);
       glDepthMask(GL_FALSE);
-      for (const OrientedBox& b : scene.boxes)
+      for (const ColouredBox& b : scene.boxes)
         if (b.colour.a < 1) draw_box(b);
       glDepthMask(GL_TRUE);
       glDisable(GL_BLEND);

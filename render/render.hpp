@@ -3,6 +3,7 @@
 // (with their virtual gap segments drawn dashed), gripper links as boxes, and a caption. Renders
 // with a software rasteriser, needs no display, and gives the same bytes for the same scene.
 
+#include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
 
@@ -39,12 +40,9 @@ struct LoopDrawing {
   float width = 3;
 };
 
-// A solid box in any orientation (a gripper link): world point = centre + rotation * local,
-// local in [-half_extents, half_extents].
-struct OrientedBox {
-  Vec3 centre = Vec3::Zero();
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Vec3 half_extents = Vec3::Zero();
+// A solid box in any orientation (a gripper link) and the colour it is drawn in.
+struct ColouredBox {
+  OrientedBox box;
   Colour colour;
 };
 
@@ -54,7 +52,7 @@ struct RenderScene {
   Colour object_colour{0.86f, 0.58f, 0.30f, 0.38f};  // alpha < 1: paths inside show through
   std::vector<PathDrawing> paths;
   std::vector<LoopDrawing> loops;
-  std::vector<OrientedBox> boxes;
+  std::vector<ColouredBox> boxes;
   std::vector<std::string> caption;  // one entry per line (ASCII), drawn below the views
 };
 

@@ -555,7 +555,7 @@ std::vector<LinkBox> link_boxes(const GripperModel& model, const GripperPose& po
   for (const GripperLink& link : model.links) {
     const Eigen::Isometry3d t = pose.palm * frames.at(link.name);
     for (const BoxPart& box : link.boxes)
-      out.push_back({link.name, box.name, t * box.center, t.linear(), box.half_extents});
+      out.push_back({link.name, box.name, {t * box.center, t.linear(), box.half_extents}});
   }
   return out;
 }
@@ -587,29 +587,6 @@ Vec3 window_point(const GripperModel& model, const GripperPose& pose) {
   return pose.palm * Vec3(p.x(), p.y(), 0);
 }
 
-bool boxes_overlap(const LinkBox& p, const LinkBox& q, double tolerance) {
-  const Vec3 d = q.center - p.center;
-  std::vector<Vec3> axes;
-  for (int i = 0; i < 3; ++i) {
-    axes.push_back(p.rotation.col(i));
-    axes.push_back(q.rotation.col(i));
-  }
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 c = p.rotation.col(i).cross(q.rotation.col(k));
-      if (c.norm() > 1e-9) axes.push_back(c.normalized());
-    }
-  for (const Vec3& axis : axes) {
-    double rp = 0, rq = 0;
-    for (int i = 0; i < 3; ++i) {
-      rp += p.half_extents[i] * std::abs(axis.dot(p.rotation.col(i)));
-      rq += q.half_extents[i] * std::abs(axis.dot(q.rotation.col(i)));
-    }
-    if (std::abs(axis.dot(d)) >= rp + rq - tolerance) return false;
-  }
-  return true;
-}
-
 bool self_collision(const GripperModel& model, const GripperPose& pose) {
   const auto boxes = link_boxes(model, pose);
   auto ignored = [&](const std::string& a, const std::string& b) {
@@ -620,7 +597,7 @@ bool self_collision(const GripperModel& model, const GripperPose& pose) {
   for (std::size_t i = 0; i < boxes.size(); ++i)
     for (std::size_t k = i + 1; k < boxes.size(); ++k)
       if (boxes[i].link != boxes[k].link && !ignored(boxes[i].link, boxes[k].link) &&
-          boxes_overlap(boxes[i], boxes[k]))
+          boxes_overlap(boxes[i].box, boxes[k].box))
         return true;
   return false;
 }
@@ -636,7 +613,8 @@ json pose_to_json(const GripperModel& model, const GripperPose& pose) {
   const Eigen::Quaterniond q(r);
   json rows = json::array();
   for (int i = 0; i < 3; ++i) rows.push_back({r(i, 0), r(i, 1), r(i, 2)});
-  return {{"position", {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
+  return {{"position",
+           {pose.palm.translation().x(), pose.palm.translation().y(), pose.palm.translation().z()}},
           {"rotation", rows},
           {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
           {"phi", pose.phi},

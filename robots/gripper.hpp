@@ -4,6 +4,7 @@
 // the pad-to-pad gap as a function of phi, and the caging loop read off the box geometry.
 // Units: metres, radians. All functions are pure and deterministic.
 
+#include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
 
 #include <nlohmann/json_fwd.hpp>
@@ -85,9 +86,7 @@ struct GripperPose {
 struct LinkBox {
   std::string link;
   std::string part;
-  Vec3 center = Vec3::Zero();
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Vec3 half_extents = Vec3::Zero();
+  OrientedBox box;
 };
 
 // The packaged PR2 gripper description: $CAGEBENCH_ROBOTS_DIR/pr2_gripper.json when that
@@ -122,10 +121,6 @@ Eigen::Isometry3d tool_pose(const GripperModel& model, const GripperPose& pose);
 // A point inside the gripper's window (the free region enclosed by palm, fingers and pads) in
 // the world: halfway between the gap's midpoint and the palm surface behind it.
 Vec3 window_point(const GripperModel& model, const GripperPose& pose);
-
-// True when the two boxes overlap by more than `tolerance` along every separating axis
-// (touching boxes do not overlap).
-bool boxes_overlap(const LinkBox& a, const LinkBox& b, double tolerance = 1e-9);
 
 // True when boxes of two different links overlap, except the ignored self-collision pairs.
 bool self_collision(const GripperModel& model, const GripperPose& pose);

@@ -111,7 +111,7 @@ struct GripperWorld::Impl {
     world.addCollisionObject(&object, kObjectGroup, -1);
 
     for (const LinkBox& b : link_boxes(model, GripperPose{})) {
-      auto shape = std::make_unique<btBoxShape>(to_bt(b.half_extents));
+      auto shape = std::make_unique<btBoxShape>(to_bt(b.box.half_extents));
       shape->setMargin(kBoxMargin);
       auto body = std::make_unique<btCollisionObject>();
       body->setCollisionShape(shape.get());
@@ -126,12 +126,12 @@ struct GripperWorld::Impl {
   void place(const GripperPose& pose) {
     placed = link_boxes(model, pose);
     for (std::size_t i = 0; i < placed.size(); ++i) {
-      const Eigen::Matrix3d& r = placed[i].rotation;
+      const Eigen::Matrix3d& r = placed[i].box.rotation;
       btTransform t;
       t.setBasis(btMatrix3x3(btScalar(r(0, 0)), btScalar(r(0, 1)), btScalar(r(0, 2)),
                              btScalar(r(1, 0)), btScalar(r(1, 1)), btScalar(r(1, 2)),
                              btScalar(r(2, 0)), btScalar(r(2, 1)), btScalar(r(2, 2))));
-      t.setOrigin(to_bt(placed[i].center - origin));
+      t.setOrigin(to_bt(placed[i].box.center - origin));
       boxes[i]->setWorldTransform(t);
       world.updateSingleAabb(boxes[i].get());
     }
@@ -208,7 +208,7 @@ struct GripperWorld::Impl {
   bool box_meets_surface(std::size_t i) const {
     struct Finder : btTriangleCallback {
       const Impl* impl = nullptr;
-      const LinkBox* box = nullptr;
+      const OrientedBox* box = nullptr;
       bool found = false;
       void processTriangle(btVector3*, int, int triangle) override {
         if (found) return;
@@ -221,9 +221,9 @@ struct GripperWorld::Impl {
       }
     } finder;
     finder.impl = this;
-    finder.box = &placed[i];
-    const Vec3 reach = placed[i].rotation.cwiseAbs() * placed[i].half_extents;
-    const Vec3 centre = placed[i].center - origin;
+    finder.box = &placed[i].box;
+    const Vec3 reach = placed[i].box.rotation.cwiseAbs() * placed[i].box.half_extents;
+    const Vec3 centre = placed[i].box.center - origin;
     // Single-precision bounds, widened so that rounding never drops a triangle.
     const Vec3 pad = Vec3::Constant(1e-5 * (1 + centre.cwiseAbs().maxCoeff()));
     mesh_shape->processAllTriangles(&finder, to_bt(centre - reach - pad),
@@ -244,16 +244,16 @@ struct GripperWorld::Impl {
   bool overlaps_obstacle() const {
     for (const LinkBox& b : placed)
       for (const LinkBox& o : obstacles)
-        if (boxes_overlap(b, o)) return true;
+        if (boxes_overlap(b.box, o.box)) return true;
     return false;
   }
 
   // Box i wholly inside the object, or the object wholly inside box i (no surface contact).
   bool enclosed(std::size_t i) {
     const LinkBox& b = placed[i];
-    const Vec3 q = b.rotation.transpose() * (first_object_vertex - b.center);
-    if ((q.cwiseAbs() - b.half_extents).maxCoeff() < 0) return true;
-    return inside_object(b.center);
+    const Vec3 q = b.box.rotation.transpose() * (first_object_vertex - b.box.center);
+    if ((q.cwiseAbs() - b.box.half_extents).maxCoeff() < 0) return true;
+    return inside_object(b.box.center);
   }
 };
 
@@ -306,7 +306,7 @@ double penetration_depth(GripperWorld& world, const GripperPose& pose) {
   for (const Contact& c : contact_points(world, pose, 0)) depth = std::max(depth, -c.distance);
   // A box wholly inside counts at least as deep as its smallest half extent.
   for (std::size_t i = 0; i < w.boxes.size(); ++i)
-    if (w.enclosed(i)) depth = std::max(depth, w.placed[i].half_extents.minCoeff());
+    if (w.enclosed(i)) depth = std::max(depth, w.placed[i].box.half_extents.minCoeff());
   return depth;
 }
 
@@ -397,7 +397,8 @@ std::optional<GripperPose> collision_free_eef_position(GripperWorld& world, cons
   for (const LinkBox& b : link_boxes(m, GripperPose{Eigen::Isometry3d::Identity(), m.phi_max}))
     for (int c = 0; c < 8; ++c) {
       const Vec3 s(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
-      front = std::max(front, (b.center + b.rotation * s.cwiseProduct(b.half_extents)).x());
+      front =
+          std::max(front, (b.box.center + b.box.rotation * s.cwiseProduct(b.box.half_extents)).x());
     }
   const double step = std::max(standoff, 0.5 * m.thinnest_box);
   for (double back = 0; back <= max_backoff + 1e-12; back += step) {

@@ -36,7 +36,7 @@ GripperPose tilted_pose(double phi) {
 }
 
 // 0 on the surface of the box, negative inside, positive outside (max over the axes).
-double box_signed_offset(const cagebench::LinkBox& box, const Vec3& p) {
+double box_signed_offset(const cagebench::OrientedBox& box, const Vec3& p) {
   const Vec3 q = box.rotation.transpose() * (p - box.center);
   return (q.cwiseAbs() - box.half_extents).maxCoeff();
 }
@@ -46,7 +46,8 @@ TEST(Gripper, GapMatchesTheTransmissionTable) {
       {0.0, 0.0}, {0.1, 0.0178}, {0.3, 0.0531}, {0.5, 0.0858}, {0.548, 0.0931}};
   for (const auto& [phi, expected] : table) {
     EXPECT_NEAR(cagebench::gap(pr2(), phi), expected, 1e-3) << "phi " << phi;
-    EXPECT_NEAR(cagebench::phi_for_gap(pr2(), cagebench::gap(pr2(), phi)), phi, 1e-9) << "phi " << phi;
+    EXPECT_NEAR(cagebench::phi_for_gap(pr2(), cagebench::gap(pr2(), phi)), phi, 1e-9)
+        << "phi " << phi;
   }
   EXPECT_DOUBLE_EQ(pr2().phi_min, 0.0);
   EXPECT_DOUBLE_EQ(pr2().phi_max, 0.548);
@@ -88,8 +89,8 @@ TEST(Gripper, LinkBoxesArePlacedInTheWorld) {
   ASSERT_EQ(boxes.size(), 13u);
   EXPECT_EQ(boxes.front().link, "palm");
   EXPECT_EQ(boxes.front().part, "core");
-  EXPECT_LT((boxes.front().center - pose.palm * Vec3(0.07725, 0, 0)).norm(), 1e-12);
-  EXPECT_LT((boxes.front().rotation - pose.palm.linear()).norm(), 1e-12);
+  EXPECT_LT((boxes.front().box.center - pose.palm * Vec3(0.07725, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((boxes.front().box.rotation - pose.palm.linear()).norm(), 1e-12);
   EXPECT_LT((cagebench::tool_pose(pr2(), pose).translation() - pose.palm * Vec3(0.18, 0, 0)).norm(),
             1e-12);
 }
@@ -102,17 +103,17 @@ TEST(Gripper, NoSelfCollisionOverTheRangeButFingersOverlapThePalm) {
   strict.ignored_self_pairs.clear();
   EXPECT_TRUE(cagebench::self_collision(strict, tilted_pose(0.3)));
   // Overlap needs more than touching.
-  cagebench::LinkBox a{"a", "a", Vec3::Zero(), Eigen::Matrix3d::Identity(), Vec3(1, 1, 1)};
+  cagebench::LinkBox a{"a", "a", {Vec3::Zero(), Eigen::Matrix3d::Identity(), Vec3(1, 1, 1)}};
   cagebench::LinkBox b = a;
-  b.center = Vec3(2, 0.5, 0);
-  EXPECT_FALSE(cagebench::boxes_overlap(a, b));
-  b.center.x() = 1.99;
-  EXPECT_TRUE(cagebench::boxes_overlap(a, b));
-  b.rotation = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
-  b.center = Vec3(1 + std::sqrt(2.0) + 1e-6, 0, 0);
-  EXPECT_FALSE(cagebench::boxes_overlap(a, b));
-  b.center.x() -= 2e-3;
-  EXPECT_TRUE(cagebench::boxes_overlap(a, b));
+  b.box.center = Vec3(2, 0.5, 0);
+  EXPECT_FALSE(cagebench::boxes_overlap(a.box, b.box));
+  b.box.center.x() = 1.99;
+  EXPECT_TRUE(cagebench::boxes_overlap(a.box, b.box));
+  b.box.rotation = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
+  b.box.center = Vec3(1 + std::sqrt(2.0) + 1e-6, 0, 0);
+  EXPECT_FALSE(cagebench::boxes_overlap(a.box, b.box));
+  b.box.center.x() -= 2e-3;
+  EXPECT_TRUE(cagebench::boxes_overlap(a.box, b.box));
 }
 
 TEST(Gripper, LoopIsOneToolClosedByThePadGap) {
@@ -145,7 +146,7 @@ TEST(Gripper, LoopRunsAlongTheWindowSurfacesInTheMidPlane) {
         EXPECT_NEAR((to_palm * p).z(), 0.0, 1e-12);
         double nearest = std::numeric_limits<double>::infinity();
         for (const cagebench::LinkBox& box : boxes) {
-          const double off = box_signed_offset(box, p);
+          const double off = box_signed_offset(box.box, p);
           EXPECT_GT(off, -1e-9) << "inside " << box.link << "/" << box.part << " at phi " << phi;
           nearest = std::min(nearest, std::abs(off));
         }
@@ -164,7 +165,7 @@ TEST(Gripper, LoopRunsAlongTheWindowSurfacesInTheMidPlane) {
     EXPECT_NEAR(winding, 2 * M_PI, 1e-9) << phi;
     // The window point is free.
     for (const cagebench::LinkBox& box : boxes)
-      EXPECT_GT(box_signed_offset(box, cagebench::window_point(pr2(), pose)), 1e-3) << phi;
+      EXPECT_GT(box_signed_offset(box.box, cagebench::window_point(pr2(), pose)), 1e-3) << phi;
   }
 }
 
@@ -177,7 +178,8 @@ TEST(Gripper, PoseJsonRoundTrips) {
   EXPECT_EQ(back.phi, 0.2);
   nlohmann::json q = j;
   q.erase("rotation");
-  EXPECT_LT((cagebench::pose_from_json(q, "pose").palm.matrix() - pose.palm.matrix()).norm(), 1e-12);
+  EXPECT_LT((cagebench::pose_from_json(q, "pose").palm.matrix() - pose.palm.matrix()).norm(),
+            1e-12);
   q["quaternion"] = {1, 0};
   try {
     cagebench::pose_from_json(q, "pose");
@@ -227,7 +229,8 @@ TEST(Gripper, TwoHandLoopJoinsCrossingPadsWithoutGap) {
 class GripperJsonErrors : public ::testing::Test {
  protected:
   nlohmann::json base() {
-    return cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+    return cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) +
+                                     "/robots/pr2_gripper.json");
   }
   std::string error_of(const nlohmann::json& j) {
     const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_gripper";

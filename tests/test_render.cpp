@@ -2,11 +2,11 @@
 // image is deterministic, and the PNG decodes to the same pixels.
 
 #include "cagebench/base/error.hpp"
-#include "cagebench/mesh/procedural.hpp"
 #include "cagebench/bench/scene.hpp"
-#include "cagebench/robots/gripper.hpp"
-#include "cagebench/render/render.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/mesh/procedural.hpp"
+#include "cagebench/render/render.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <gtest/gtest.h>
 
@@ -295,17 +295,18 @@ TEST(Render, GapSegmentsAreDashedInTheirOwnColour) {
 
 TEST(Render, OpaqueBoxHidesWhatIsBehindIt) {
   render::RenderScene scene = dumbbell_scene();
-  render::OrientedBox box;
-  box.centre = Vec3(0, -0.06, kBarMiddle);
-  box.rotation = Eigen::AngleAxisd(0.4, Vec3::UnitZ()).toRotationMatrix();
-  box.half_extents = Vec3(0.02, 0.01, 0.04);
+  render::ColouredBox box;
+  box.box.center = Vec3(0, -0.06, kBarMiddle);
+  box.box.rotation = Eigen::AngleAxisd(0.4, Vec3::UnitZ()).toRotationMatrix();
+  box.box.half_extents = Vec3(0.02, 0.01, 0.04);
   box.colour = {0.2f, 0.8f, 0.3f, 1};
   scene.boxes.push_back(box);
   const render::RenderOptions o = small_options(1);
   const render::Image im = render::render_scene(scene, o);
   const auto cam = render::scene_cameras(scene, o)[0];
   // The box is in front of the bar (the front view looks along +y): its centre is box colour.
-  const Pixel p = im.pixel(int(cam.project(box.centre)->x()), int(cam.project(box.centre)->y()));
+  const Pixel p =
+      im.pixel(int(cam.project(box.box.center)->x()), int(cam.project(box.box.center)->y()));
   EXPECT_GT(g(p) - r(p), 60);
   EXPECT_GT(g(p) - b(p), 40);
 }
@@ -385,7 +386,8 @@ TEST(Render, BadOptionsAndEmptyScenesAreInputErrors) {
   o = small_options(1);
   o.up = Vec3::Zero();
   EXPECT_THROW(render::render_scene(scene, o), cagebench::InputError);
-  EXPECT_THROW(render::render_scene(render::RenderScene{}, small_options(1)), cagebench::InputError);
+  EXPECT_THROW(render::render_scene(render::RenderScene{}, small_options(1)),
+               cagebench::InputError);
   // A scene of a single point still renders, the point in the middle of the view.
   render::RenderScene point;
   point.paths.push_back({{Vec3(1, 2, 3)}, kPathColour, 3, true});
@@ -441,10 +443,11 @@ TEST(Render, SynthesisedGripperAndItsCagingLoopShowWhereTheyProject) {
 
   // Gripper colour: inside the projected rectangle of the boxes' corners, and nowhere else.
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-  for (const render::OrientedBox& b : scene.boxes)
+  for (const render::ColouredBox& drawn : scene.boxes)
     for (int c = 0; c < 8; ++c) {
+      const cagebench::OrientedBox& b = drawn.box;
       const Vec3 l((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
-      const auto q = cam.project(b.centre + b.rotation * l.cwiseProduct(b.half_extents));
+      const auto q = cam.project(b.center + b.rotation * l.cwiseProduct(b.half_extents));
       ASSERT_TRUE(q);
       x0 = std::min(x0, q->x()), x1 = std::max(x1, q->x());
       y0 = std::min(y0, q->y()), y1 = std::max(y1, q->y());
@@ -460,7 +463,7 @@ TEST(Render, SynthesisedGripperAndItsCagingLoopShowWhereTheyProject) {
   EXPECT_EQ(outside, 0);
 
   // The palm's centre (the first box) is gripper coloured.
-  const auto palm = cam.project(scene.boxes[0].centre);
+  const auto palm = cam.project(scene.boxes[0].box.center);
   ASSERT_TRUE(palm);
   EXPECT_TRUE(steel(image.pixel(int(palm->x()), int(palm->y()))));
 

@@ -60,7 +60,8 @@ double support(const GripperPose& pose, const Vec3& n) {
   for (const cagebench::LinkBox& b : cagebench::link_boxes(pr2(), pose))
     for (int c = 0; c < 8; ++c) {
       const Vec3 s(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
-      best = std::max(best, n.dot(b.center + b.rotation * s.cwiseProduct(b.half_extents)));
+      best =
+          std::max(best, n.dot(b.box.center + b.box.rotation * s.cwiseProduct(b.box.half_extents)));
     }
   return best;
 }
@@ -127,7 +128,8 @@ TEST(SimWorld, BoxesWhollyInsideTheObjectCollide) {
   EXPECT_TRUE(cagebench::in_collision(world, pose));
   EXPECT_GT(cagebench::penetration_depth(world, pose), 0.005);
   // An object wholly inside the palm core collides too.
-  cagebench::GripperWorld tiny(box_mesh(Vec3(0.07, -0.001, -0.001), Vec3(0.072, 0.001, 0.001)), pr2());
+  cagebench::GripperWorld tiny(box_mesh(Vec3(0.07, -0.001, -0.001), Vec3(0.072, 0.001, 0.001)),
+                               pr2());
   EXPECT_TRUE(cagebench::in_collision(tiny, pose));
 }
 
@@ -162,7 +164,8 @@ TEST(SimWorld, ClosingStopsWhenThePadsTouchACylinder) {
   }
   // Without an object the fingers close fully.
   cagebench::GripperWorld far_away(cylinder_mesh(Vec3(5, 5, 5), r, 0.1, 16), pr2());
-  const cagebench::MotionResult empty = cagebench::close_until_collision(far_away, open, resolution);
+  const cagebench::MotionResult empty =
+      cagebench::close_until_collision(far_away, open, resolution);
   EXPECT_FALSE(empty.contact);
   EXPECT_EQ(empty.pose.phi, pr2().phi_min);
 }
@@ -191,7 +194,8 @@ TEST(SimWorld, ApproachAndCloseCageACylinderInTheWindow) {
   EXPECT_LE(palm_face_x, centre.x() - r + 1e-5);
   EXPECT_GE(palm_face_x, centre.x() - r - resolution - 1e-5);
 
-  const cagebench::MotionResult closed = cagebench::close_until_collision(world, moved.pose, resolution);
+  const cagebench::MotionResult closed =
+      cagebench::close_until_collision(world, moved.pose, resolution);
   ASSERT_TRUE(closed.contact);
   EXPECT_LE(cagebench::penetration_depth(world, closed.pose), 1e-3);
   const cagebench::Loop loop = cagebench::caging_loop(pr2(), closed.pose);
@@ -210,8 +214,8 @@ TEST(SimWorld, MotionsAreDeterministic) {
   auto run = [] {
     cagebench::GripperWorld world(cylinder_mesh(Vec3(0.3, 0.02, 0.01), 0.015, 0.1, 48), pr2());
     const Vec3 v1 = Vec3(1, 0.2, -0.1).normalized();
-    const auto start =
-        cagebench::collision_free_eef_position(world, v1, Vec3(0, 0.3, 1), Vec3(0.3, 0.02, 0.01), 0.01);
+    const auto start = cagebench::collision_free_eef_position(world, v1, Vec3(0, 0.3, 1),
+                                                              Vec3(0.3, 0.02, 0.01), 0.01);
     EXPECT_TRUE(start.has_value());
     const cagebench::MotionResult moved = cagebench::move_until_collision(world, *start, v1, 0.5);
     return cagebench::close_until_collision(world, moved.pose);
