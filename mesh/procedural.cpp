@@ -1,6 +1,7 @@
 #include "cagebench/mesh/procedural.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
@@ -312,35 +313,6 @@ SurfaceMesh cylinder(double x, double y, double radius, double z0, double z1, in
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 
-CgalMesh to_cgal(const SurfaceMesh& mesh) {
-  CgalMesh out;
-  std::vector<CgalMesh::Vertex_index> vertices;
-  vertices.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) vertices.push_back(out.add_vertex({v.x(), v.y(), v.z()}));
-  for (const auto& f : mesh.faces) out.add_face(vertices[f[0]], vertices[f[1]], vertices[f[2]]);
-  return out;
-}
-
-SurfaceMesh from_cgal(const CgalMesh& mesh) {
-  SurfaceMesh out;
-  std::map<CgalMesh::Vertex_index, int> index;
-  for (auto v : mesh.vertices()) {
-    index[v] = static_cast<int>(out.vertices.size());
-    const auto& p = mesh.point(v);
-    out.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (auto f : mesh.faces()) {
-    std::array<int, 3> face{};
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      if (k == 3) throw std::logic_error("procedural union produced a non-triangle face");
-      face[k++] = index.at(v);
-    }
-    out.faces.push_back(face);
-  }
-  return out;
-}
-
 // The mesh with its vertices sorted by position and its faces sorted (each starting at its
 // smallest index, orientation kept): the same surface always comes out in the same order.
 SurfaceMesh canonical_order(const SurfaceMesh& mesh) {
@@ -368,15 +340,15 @@ SurfaceMesh canonical_order(const SurfaceMesh& mesh) {
 
 // The union of closed, outward, non-self-intersecting parts as one surface (CGAL corefinement).
 SurfaceMesh mesh_union(const std::vector<SurfaceMesh>& parts) {
-  CgalMesh result = to_cgal(parts.at(0));
+  CgalMesh result = to_cgal<CgalMesh>(parts.at(0));
   for (std::size_t i = 1; i < parts.size(); ++i) {
-    CgalMesh part = to_cgal(parts[i]);
+    CgalMesh part = to_cgal<CgalMesh>(parts[i]);
     CgalMesh merged;
     if (!CGAL::Polygon_mesh_processing::corefine_and_compute_union(result, part, merged))
       throw std::logic_error("procedural union failed");
     result = std::move(merged);
   }
-  return canonical_order(from_cgal(result));
+  return canonical_order(from_cgal(result, "procedural union"));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,13 +1,13 @@
 #include "cagebench/mesh/wrap.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/alpha_wrap_3.h>
 
 #include <cmath>
-#include <map>
 
 namespace cagebench {
 
@@ -27,23 +27,7 @@ SurfaceMesh alpha_wrap(const SurfaceMesh& mesh, double alpha, double offset) {
                      static_cast<std::size_t>(f[2])});
   Mesh wrap;
   CGAL::alpha_wrap_3(points, faces, alpha, offset, wrap);
-  SurfaceMesh out;
-  std::map<Mesh::Vertex_index, int> index;
-  for (auto v : wrap.vertices()) {
-    index[v] = static_cast<int>(out.vertices.size());
-    const auto& p = wrap.point(v);
-    out.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (auto f : wrap.faces()) {
-    std::array<int, 3> face{};
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(wrap.halfedge(f), wrap)) {
-      if (k == 3) throw std::logic_error("alpha wrap produced a non-triangle face");
-      face[k++] = index.at(v);
-    }
-    out.faces.push_back(face);
-  }
-  return out;
+  return from_cgal(wrap, "alpha wrap");
 }
 
 }  // namespace cagebench
