@@ -2,18 +2,12 @@
 // Helpers on caging loops (cagebench::Loop): the closed polyline they form, their tool and gap
 // segments, and the longest gap (the epsilon' of an epsilon'-augmented loop, Definition 18).
 
+#include "cagebench/geometry/distance.hpp"
 #include "cagebench/geometry/types.hpp"
 
 #include <vector>
 
 namespace cagebench {
-
-// A straight segment from a to b.
-struct Segment {
-  Vec3 a = Vec3::Zero();
-  Vec3 b = Vec3::Zero();
-  double length() const { return (b - a).norm(); }
-};
 
 // A plain loop from a closed point list: the points are joined in order and the last one back to
 // the first (a repeated first point at the end is accepted). Needs at least three points.

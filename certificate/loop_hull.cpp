@@ -1,6 +1,7 @@
 #include "cagebench/certificate/loop_hull.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Projection_traits_xy_3.h>
@@ -127,20 +128,9 @@ LoopHull::LoopHull(const Polyline& input) : impl_(std::make_unique<Impl>()) {
     CGAL::Surface_mesh<Point> mesh;
     CGAL::convex_hull_3(points.begin(), points.end(), mesh);
     std::map<CGAL::Surface_mesh<Point>::Vertex_index, int> index;
-    for (auto v : mesh.vertices()) {
-      index[v] = static_cast<int>(h.corners.size());
-      h.corners.push_back(mesh.point(v));
-    }
-    for (auto f : mesh.faces()) {
-      std::array<int, 3> t{};
-      int k = 0;
-      for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-        if (k < 3) t[k] = index[v];
-        ++k;
-      }
-      if (k != 3) throw std::logic_error("convex hull: a face is not a triangle");
-      h.triangles.push_back(t);
-    }
+    const SurfaceMesh hull = from_cgal(mesh, "convex hull", &index);
+    for (const Vec3& c : hull.vertices) h.corners.emplace_back(c.x(), c.y(), c.z());
+    h.triangles = hull.faces;
     for (auto e : mesh.edges())
       h.edges.emplace_back(index[mesh.source(mesh.halfedge(e))],
                            index[mesh.target(mesh.halfedge(e))]);
@@ -330,18 +320,6 @@ std::optional<Polyline> LoopHull::radial_augmentation(const Vec3& u, const Vec3&
 
 namespace {
 
-double point_segment_squared_distance(const Vec3& p, const Segment& s) {
-  const Vec3 ab = s.b - s.a;
-  const double len2 = ab.squaredNorm();
-  double t = len2 > 0 ? (p - s.a).dot(ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return (s.a + t * ab - p).squaredNorm();
-}
-
-double point_segment_distance(const Vec3& p, const Segment& s) {
-  return std::sqrt(point_segment_squared_distance(p, s));
-}
-
 // The convex hull of 2D points, counter-clockwise (Andrew's monotone chain).
 std::vector<Eigen::Vector2d> convex_polygon(std::vector<Eigen::Vector2d> points) {
   std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -367,12 +345,6 @@ std::vector<Eigen::Vector2d> convex_polygon(std::vector<Eigen::Vector2d> points)
 }
 
 }  // namespace
-
-double distance_to_segments(const Vec3& p, const std::vector<Segment>& segments) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Segment& s : segments) best = std::min(best, point_segment_squared_distance(p, s));
-  return std::sqrt(best);
-}
 
 ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double tolerance,
                                  double decide) const {

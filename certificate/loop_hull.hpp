@@ -86,7 +86,4 @@ class LoopHull {
   std::unique_ptr<Impl> impl_;
 };
 
-// The distance from p to the nearest of `segments` (infinity when there are none).
-double distance_to_segments(const Vec3& p, const std::vector<Segment>& segments);
-
 }  // namespace cagebench

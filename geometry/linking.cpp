@@ -1,6 +1,7 @@
 #include "cagebench/geometry/linking.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/random.hpp"
 
 #include <CGAL/Box_intersection_d/Box_with_info_d.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -62,15 +63,9 @@ int sign_det(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, con
 // pseudo-random unit vectors.
 Vec3 direction(int attempt) {
   if (attempt == 0) return Vec3(0.2672612419124244, 0.5345224838248488, 0.8017837257372732);
-  std::uint64_t s = 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(attempt + 1);
-  auto next = [&s]() {
-    s += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = s;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53 * 2.0 - 1.0;
-  };
+  SplitMix64 engine(0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(attempt + 1));
+  // Uniform in [-1, 1).
+  auto next = [&engine]() { return uniform01(engine) * 2.0 - 1.0; };
   Vec3 w;
   do w = Vec3(next(), next(), next());
   while (w.norm() < 0.1 || w.norm() > 1.0);

@@ -1,5 +1,7 @@
 #include "cagebench/geometry/triangle_bvh.hpp"
 
+#include "cagebench/geometry/distance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,47 +13,6 @@ namespace {
 constexpr int kLeafSize = 4;
 constexpr int kMaxSahDepth = 48;
 constexpr int kStackSize = kMaxSahDepth + 34;  // median splits halve: 2^32 triangles at most
-
-// The nearest point of the segment [a, b] to p.
-Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double length2 = ab.squaredNorm();
-  if (!(length2 > 0)) return a;
-  const double t = std::clamp((p - a).dot(ab) / length2, 0.0, 1.0);
-  return a + t * ab;
-}
-
-// The nearest point of the triangle abc to p, by the Voronoi regions of its corners, edges and
-// face (Ericson, Real-Time Collision Detection, 5.1.5). Degenerate triangles fall back to the
-// nearest point of their edges.
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double sum = va + vb + vc;
-  if (!(sum > 0)) {  // zero area: the nearest of the three edges
-    const Vec3 candidates[3] = {closest_on_segment(p, a, b), closest_on_segment(p, b, c),
-                                closest_on_segment(p, c, a)};
-    const Vec3* best = &candidates[0];
-    for (const Vec3& x : candidates)
-      if ((x - p).squaredNorm() < (*best - p).squaredNorm()) best = &x;
-    return *best;
-  }
-  return a + (vb / sum) * ab + (vc / sum) * ac;
-}
 
 }  // namespace
 
@@ -254,7 +215,7 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
   int best_slot = -1;
   auto visit = [&](int slot) {
     const auto& t = corners_[slot];
-    const Vec3 c = closest_on_triangle(q, t[0], t[1], t[2]);
+    const Vec3 c = closest_point_on_triangle(q, t[0], t[1], t[2]);
     const double d2 = (c - q).squaredNorm();
     if (d2 < best.squared_distance) {
       best.point = c;

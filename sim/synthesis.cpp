@@ -1,5 +1,6 @@
 #include "cagebench/sim/synthesis.hpp"
 
+#include "cagebench/geometry/random.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -14,11 +15,6 @@ namespace cagebench {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// A uniform number in [0, 1) from the top 53 bits of one draw.
-double unit_draw(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
 
 // Two unit vectors spanning the plane orthogonal to the unit vector e.
 std::pair<Vec3, Vec3> orthogonal_basis(const Vec3& e) {
@@ -188,12 +184,12 @@ bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::si
   const double spread = kPi - options.min_hand_angle;  // second hand: pi +- spread
   for (int trial = 0; trial < options.tries_per_edge; ++trial) {
     std::vector<Vec3> v1, v2, targets;
-    const double theta = 2 * kPi * unit_draw(rng);
+    const double theta = 2 * kPi * uniform01(rng);
     v1.push_back(std::cos(theta) * u + std::sin(theta) * w);
     if (options.hands == 2) {
       // Every other try puts the second hand exactly opposite the first, where the fingertips
       // of both hands meet and the joins of the two-hand loop are shortest.
-      const double offset = spread * (2 * unit_draw(rng) - 1);
+      const double offset = spread * (2 * uniform01(rng) - 1);
       const double theta_b = theta + kPi + (trial % 2 == 0 ? 0.0 : offset);
       v1.push_back(std::cos(theta_b) * u + std::sin(theta_b) * w);
     }
@@ -278,12 +274,11 @@ SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approx
   return result;
 }
 
-
 bool grippers_overlap(const GripperModel& model, const GripperPose& a, const GripperPose& b) {
   const auto boxes_a = link_boxes(model, a), boxes_b = link_boxes(model, b);
   for (const LinkBox& p : boxes_a)
     for (const LinkBox& q : boxes_b)
-      if (boxes_overlap(p, q)) return true;
+      if (boxes_overlap(p.box, q.box)) return true;
   return false;
 }
 
