@@ -1,6 +1,7 @@
 #include "cagebench/features/skeleton.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/geometry/union_find.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -16,15 +17,14 @@
 #include <cmath>
 #include <numeric>
 #include <string>
-#include <type_traits>
 
 namespace cagebench::skeleton_detail {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Mesh = CGAL::Surface_mesh<Point>;
-// The mesh CGAL contracts internally, and its edges.
-using ContractedMesh =
-    CGAL::Polyhedron_3<K, CGAL::internal::Skel_polyhedron_items_3<Mesh::Vertex_index>>;
+// The mesh CGAL contracts internally (the skeletonization's public mTriangleMesh type), and its
+// edges.
+using ContractedMesh = CGAL::Mean_curvature_flow_skeletonization<Mesh>::mTriangleMesh;
 using ContractedEdge = boost::graph_traits<ContractedMesh>::edge_descriptor;
 }  // namespace cagebench::skeleton_detail
 
@@ -49,24 +49,20 @@ namespace {
 
 using namespace skeleton_detail;
 using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<Mesh>;
-static_assert(std::is_same_v<Skeletonization::mTriangleMesh, ContractedMesh>);
 using CgalSkeleton = Skeletonization::Skeleton;
 using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
-Mesh to_cgal(const SurfaceMesh& in) {
+Mesh closed_cgal_mesh(const SurfaceMesh& in) {
   if (in.faces.empty()) throw InputError("skeleton: the mesh has no faces");
-  Mesh mesh;
-  std::vector<Mesh::Vertex_index> v;
-  v.reserve(in.vertices.size());
-  for (const Vec3& p : in.vertices) v.push_back(mesh.add_vertex(Point(p.x(), p.y(), p.z())));
-  for (const auto& f : in.faces) {
+  for (const auto& f : in.faces)
     for (int c : f)
       if (c < 0 || static_cast<std::size_t>(c) >= in.vertices.size())
         throw InputError("skeleton: a face refers to a missing vertex");
-    if (mesh.add_face(v[f[0]], v[f[1]], v[f[2]]) == Mesh::null_face())
-      throw InputError("skeleton: the mesh is not a manifold, consistently oriented surface");
-  }
+  std::size_t rejected = 0;
+  Mesh mesh = to_cgal<Mesh>(in, &rejected);
+  if (rejected > 0)
+    throw InputError("skeleton: the mesh is not a manifold, consistently oriented surface");
   // Unused vertices would become isolated skeleton points; drop them.
   std::vector<Mesh::Vertex_index> unused;
   for (auto vd : mesh.vertices())
@@ -78,11 +74,6 @@ Mesh to_cgal(const SurfaceMesh& in) {
 }
 
 }  // namespace
-
-double edge_size(const Skeleton& skeleton, std::size_t e) {
-  const auto& [a, b] = skeleton.edges[e];
-  return std::min(skeleton.size[a], skeleton.size[b]);
-}
 
 std::vector<std::array<int, 2>> maximum_spanning_forest(
     std::size_t vertex_count, const std::vector<std::array<int, 2>>& edges,
@@ -113,7 +104,7 @@ std::vector<std::array<int, 2>> maximum_spanning_forest(
 
 Skeleton skeletonize(const SurfaceMesh& input, const SkeletonOptions& options,
                      SkeletonStats* stats) {
-  const Mesh mesh = to_cgal(input);
+  const Mesh mesh = closed_cgal_mesh(input);
 
   CgalSkeleton curve;
   {

@@ -19,9 +19,6 @@ struct Skeleton {
   std::vector<std::array<int, 2>> edges;  // (a, b) with a < b, sorted
 };
 
-// Size of edge `e` of `skeleton`: min(size[a], size[b]).
-double edge_size(const Skeleton& skeleton, std::size_t e);
-
 struct SkeletonOptions {
   // Skeleton edges shorter than this are collapsed while contracting (mesh units); 0 takes
   // CGAL's default, 0.002 of the bounding-box diagonal. Smaller values give denser skeletons.
