@@ -6,7 +6,7 @@
 
 namespace cagebench {
 
-std::vector<double> distance_field(const TetMesh& mesh, const SurfaceDistance& surface) {
+std::vector<double> distance_field(const TetMesh& mesh, const SurfaceQueries& surface) {
   const std::size_t n = mesh.vertices.size();
   std::vector<double> result(n, 0.0);
   // Fixed chunks (simple_partitioner), each in index order with the previous vertex's nearest
@@ -19,7 +19,7 @@ std::vector<double> distance_field(const TetMesh& mesh, const SurfaceDistance& s
         int hint = -1;
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           if (i < mesh.on_boundary.size() && mesh.on_boundary[i]) continue;
-          const SurfaceDistance::Nearest nearest = surface.nearest(mesh.vertices[i], hint);
+          const SurfaceQueries::Nearest nearest = surface.nearest(mesh.vertices[i], hint);
           result[i] = nearest.distance;
           hint = nearest.triangle;
         }

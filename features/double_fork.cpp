@@ -1,6 +1,8 @@
 #include "cagebench/features/double_fork.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/distance.hpp"
+#include "cagebench/geometry/rooted_forest.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,118 +15,6 @@ namespace cagebench {
 namespace {
 
 constexpr std::size_t kMaxLeaves = 200;  // the tables hold L^3 distances
-
-// The skeleton forest rooted per component at its smallest vertex, with ancestor queries.
-class RootedForest {
- public:
-  explicit RootedForest(const Skeleton& s) : n_(s.vertices.size()) {
-    // Adjacency in compressed rows; each entry carries the edge index.
-    offset_.assign(n_ + 1, 0);
-    for (const auto& e : s.edges) {
-      check_vertex(e[0]);
-      check_vertex(e[1]);
-      ++offset_[e[0] + 1];
-      ++offset_[e[1] + 1];
-    }
-    for (std::size_t i = 0; i < n_; ++i) offset_[i + 1] += offset_[i];
-    neighbours_.resize(offset_[n_]);
-    std::vector<std::size_t> fill(offset_.begin(), offset_.end() - 1);
-    for (std::size_t e = 0; e < s.edges.size(); ++e) {
-      const auto [a, b] = s.edges[e];
-      neighbours_[fill[a]++] = {b, static_cast<int>(e)};
-      neighbours_[fill[b]++] = {a, static_cast<int>(e)};
-    }
-
-    parent_.assign(n_, -1);
-    parent_edge_.assign(n_, -1);
-    depth_.assign(n_, -1);
-    tin_.assign(n_, 0);
-    tout_.assign(n_, 0);
-    component_.assign(n_, -1);
-    int clock = 0;
-    int components = 0;
-    std::vector<std::pair<int, std::size_t>> stack;  // vertex, next neighbour slot
-    for (std::size_t r = 0; r < n_; ++r) {
-      if (depth_[r] >= 0) continue;
-      const int root = static_cast<int>(r);
-      depth_[root] = 0;
-      component_[root] = components;
-      tin_[root] = clock++;
-      stack.push_back({root, offset_[root]});
-      while (!stack.empty()) {
-        auto& [x, slot] = stack.back();
-        if (slot == offset_[x + 1]) {
-          tout_[x] = clock++;
-          stack.pop_back();
-          continue;
-        }
-        const Neighbour next = neighbours_[slot++];
-        const int y = next.vertex;
-        if (y == parent_[x]) continue;
-        if (depth_[y] >= 0) throw InputError("double forks: the skeleton graph has a cycle");
-        parent_[y] = x;
-        parent_edge_[y] = next.edge;
-        depth_[y] = depth_[x] + 1;
-        component_[y] = component_[x];
-        tin_[y] = clock++;
-        stack.push_back({y, offset_[y]});
-      }
-      ++components;
-    }
-  }
-
-  struct Neighbour {
-    int vertex;
-    int edge;
-  };
-
-  std::size_t size() const { return n_; }
-  int degree(int x) const { return static_cast<int>(offset_[x + 1] - offset_[x]); }
-  const Neighbour* begin(int x) const { return neighbours_.data() + offset_[x]; }
-  const Neighbour* end(int x) const { return neighbours_.data() + offset_[x + 1]; }
-  int component(int x) const { return component_[x]; }
-  int parent(int x) const { return parent_[x]; }
-  int parent_edge(int x) const { return parent_edge_[x]; }
-  int tin(int x) const { return tin_[x]; }
-  int tout(int x) const { return tout_[x]; }
-
-  // True when a is x or an ancestor of x.
-  bool is_ancestor(int a, int x) const { return tin_[a] <= tin_[x] && tout_[x] <= tout_[a]; }
-
-  // Lowest common ancestor of a and b (same component).
-  int lca(int a, int b) const {
-    while (!is_ancestor(a, b)) a = parent_[a];
-    return a;
-  }
-
-  // True when x lies on the tree path a -> b whose lowest common ancestor is top.
-  bool on_path(int x, int a, int b, int top) const {
-    return is_ancestor(top, x) && (is_ancestor(x, a) || is_ancestor(x, b));
-  }
-
-  // The tree path a -> b.
-  std::vector<int> path(int a, int b) const {
-    const int top = lca(a, b);
-    std::vector<int> up;
-    for (int x = a; x != top; x = parent_[x]) up.push_back(x);
-    up.push_back(top);
-    std::vector<int> down;
-    for (int x = b; x != top; x = parent_[x]) down.push_back(x);
-    up.insert(up.end(), down.rbegin(), down.rend());
-    return up;
-  }
-
- private:
-  void check_vertex(int x) const {
-    if (x < 0 || static_cast<std::size_t>(x) >= n_)
-      throw InputError("double forks: a skeleton edge refers to a missing vertex");
-  }
-
-  std::size_t n_;
-  std::vector<std::size_t> offset_;
-  std::vector<Neighbour> neighbours_;
-  std::vector<int> parent_, parent_edge_, depth_, tin_, tout_, component_;
-};
 
 // A candidate fork: leaf indices (a < b) for p, (c < e) for p', pair(a, b) < pair(c, e).
 struct Candidate {
@@ -212,28 +102,11 @@ LeafTables leaf_tables(const Skeleton& s, const RootedForest& forest,
 
 }  // namespace
 
-double point_segment_distance(const Vec3& x, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  double t = len2 > 0 ? (x - a).dot(ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return (a + t * ab - x).norm();
-}
-
-double point_polyline_distance(const Vec3& x, const Polyline& line) {
-  if (line.empty()) return std::numeric_limits<double>::infinity();
-  if (line.size() == 1) return (line.front() - x).norm();
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < line.size(); ++i)
-    best = std::min(best, point_segment_distance(x, line[i], line[i + 1]));
-  return best;
-}
-
 std::vector<SkeletonFork> find_double_forks(const Skeleton& s, const ForkSearchOptions& options,
                                             ForkSearchStats* stats) {
   if (s.size.size() != s.vertices.size())
     throw InputError("double forks: the skeleton needs one size per vertex");
-  const RootedForest forest(s);
+  const RootedForest forest(s.vertices.size(), s.edges, "double forks");
 
   std::vector<int> leaves;
   for (std::size_t x = 0; x < forest.size(); ++x)

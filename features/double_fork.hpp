@@ -51,12 +51,6 @@ std::vector<SkeletonFork> find_double_forks(const Skeleton& skeleton,
 // The fork as points: p, p_prime, d, epsilon and the central vertices' positions.
 DoubleFork to_double_fork(const Skeleton& skeleton, const SkeletonFork& fork);
 
-// Euclidean distance from point x to segment [a, b].
-double point_segment_distance(const Vec3& x, const Vec3& a, const Vec3& b);
-
-// Distance from x to the polyline (all its segments; a single point when it has one).
-double point_polyline_distance(const Vec3& x, const Polyline& line);
-
 // The double fork analysis of an object: skeleton, then search, each timed.
 struct DoubleForkAnalysis {
   Skeleton skeleton;

@@ -1,10 +1,11 @@
 #include "cagebench/features/necks.hpp"
 
 #include "cagebench/geometry/linking.hpp"
+#include "cagebench/geometry/rooted_forest.hpp"
 
 #include "cagebench/base/error.hpp"
-#include "cagebench/mesh/check.hpp"
 #include "cagebench/geometry/union_find.hpp"
+#include "cagebench/mesh/check.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -24,61 +25,6 @@ using Clock = std::chrono::steady_clock;
 double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
-
-// The maximum spanning forest rooted per tree, for paths between two of its vertices.
-class RootedForest {
- public:
-  RootedForest(std::size_t n, const std::vector<std::array<int, 2>>& edges)
-      : parent_(n, -1), depth_(n, -1) {
-    std::vector<int> offset(n + 1, 0);
-    for (const auto& e : edges) {
-      ++offset[e[0] + 1];
-      ++offset[e[1] + 1];
-    }
-    std::partial_sum(offset.begin(), offset.end(), offset.begin());
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    std::vector<int> adjacent(2 * edges.size());
-    for (const auto& e : edges) {
-      adjacent[fill[e[0]]++] = e[1];
-      adjacent[fill[e[1]]++] = e[0];
-    }
-    std::vector<int> queue;
-    queue.reserve(n);
-    for (std::size_t root = 0; root < n; ++root) {
-      if (depth_[root] >= 0) continue;
-      depth_[root] = 0;
-      queue.assign(1, static_cast<int>(root));
-      for (std::size_t head = 0; head < queue.size(); ++head) {
-        const int v = queue[head];
-        for (int k = offset[v]; k < offset[v + 1]; ++k) {
-          const int u = adjacent[k];
-          if (depth_[u] >= 0) continue;
-          depth_[u] = depth_[v] + 1;
-          parent_[u] = v;
-          queue.push_back(u);
-        }
-      }
-    }
-  }
-
-  // The vertices of the tree path from a to b (both in the same tree), a first.
-  std::vector<int> path(int a, int b) const {
-    std::vector<int> from_a, from_b;
-    while (depth_[a] > depth_[b]) from_a.push_back(a), a = parent_[a];
-    while (depth_[b] > depth_[a]) from_b.push_back(b), b = parent_[b];
-    while (a != b) {
-      from_a.push_back(a), a = parent_[a];
-      from_b.push_back(b), b = parent_[b];
-    }
-    from_a.push_back(a);
-    from_a.insert(from_a.end(), from_b.rbegin(), from_b.rend());
-    return from_a;
-  }
-
- private:
-  std::vector<int> parent_;
-  std::vector<int> depth_;
-};
 
 // Removes interior points where the path turns back (by more than a right angle), until none is
 // left: the climbs and the centring can leave such zig-zags.
@@ -101,7 +47,7 @@ void drop_fold_backs(Polyline& path) {
 // failed steps are halved until they fall below `tolerance`. This centres the part of a
 // mesh-edge path that runs through a narrow part, so that its smallest distance approaches the
 // narrow part's inscribed radius instead of that of the mesh vertices there.
-void centre_path(Polyline& path, const SurfaceDistance& surface, double limit, double tolerance,
+void centre_path(Polyline& path, const SurfaceQueries& surface, double limit, double tolerance,
                  double first_step) {
   const std::size_t n = path.size();
   if (n < 3) return;
@@ -249,7 +195,7 @@ SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
 }
 
 NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
-                      const NeckOptions& options, const SurfaceDistance* surface) {
+                      const NeckOptions& options, const SurfaceQueries* surface) {
   if (distance.size() != mesh.vertices.size())
     throw std::invalid_argument("find_necks: one distance per tet-mesh vertex needed");
   const auto start = Clock::now();
@@ -279,7 +225,7 @@ NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
   };
   std::vector<Found> found;
   if (!kept.empty()) {
-    const RootedForest forest(mesh.vertices.size(), filtration.forest);
+    const RootedForest forest(mesh.vertices.size(), filtration.forest, "necks");
     // Each candidate is refined on its own (in parallel; the results keep the candidates' order).
     std::vector<Found> refined_candidates(kept.size());
     std::vector<char> valid(kept.size(), 0);
@@ -367,7 +313,7 @@ NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options) {
   start = Clock::now();
   // Distances to the tet mesh's own boundary (the paper's dO): 0 at its vertices, and a third of
   // the triangles of a typical input surface to search.
-  const SurfaceDistance distance_to_surface(boundary_surface(mesh));
+  const SurfaceQueries distance_to_surface(boundary_surface(mesh));
   const std::vector<double> distance = distance_field(mesh, distance_to_surface);
   const double distance_ms = elapsed_ms(start);
 

@@ -3,8 +3,8 @@
 // surface over a tetrahedral mesh, read with 0-dimensional persistence.
 
 #include "cagebench/features/distance_field.hpp"
-#include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
 
 #include <array>
 #include <cstddef>
@@ -100,6 +100,6 @@ NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options = {
 // refined (options.refine_ends) and epsilon is certified along the segments; without it, d and
 // epsilon are the vertex values (birth and merge level). Timings of the filtration only.
 NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
-                      const NeckOptions& options = {}, const SurfaceDistance* surface = nullptr);
+                      const NeckOptions& options = {}, const SurfaceQueries* surface = nullptr);
 
 }  // namespace cagebench
