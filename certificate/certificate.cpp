@@ -1,9 +1,9 @@
 #include "cagebench/certificate/certificate.hpp"
 
 #include "cagebench/base/error.hpp"
-#include "cagebench/geometry/linking.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/geometry/linking.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -66,7 +66,7 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
     if (meets) {
       c.reasons.push_back("tool curve " + std::to_string(t) +
                           " meets the object's surface (O n Gamma is not empty)");
-    } else if (object.inside(tool.front())) {
+    } else if (object.contains(tool.front())) {
       meets = true;
       clearance = 0;
       c.reasons.push_back("tool curve " + std::to_string(t) +
@@ -102,7 +102,7 @@ PathLinking check_path(const SurfaceQueries& object, const LoopFacts& loop, cons
   bool crosses = false;
   for (std::size_t i = 0; i + 1 < path.size() && !crosses; ++i)
     crosses = object.segment_meets_surface(path[i], path[i + 1]);
-  link.inside_object = !crosses && object.inside(path.front());
+  link.inside_object = !crosses && object.contains(path.front());
   if (!link.inside_object)
     c.reasons.push_back("path " + name +
                         (crosses ? " meets the object's surface" : " lies outside the object"));
@@ -129,13 +129,6 @@ PathLinking check_path(const SurfaceQueries& object, const LoopFacts& loop, cons
   else if (lk.linking_number == 0)
     c.reasons.push_back("lk(l, " + name + " o -p_aug) = 0: " + name + " is not linkable to l");
   return link;
-}
-
-double distance_to_polyline(const Vec3& p, const Polyline& path) {
-  std::vector<Segment> segments;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) segments.push_back({path[i], path[i + 1]});
-  if (path.size() == 1) segments.push_back({path[0], path[0]});
-  return distance_to_segments(p, segments);
 }
 
 // A proven lower bound on the distance from the path to the surface. Ball tests try the
@@ -223,7 +216,7 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
 
   const Vec3& u = neck.path.front();
   const Vec3& v = neck.path.back();
-  const bool ends_inside = object.inside(u) && object.inside(v);
+  const bool ends_inside = object.contains(u) && object.contains(v);
   c.d_measured = ends_inside
                      ? std::min(end_distance(object, u, neck.d), end_distance(object, v, neck.d))
                      : 0.0;
@@ -287,10 +280,10 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
 
   c.paths_meet = polylines_meet(fork.p, fork.p_prime);
   if (!c.paths_meet) c.reasons.push_back("p and p_prime do not meet (Definition 12)");
-  c.d_measured = std::min({distance_to_polyline(fork.p_prime.front(), fork.p),
-                           distance_to_polyline(fork.p_prime.back(), fork.p),
-                           distance_to_polyline(fork.p.front(), fork.p_prime),
-                           distance_to_polyline(fork.p.back(), fork.p_prime)});
+  c.d_measured = std::min({point_polyline_distance(fork.p_prime.front(), fork.p),
+                           point_polyline_distance(fork.p_prime.back(), fork.p),
+                           point_polyline_distance(fork.p.front(), fork.p_prime),
+                           point_polyline_distance(fork.p.back(), fork.p_prime)});
   c.d_feature = fork.d;
   c.d = used(fork.d, c.d_measured);
   c.epsilon_feature = fork.epsilon;
@@ -313,6 +306,5 @@ Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const Doubl
                         const CertificateOptions& options) {
   return verify_fork(SurfaceQueries(object), loop, fork, options);
 }
-
 
 }  // namespace cagebench

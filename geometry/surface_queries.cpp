@@ -1,6 +1,8 @@
 #include "cagebench/geometry/surface_queries.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
+#include "cagebench/geometry/triangle_bvh.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -10,13 +12,21 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/squared_distance_3.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace cagebench {
+namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
@@ -24,36 +34,60 @@ using Mesh = CGAL::Surface_mesh<Point>;
 using Side = CGAL::Side_of_triangle_mesh<Mesh, K>;
 using Tree = Side::AABB_tree;
 
-namespace {
 Point to_point(const Vec3& v) {
   return Point(v.x(), v.y(), v.z());
 }
+
 }  // namespace
 
+// Distances and nearest points come from a TriangleBvh (nearest box first, exact pruning, a
+// closed-form point-triangle projection): the same values as CGAL's AABB-tree distance up to
+// rounding, several times faster, and need no connectivity. A CGAL AABB tree over the surface as a
+// CGAL mesh serves the exact side test and the ball and segment queries. Each is built on its
+// first use, so that a user of only one kind of query pays for one structure.
 struct SurfaceQueries::Impl {
-  Mesh mesh;
-  std::unique_ptr<Tree> tree;
-  std::unique_ptr<Side> side;
+  explicit Impl(const SurfaceMesh& surface) : surface(surface) {}
+
+  const TriangleBvh& bvh() const {
+    std::call_once(bvh_built, [this] { bvh_tree.emplace(surface); });
+    return *bvh_tree;
+  }
+
+  struct CgalQueries {
+    Mesh mesh;
+    std::optional<Tree> tree;
+    std::optional<Side> side;
+  };
+  // Throws InputError when the surface is not a manifold triangle mesh.
+  const CgalQueries& cgal() const {
+    std::call_once(cgal_built, [this] {
+      CgalQueries& q = cgal_queries;
+      std::size_t rejected = 0;
+      q.mesh = to_cgal<Mesh>(surface, &rejected);
+      if (rejected > 0) throw InputError("surface: not a manifold triangle mesh");
+      q.tree.emplace(faces(q.mesh).first, faces(q.mesh).second, q.mesh);
+      q.tree->build();
+      q.side.emplace(*q.tree);
+    });
+    return cgal_queries;
+  }
+
+  SurfaceMesh surface;
+  mutable std::once_flag bvh_built;
+  mutable std::optional<TriangleBvh> bvh_tree;
+  mutable std::once_flag cgal_built;
+  mutable CgalQueries cgal_queries;
 };
 
-SurfaceQueries::SurfaceQueries(const SurfaceMesh& input) : impl_(std::make_unique<Impl>()) {
-  if (input.vertices.empty() || input.faces.empty()) throw InputError("surface: empty mesh");
-  Mesh& mesh = impl_->mesh;
-  std::vector<Mesh::Vertex_index> index;
-  index.reserve(input.vertices.size());
-  for (const Vec3& v : input.vertices) index.push_back(mesh.add_vertex(to_point(v)));
-  const int n = static_cast<int>(input.vertices.size());
-  for (const auto& f : input.faces) {
+SurfaceQueries::SurfaceQueries(const SurfaceMesh& surface) {
+  if (surface.vertices.empty() || surface.faces.empty())
+    throw InputError("surface: empty mesh (no vertices or no faces)");
+  const int n = static_cast<int>(surface.vertices.size());
+  for (const auto& f : surface.faces)
     for (int k : f)
       if (k < 0 || k >= n)
         throw InputError("surface: face index " + std::to_string(k) + " out of range");
-    if (mesh.add_face(index[f[0]], index[f[1]], index[f[2]]) == Mesh::null_face())
-      throw InputError("surface: not a manifold triangle mesh");
-  }
-  impl_->tree = std::make_unique<Tree>(faces(mesh).first, faces(mesh).second, mesh);
-  impl_->tree->build();
-  impl_->tree->accelerate_distance_queries();
-  impl_->side = std::make_unique<Side>(*impl_->tree);
+  impl_ = std::make_unique<Impl>(surface);
 }
 
 SurfaceQueries::~SurfaceQueries() = default;
@@ -61,14 +95,122 @@ SurfaceQueries::SurfaceQueries(SurfaceQueries&&) noexcept = default;
 SurfaceQueries& SurfaceQueries::operator=(SurfaceQueries&&) noexcept = default;
 
 double SurfaceQueries::distance(const Vec3& p) const {
-  return std::sqrt(impl_->tree->squared_distance(to_point(p)));
+  return std::sqrt(impl_->bvh().nearest(p).squared_distance);
 }
 
-bool SurfaceQueries::inside(const Vec3& p) const {
-  return (*impl_->side)(to_point(p)) != CGAL::ON_UNBOUNDED_SIDE;
+Vec3 SurfaceQueries::closest_point(const Vec3& p) const {
+  return impl_->bvh().nearest(p).point;
+}
+
+SurfaceQueries::Nearest SurfaceQueries::nearest(const Vec3& p, int hint_triangle) const {
+  const TriangleBvh::Nearest n = impl_->bvh().nearest(p, hint_triangle);
+  return {n.point, std::sqrt(n.squared_distance), n.triangle};
+}
+
+std::vector<double> SurfaceQueries::distances(const std::vector<Vec3>& points) const {
+  impl_->bvh();  // built before the threads start
+  std::vector<double> result(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i)
+                        result[i] = distance(points[i]);
+                    });
+  return result;
+}
+
+double SurfaceQueries::min_distance_along(const Vec3& a, const Vec3& b, double tolerance) const {
+  const double length = (b - a).norm();
+  const double fa = distance(a);
+  const double fb = distance(b);
+  double best = std::min(fa, fb);
+  if (length == 0) return best;
+  tolerance = std::max(tolerance, 1e-12 * std::max(1.0, length));
+  // Branch and bound over sub-intervals [t0, t1] of the parameter: the distance is 1-Lipschitz,
+  // so over an interval with end values f0, f1 and length l it is at least (f0 + f1 - l) / 2.
+  struct Interval {
+    double t0, t1, f0, f1;
+  };
+  std::vector<Interval> stack{{0.0, 1.0, fa, fb}};
+  double pruned_bound = best;
+  while (!stack.empty()) {
+    const Interval iv = stack.back();
+    stack.pop_back();
+    const double l = (iv.t1 - iv.t0) * length;
+    const double bound = 0.5 * (iv.f0 + iv.f1 - l);
+    if (bound >= best - tolerance) {
+      pruned_bound = std::min(pruned_bound, std::max(bound, 0.0));
+      continue;
+    }
+    const double tm = 0.5 * (iv.t0 + iv.t1);
+    const double fm = distance(a + tm * (b - a));
+    best = std::min(best, fm);
+    stack.push_back({iv.t0, tm, iv.f0, fm});
+    stack.push_back({tm, iv.t1, fm, iv.f1});
+  }
+  return std::min(best, pruned_bound);
+}
+
+double SurfaceQueries::min_distance_along(const Polyline& path, double tolerance) const {
+  if (path.empty()) return 0;
+  if (path.size() == 1) return distance(path.front());
+  double m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    m = std::min(m, min_distance_along(path[i], path[i + 1], tolerance));
+  return m;
+}
+
+bool SurfaceQueries::contains(const Vec3& p) const {
+  return (*impl_->cgal().side)(to_point(p)) != CGAL::ON_UNBOUNDED_SIDE;
+}
+
+Polyline SurfaceQueries::climb(const Vec3& start, double tolerance, double first_step) const {
+  Polyline visited{start};
+  Vec3 p = start;
+  Vec3 near = closest_point(p);
+  double dp = (p - near).norm();
+  double step = first_step > 0 ? std::min(first_step, 0.25 * dp) : 0.25 * dp;
+  const Vec3 axes[6] = {Vec3::UnitX(),  -Vec3::UnitX(), Vec3::UnitY(),
+                        -Vec3::UnitY(), Vec3::UnitZ(),  -Vec3::UnitZ()};
+  Vec3 q_near = Vec3::Zero();
+  // One query per trial: the nearest point gives both the distance and the next direction.
+  auto try_move = [&](const Vec3& direction) {
+    if (direction.norm() < 1e-12) return false;
+    const Vec3 q = p + step * direction.normalized();
+    q_near = closest_point(q);
+    const double dq = (q - q_near).norm();
+    if (dq <= dp) return false;
+    p = q;
+    near = q_near;
+    dp = dq;
+    visited.push_back(q);
+    step *= 2;  // grows again while the climb goes well (capped at a quarter of the distance)
+    return true;
+  };
+  for (int iteration = 0; iteration < 1000 && step > tolerance && dp > 0; ++iteration) {
+    step = std::min(step, 0.25 * dp);
+    const Vec3 n = (p - near).normalized();
+    if (try_move(n)) continue;
+    // On the medial axis the nearest point jumps: the bisector of the two directions away from
+    // the nearest points on either side rises on both.
+    const Vec3 away_q = p + step * n - q_near;
+    if (away_q.norm() > 0 && try_move(n + away_q.normalized())) continue;
+    bool moved = false;
+    for (const Vec3& axis : axes)
+      if ((moved = try_move(axis))) break;
+    if (!moved) step *= 0.5;
+  }
+  return visited;
 }
 
 namespace {
+
+// The three corners of a face of the mesh, from its halfedge around.
+std::array<Point, 3> face_corners(const Mesh& mesh, Mesh::Face_index face) {
+  std::array<Point, 3> t;
+  int k = 0;
+  for (auto v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) t[k++] = mesh.point(v);
+  return t;
+}
 
 // Tree traversal deciding whether any triangle comes within the ball: boxes and triangles are
 // tested in floating point with a relative margin, and only the undecided triangles with CGAL's
@@ -83,10 +225,7 @@ class BallTraversal {
 
   template <class Primitive>
   void intersection(const Point&, const Primitive& primitive) {
-    std::array<Point, 3> t;
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(mesh_.halfedge(primitive.id()), mesh_))
-      t[k++] = mesh_.point(v);
+    const std::array<Point, 3> t = face_corners(mesh_, primitive.id());
     const K::Triangle_3 triangle(t[0], t[1], t[2]);
     const double d2 = CGAL::squared_distance(centre_, triangle);
     if (d2 > r2_ * (1 + 1e-9)) return;
@@ -118,16 +257,15 @@ class BallTraversal {
 bool SurfaceQueries::ball_is_clear(const Vec3& centre, double radius) const {
   if (!(radius >= 0)) return false;
   const Point c = to_point(centre);
-  BallTraversal traversal(impl_->mesh, c, radius);
-  impl_->tree->traversal(c, traversal);
+  const auto& cgal = impl_->cgal();
+  BallTraversal traversal(cgal.mesh, c, radius);
+  cgal.tree->traversal(c, traversal);
   return !traversal.hit();
 }
 
 bool SurfaceQueries::segment_meets_surface(const Vec3& a, const Vec3& b) const {
-  if (a == b)
-    return impl_->tree->squared_distance(to_point(a)) == 0 &&
-           (*impl_->side)(to_point(a)) == CGAL::ON_BOUNDARY;
-  return impl_->tree->do_intersect(K::Segment_3(to_point(a), to_point(b)));
+  if (a == b) return (*impl_->cgal().side)(to_point(a)) == CGAL::ON_BOUNDARY;
+  return impl_->cgal().tree->do_intersect(K::Segment_3(to_point(a), to_point(b)));
 }
 
 namespace {
@@ -155,10 +293,7 @@ class SegmentDistanceTraversal {
 
   template <class Primitive>
   void intersection(const Point&, const Primitive& primitive) {
-    std::array<Point, 3> t;
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(mesh_.halfedge(primitive.id()), mesh_))
-      t[k++] = mesh_.point(v);
+    const std::array<Point, 3> t = face_corners(mesh_, primitive.id());
     const CGAL::Bbox_3 tbox = t[0].bbox() + t[1].bbox() + t[2].bbox();
     if (box_gap2(box_, tbox) >= best2_) return;
     const K::Triangle_3 tri(t[0], t[1], t[2]);
@@ -195,8 +330,9 @@ double SurfaceQueries::segment_distance(const Vec3& a, const Vec3& b, double upp
   const Point pa = to_point(a), pb = to_point(b);
   // Pad the hint so that rounding in the caller cannot make it smaller than the distance.
   const double start = std::isfinite(upper) ? upper * (1 + 1e-9) + 1e-300 : upper;
-  SegmentDistanceTraversal traversal(impl_->mesh, pa, pb, start * start);
-  impl_->tree->traversal_with_priority(pa, traversal);
+  const auto& cgal = impl_->cgal();
+  SegmentDistanceTraversal traversal(cgal.mesh, pa, pb, start * start);
+  cgal.tree->traversal_with_priority(pa, traversal);
   return std::sqrt(traversal.best2());
 }
 

@@ -1,13 +1,13 @@
 // Neck detection: tetrahedralisation, distance field, the superlevel filtration against GUDHI, and
 // the necks of objects whose narrow parts are known analytically.
 
-#include "cagebench/mesh/packaged.hpp"
-#include "cagebench/features/distance_field.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/features/distance_field.hpp"
+#include "cagebench/features/necks.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 
@@ -110,7 +110,7 @@ TEST(TetMesh, FillsTheSolidWithInteriorVerticesAndBoundaryVerticesOnTheSurface) 
   const TetMesh mesh = tetrahedralize(s, {.cell_size = 0.008});
   ASSERT_GT(mesh.tets.size(), 100u);
   EXPECT_NEAR(tet_volume(mesh), signed_volume(s), 0.03 * signed_volume(s));
-  const SurfaceDistance distance(s);
+  const SurfaceQueries distance(s);
   std::size_t interior = 0;
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (mesh.on_boundary[i]) {
@@ -165,7 +165,7 @@ TEST(DistanceField, MatchesTheAnalyticDistanceInsideABall) {
   const double R = 0.05;
   const SurfaceMesh s = sphere(R);
   const TetMesh mesh = tetrahedralize(s, {.cell_size = 0.008});
-  const std::vector<double> d = distance_field(mesh, SurfaceDistance(s));
+  const std::vector<double> d = distance_field(mesh, SurfaceQueries(s));
   // The polygonal sphere lies inside the true one by at most its chord sagitta.
   const double sagitta = R * (1 - std::cos(kPi / 40));
   for (std::size_t i = 0; i < d.size(); ++i) {
@@ -174,9 +174,9 @@ TEST(DistanceField, MatchesTheAnalyticDistanceInsideABall) {
   }
 }
 
-TEST(SurfaceDistance, SegmentMinimumIsACertifiedLowerBound) {
+TEST(SurfaceQueries, SegmentMinimumIsACertifiedLowerBound) {
   const double R = 0.05;
-  const SurfaceDistance distance(sphere(R));
+  const SurfaceQueries distance(sphere(R));
   // A chord at height h: its closest approach to the surface is at its ends.
   const Vec3 a(-0.03, 0, 0.02), b(0.03, 0, 0.02);
   const double m = distance.min_distance_along(a, b, 1e-6);
@@ -189,9 +189,9 @@ TEST(SurfaceDistance, SegmentMinimumIsACertifiedLowerBound) {
   EXPECT_NEAR(distance.min_distance_along(c, e, 1e-7), distance.distance(c), 1e-6);
 }
 
-TEST(SurfaceDistance, ClimbReachesTheCentreOfABall) {
+TEST(SurfaceQueries, ClimbReachesTheCentreOfABall) {
   const double R = 0.05;
-  const SurfaceDistance distance(sphere(R));
+  const SurfaceQueries distance(sphere(R));
   const Polyline climb = distance.climb(Vec3(0.02, -0.01, 0.015), 1e-6);
   ASSERT_GE(climb.size(), 2u);
   EXPECT_LT(climb.back().norm(), 2e-3);
@@ -255,7 +255,7 @@ TEST(SuperlevelFiltration, PairsEqualGudhiOnTheDistanceField) {
   std::size_t compared = 0;
   for (const SurfaceMesh& s : {sphere(0.05), dumbbell(0.05, 0.015, 0.1), torus(0.06, 0.02)}) {
     const TetMesh mesh = tetrahedralize(s, {.cell_size = 0.008});
-    compared += expect_same_persistence_as_gudhi(mesh, distance_field(mesh, SurfaceDistance(s)));
+    compared += expect_same_persistence_as_gudhi(mesh, distance_field(mesh, SurfaceQueries(s)));
   }
   EXPECT_GT(compared, 3u);
 }
@@ -308,7 +308,7 @@ TEST(Necks, DumbbellHasOneNeckAcrossItsBar) {
   const double mid = box.center().z();
   EXPECT_LT(std::min(neck.path.front().z(), neck.path.back().z()), mid - 0.05);
   EXPECT_GT(std::max(neck.path.front().z(), neck.path.back().z()), mid + 0.05);
-  const SurfaceDistance distance(dumbbell.mesh);
+  const SurfaceQueries distance(dumbbell.mesh);
   for (const Vec3& p : neck.path) EXPECT_TRUE(distance.contains(p));
   // The certified epsilon holds along the whole path.
   EXPECT_GE(distance.min_distance_along(neck.path, 1e-5), neck.epsilon - 0.1 * r);
@@ -317,7 +317,7 @@ TEST(Necks, DumbbellHasOneNeckAcrossItsBar) {
 }
 
 // The path point nearest to the surface.
-Vec3 narrowest_point(const Neck& neck, const SurfaceDistance& distance) {
+Vec3 narrowest_point(const Neck& neck, const SurfaceQueries& distance) {
   Vec3 best = neck.path.front();
   double lowest = std::numeric_limits<double>::infinity();
   for (const Vec3& p : neck.path) {
@@ -340,7 +340,7 @@ TEST(Necks, QueenHasOneNeckAtTheWaist) {
   // (its fillets are rw long).
   EXPECT_LT(std::min(neck.path.front().z(), neck.path.back().z()), w0);
   EXPECT_GT(std::max(neck.path.front().z(), neck.path.back().z()), w1);
-  const Vec3 narrow = narrowest_point(neck, SurfaceDistance(queen.mesh));
+  const Vec3 narrow = narrowest_point(neck, SurfaceQueries(queen.mesh));
   EXPECT_GT(narrow.z(), w0 - rw);
   EXPECT_LT(narrow.z(), w1 + rw);
 }

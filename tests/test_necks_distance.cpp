@@ -1,11 +1,11 @@
 // Distances to a surface for neck detection: the bounding volume hierarchy against CGAL's exact
-// point-triangle distances, with and without hints, and SurfaceDistance against CGAL's AABB tree.
+// point-triangle distances, with and without hints, and SurfaceQueries against CGAL's AABB tree.
 
-#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/features/distance_field.hpp"
+#include "cagebench/geometry/triangle_bvh.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/geometry/triangle_bvh.hpp"
+#include "cagebench/mesh/packaged.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -129,7 +129,7 @@ TEST(TriangleBvh, EmptyAndTinySurfaces) {
   EXPECT_DOUBLE_EQ(single.nearest(Vec3(-1, -1, 0)).squared_distance, 2);  // nearest corner
 }
 
-TEST(SurfaceDistance, AgreesWithCgalAabbTreeOnTheBear) {
+TEST(SurfaceQueries, AgreesWithCgalAabbTreeOnTheBear) {
   using Primitive = CGAL::AABB_triangle_primitive<Kernel, std::vector<Triangle>::const_iterator>;
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
   const SurfaceMesh bear = read_mesh(packaged_mesh("bear.off"));
@@ -138,7 +138,7 @@ TEST(SurfaceDistance, AgreesWithCgalAabbTreeOnTheBear) {
     triangles.push_back(triangle(bear, f));
   Tree tree(triangles.begin(), triangles.end());
   tree.accelerate_distance_queries();
-  const SurfaceDistance distance(bear);
+  const SurfaceQueries distance(bear);
   const Box box = bounding_box(bear);
   std::mt19937 random(3);
   std::uniform_real_distribution<double> unit(-0.1, 1.1);
@@ -153,7 +153,7 @@ TEST(SurfaceDistance, AgreesWithCgalAabbTreeOnTheBear) {
     const double expected = std::sqrt(tree.squared_distance(to_point(points[i])));
     EXPECT_NEAR(distance.distance(points[i]), expected, 1e-12) << i;
     EXPECT_EQ(many[i], distance.distance(points[i]));
-    const SurfaceDistance::Nearest n = distance.nearest(points[i], hint);
+    const SurfaceQueries::Nearest n = distance.nearest(points[i], hint);
     EXPECT_NEAR(n.distance, expected, 1e-12) << i;
     EXPECT_NEAR((n.point - points[i]).norm(), n.distance, 1e-12);
     hint = n.triangle;

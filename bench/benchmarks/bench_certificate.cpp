@@ -3,12 +3,12 @@
 // 100 x 100 segments, and of two 10k-segment polylines. Medians are reported.
 
 #include "cagebench/certificate/certificate.hpp"
-#include "cagebench/geometry/linking.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/geometry/linking.hpp"
+#include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/procedural.hpp"
-#include "cagebench/geometry/surface_queries.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -5,11 +5,11 @@
 // wall time also counts waiting for a core).
 // Distances are to the tet mesh's boundary, as find_necks computes them.
 
-#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/features/distance_field.hpp"
+#include "cagebench/features/necks.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/features/necks.hpp"
+#include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 
 #include <benchmark/benchmark.h>
@@ -80,7 +80,7 @@ BENCHMARK(BM_BearTetrahedralisation)->Unit(benchmark::kMillisecond)->Iterations(
 void BM_BearDistanceField(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
   for (auto _ : state) {
-    const SurfaceDistance surface(boundary_surface(m.mesh));
+    const SurfaceQueries surface(boundary_surface(m.mesh));
     benchmark::DoNotOptimize(distance_field(m.mesh, surface).data());
   }
   counters(state, m);
@@ -94,7 +94,7 @@ BENCHMARK(BM_BearDistanceField)
 // One thread, one query per interior vertex (CPU time per query: the cost of an exact distance).
 void BM_BearDistanceQuery(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
-  const SurfaceDistance surface(boundary_surface(m.mesh));
+  const SurfaceQueries surface(boundary_surface(m.mesh));
   std::vector<Vec3> interior;
   for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i)
     if (!m.mesh.on_boundary[i]) interior.push_back(m.mesh.vertices[i]);
@@ -135,7 +135,7 @@ SurfaceMesh subdivided(const SurfaceMesh& s, int times) {
 void BM_BearFineSurfaceDistanceQuery(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
   const SurfaceMesh fine = subdivided(boundary_surface(m.mesh), 2);
-  const SurfaceDistance surface(fine);
+  const SurfaceQueries surface(fine);
   std::vector<Vec3> interior;
   for (std::size_t i = 0; i < m.mesh.vertices.size(); ++i)
     if (!m.mesh.on_boundary[i]) interior.push_back(m.mesh.vertices[i]);
@@ -150,7 +150,7 @@ BENCHMARK(BM_BearFineSurfaceDistanceQuery)->Unit(benchmark::kMicrosecond);
 
 // The filtration and paths of find_necks on a distance field computed beforehand.
 void filtration_and_paths(benchmark::State& state, const Meshed& m) {
-  const SurfaceDistance surface(boundary_surface(m.mesh));
+  const SurfaceQueries surface(boundary_surface(m.mesh));
   const std::vector<double> distance = distance_field(m.mesh, surface);
   std::size_t necks = 0;
   for (auto _ : state) necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
@@ -173,7 +173,7 @@ void BM_BearNeckDetection(benchmark::State& state) {
   const Meshed& m = paper_size_bear();
   std::size_t necks = 0;
   for (auto _ : state) {
-    const SurfaceDistance surface(boundary_surface(m.mesh));
+    const SurfaceQueries surface(boundary_surface(m.mesh));
     const std::vector<double> distance = distance_field(m.mesh, surface);
     necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
   }
@@ -189,7 +189,7 @@ BENCHMARK(BM_BearNeckDetection)
 void BM_LargeBearDistanceField(benchmark::State& state) {
   const Meshed& m = large_bear();
   for (auto _ : state) {
-    const SurfaceDistance surface(boundary_surface(m.mesh));
+    const SurfaceQueries surface(boundary_surface(m.mesh));
     benchmark::DoNotOptimize(distance_field(m.mesh, surface).data());
   }
   counters(state, m);
@@ -216,7 +216,7 @@ void BM_LargeBearNeckDetection(benchmark::State& state) {
   const Meshed& m = large_bear();
   std::size_t necks = 0;
   for (auto _ : state) {
-    const SurfaceDistance surface(boundary_surface(m.mesh));
+    const SurfaceQueries surface(boundary_surface(m.mesh));
     const std::vector<double> distance = distance_field(m.mesh, surface);
     necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
   }
