@@ -2,15 +2,15 @@
 // OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
 // with the caging tools held fixed, and the same trials with the tools opened (a control).
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -24,16 +24,16 @@ namespace {
 // Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
 // [hx,hy,hz], "rotation": [[row], [row], [row]] (optional, identity)} in metres, world space.
 // This is the "boxes" list `cagebench gripper --json` prints.
-std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& j, const std::string& what) {
+std::vector<OrientedBox> boxes_from_json(const nlohmann::json& j, const std::string& what) {
   const nlohmann::json& list = j.is_object() && j.contains("boxes") ? j.at("boxes") : j;
   if (!list.is_array()) throw InputError(what + ": expected a list of boxes or {\"boxes\": [...]}");
-  std::vector<ObstacleBox> boxes;
+  std::vector<OrientedBox> boxes;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string where = what + ": boxes[" + std::to_string(i) + "]";
     const nlohmann::json& b = list[i];
     if (!b.is_object() || !b.contains("center") || !b.contains("half_extents"))
       throw InputError(where + " needs \"center\" and \"half_extents\"");
-    ObstacleBox box;
+    OrientedBox box;
     box.center = vec3_from_json(b.at("center"), where + ".center");
     box.half_extents = vec3_from_json(b.at("half_extents"), where + ".half_extents");
     if (box.half_extents.minCoeff() <= 0)
@@ -189,12 +189,12 @@ struct Options {
 // body stays small enough to simulate (a few thousand tetrahedra).
 constexpr double kSoftCellFactor = 3;
 
-TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
+TetMesh object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
   TetOptions tet_options;
   tet_options.cell_size =
       cell_size > 0 ? cell_size : (deformable ? kSoftCellFactor : 1.0) * default_cell_size(mesh);
   const TetMesh tets = tetrahedralize(mesh, tet_options);
-  return TetData{tets.vertices, tets.tets};
+  return TetMesh{tets.vertices, tets.tets, {}, {}};
 }
 
 // One trial replayed, printed.
@@ -280,7 +280,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
                                                  : "no attempt reached the verifier");
     return kExitNothingToTest;
   }
-  const TetData tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
+  const TetMesh tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();

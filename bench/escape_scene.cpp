@@ -2,12 +2,11 @@
 
 namespace cagebench {
 
-std::vector<ObstacleBox> gripper_obstacles(const GripperModel& model,
+std::vector<OrientedBox> gripper_obstacles(const GripperModel& model,
                                            const std::vector<GripperPose>& poses) {
-  std::vector<ObstacleBox> boxes;
+  std::vector<OrientedBox> boxes;
   for (const GripperPose& pose : poses)
-    for (const LinkBox& b : link_boxes(model, pose))
-      boxes.push_back({b.center, b.rotation, b.half_extents});
+    for (const LinkBox& b : link_boxes(model, pose)) boxes.push_back(b.box);
   return boxes;
 }
 
@@ -51,7 +50,7 @@ EscapeConfiguration escape_configuration(const SceneSynthesis& synthesis) {
   return c;
 }
 
-EscapeSetup synthesis_escape_setup(const SurfaceMesh& object, const TetData& tets,
+EscapeSetup synthesis_escape_setup(const SurfaceMesh& object, const TetMesh& tets,
                                    const GripperModel& model, const SceneSynthesis& synthesis,
                                    bool open_grippers) {
   EscapeSetup setup;

@@ -3,18 +3,18 @@
 // boxes, the caging loop read off the grippers, the kept feature) built from a scene synthesis,
 // and the opened-gripper control.
 
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <vector>
 
 namespace cagebench {
 
 // The world boxes of every gripper at its pose.
-std::vector<ObstacleBox> gripper_obstacles(const GripperModel& model,
+std::vector<OrientedBox> gripper_obstacles(const GripperModel& model,
                                            const std::vector<GripperPose>& poses);
 
 // The poses with every finger angle set to phi_max (the opened-gripper control).
@@ -47,7 +47,7 @@ EscapeConfiguration escape_configuration(const SceneSynthesis& synthesis);
 // (caging_loop / two_hand_loop; an opened gripper is measured against the loop it was meant to
 // hold), the feature kept. `tets` is the object's solid. Empty obstacles and loop when no attempt
 // reached the verifier.
-EscapeSetup synthesis_escape_setup(const SurfaceMesh& object, const TetData& tets,
+EscapeSetup synthesis_escape_setup(const SurfaceMesh& object, const TetMesh& tets,
                                    const GripperModel& model, const SceneSynthesis& synthesis,
                                    bool open_grippers = false);
 

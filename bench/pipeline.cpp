@@ -1,12 +1,12 @@
 #include "cagebench/bench/pipeline.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
-#include "cagebench/sim/escape.hpp"
-#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/render/render.hpp"
+#include "cagebench/sim/escape.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -243,7 +243,7 @@ void escape_stage(PipelineState& state, int, json& result) {
   const auto t0 = Clock::now();
   const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
   const double tet_ms = ms_since(t0);
-  const TetData tets{tet_mesh.vertices, tet_mesh.tets};
+  const TetMesh tets{tet_mesh.vertices, tet_mesh.tets, {}, {}};
   const SceneSynthesis& s = *state.synthesis;
   json e = {
       {"method", s.method},

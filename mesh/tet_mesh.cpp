@@ -1,8 +1,9 @@
 #include "cagebench/mesh/tet_mesh.hpp"
 
 #include "cagebench/base/atomic_file.hpp"
-#include "cagebench/geometry/surface_distance.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
+#include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -14,6 +15,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <map>
 #include <numeric>
@@ -30,15 +32,11 @@ using Triangulation = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Se
 using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation>;
 using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
 
-CgalMesh to_cgal(const SurfaceMesh& surface) {
-  CgalMesh mesh;
-  std::vector<CgalMesh::Vertex_index> index;
-  index.reserve(surface.vertices.size());
-  for (const Vec3& p : surface.vertices) index.push_back(mesh.add_vertex({p.x(), p.y(), p.z()}));
-  for (const auto& f : surface.faces) {
-    if (mesh.add_face(index[f[0]], index[f[1]], index[f[2]]) == CgalMesh::null_face())
-      throw InputError("tetrahedralize: the surface is not a manifold triangle mesh");
-  }
+// The surface as a CGAL mesh. Throws InputError when it is not a manifold triangle mesh.
+CgalMesh manifold_cgal_mesh(const SurfaceMesh& surface) {
+  std::size_t rejected = 0;
+  CgalMesh mesh = to_cgal<CgalMesh>(surface, &rejected);
+  if (rejected > 0) throw InputError("tetrahedralize: the surface is not a manifold triangle mesh");
   return mesh;
 }
 
@@ -85,7 +83,7 @@ bool nested(const std::vector<SurfaceMesh>& parts) {
       const Vec3& p = parts[i].vertices.front();
       if ((p.array() < boxes[j].min.array()).any() || (p.array() > boxes[j].max.array()).any())
         continue;
-      if (SurfaceDistance(parts[j]).contains(p)) return true;
+      if (SurfaceQueries(parts[j]).contains(p)) return true;
     }
   }
   return false;
@@ -97,7 +95,7 @@ TetMesh mesh_domain(const SurfaceMesh& surface, double cell_size, double facet_d
   // Mesh_3 draws from CGAL's default generator and the domain's own one: seed both.
   CGAL::get_default_random() = CGAL::Random(seed);
   CGAL::Random domain_random(seed);
-  const CgalMesh cgal_surface = to_cgal(surface);
+  const CgalMesh cgal_surface = manifold_cgal_mesh(surface);
   Domain domain(cgal_surface, &domain_random);
 
   namespace params = CGAL::parameters;
@@ -172,8 +170,51 @@ TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options) {
   return result;
 }
 
+double signed_tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return (b - a).cross(c - a).dot(d - a) / 6.0;
+}
+
+std::vector<std::array<int, 3>> exposed_faces(const TetMesh& mesh) {
+  std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;  // sorted -> count, face
+  for (auto t : mesh.tets) {
+    if (signed_tet_volume(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]],
+                          mesh.vertices[t[3]]) < 0)
+      std::swap(t[2], t[3]);
+    const std::array<std::array<int, 3>, 4> outward = {
+        {{t[1], t[2], t[3]}, {t[0], t[1], t[3]}, {t[0], t[3], t[2]}, {t[0], t[2], t[1]}}};
+    for (const auto& f : outward) {
+      std::array<int, 3> key = f;
+      std::sort(key.begin(), key.end());
+      auto& entry = faces[key];
+      ++entry.first;
+      entry.second = f;
+    }
+  }
+  std::vector<std::array<int, 3>> result;
+  for (const auto& [key, entry] : faces)
+    if (entry.first == 1) result.push_back(entry.second);
+  return result;
+}
+
 SurfaceMesh boundary_surface(const TetMesh& mesh) {
-  return SurfaceMesh{mesh.vertices, mesh.boundary_faces};
+  SurfaceMesh surface;
+  std::vector<int> index(mesh.vertices.size(), -1);
+  const std::vector<std::array<int, 3>> faces =
+      mesh.boundary_faces.empty() ? exposed_faces(mesh) : mesh.boundary_faces;
+  surface.faces.reserve(faces.size());
+  for (const auto& face : faces) {
+    std::array<int, 3> f;
+    for (int k = 0; k < 3; ++k) {
+      int& id = index[face[k]];
+      if (id < 0) {
+        id = int(surface.vertices.size());
+        surface.vertices.push_back(mesh.vertices[face[k]]);
+      }
+      f[k] = id;
+    }
+    surface.faces.push_back(f);
+  }
+  return surface;
 }
 
 void write_tetgen(const TetMesh& mesh, const std::string& stem) {

@@ -9,9 +9,10 @@
 
 namespace cagebench {
 
-// A tetrahedral mesh of a solid: vertex positions, tetrahedra as vertex index quadruples, a flag
-// per vertex that is 1 when the vertex lies on the solid's surface, and the boundary triangles
-// (counter-clockwise seen from outside).
+// A tetrahedral mesh of a solid: vertex positions, tetrahedra as vertex index quadruples (either
+// orientation), and, when the mesher gave them, a flag per vertex that is 1 when the vertex lies
+// on the solid's surface and the boundary triangles (counter-clockwise seen from outside). A mesh
+// made of vertices and tetrahedra alone leaves the last two empty.
 struct TetMesh {
   std::vector<Vec3> vertices;
   std::vector<std::array<int, 4>> tets;
@@ -19,7 +20,17 @@ struct TetMesh {
   std::vector<std::array<int, 3>> boundary_faces;
 };
 
-// The boundary of the tet mesh as a surface mesh (all mesh vertices kept, so indices agree).
+// The signed volume of the tetrahedron abcd: positive when d lies on the side of abc from which
+// a, b, c turn counter-clockwise.
+double signed_tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+// The faces of exactly one tetrahedron, outward, in the mesh's vertex indices, sorted by their
+// sorted vertex indices (deterministic).
+std::vector<std::array<int, 3>> exposed_faces(const TetMesh& mesh);
+
+// The boundary of the tet mesh as a surface mesh: mesh.boundary_faces, or the exposed faces when
+// it has none, in that order; the vertices are those of the faces, numbered in order of first
+// use.
 SurfaceMesh boundary_surface(const TetMesh& mesh);
 
 struct TetOptions {

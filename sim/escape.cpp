@@ -1,6 +1,8 @@
 #include "cagebench/sim/escape.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/geometry/distance.hpp"
+#include "cagebench/geometry/random.hpp"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
@@ -41,83 +43,6 @@ btMatrix3x3 bt_basis(const Eigen::Matrix3d& m) {
   return btMatrix3x3(btScalar(m(0, 0)), btScalar(m(0, 1)), btScalar(m(0, 2)), btScalar(m(1, 0)),
                      btScalar(m(1, 1)), btScalar(m(1, 2)), btScalar(m(2, 0)), btScalar(m(2, 1)),
                      btScalar(m(2, 2)));
-}
-
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
-double distance_to_polyline(const Vec3& p, const Polyline& path) {
-  if (path.empty()) return std::numeric_limits<double>::infinity();
-  if (path.size() == 1) return (p - path[0]).norm();
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < path.size(); ++i)
-    best = std::min(best, point_segment_distance(p, path[i], path[i + 1]));
-  return best;
-}
-
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
-double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double denom = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
-double signed_tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return (b - a).cross(c - a).dot(d - a) / 6.0;
-}
-
-// The faces of exactly one tet, outward, in the tet mesh's vertex indices (sorted: deterministic).
-std::vector<std::array<int, 3>> boundary_faces(const TetData& tets) {
-  std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;  // sorted -> count, face
-  for (auto t : tets.tets) {
-    if (signed_tet_volume(tets.vertices[t[0]], tets.vertices[t[1]], tets.vertices[t[2]],
-                          tets.vertices[t[3]]) < 0)
-      std::swap(t[2], t[3]);
-    const std::array<std::array<int, 3>, 4> outward = {
-        {{t[1], t[2], t[3]}, {t[0], t[1], t[3]}, {t[0], t[3], t[2]}, {t[0], t[2], t[1]}}};
-    for (const auto& f : outward) {
-      std::array<int, 3> key = f;
-      std::sort(key.begin(), key.end());
-      auto& entry = faces[key];
-      ++entry.first;
-      entry.second = f;
-    }
-  }
-  std::vector<std::array<int, 3>> result;
-  for (const auto& [key, entry] : faces)
-    if (entry.first == 1) result.push_back(entry.second);
-  return result;
-}
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// Uniform in [0, 1) from the top 53 bits: the same on every platform.
-double uniform01(std::mt19937_64& rng) {
-  return double(rng() >> 11) * 0x1.0p-53;
 }
 
 Vec3 random_unit(std::mt19937_64& rng) {
@@ -328,17 +253,12 @@ struct Prepared {
   std::vector<WidePart> wide_parts;
   double initial_wide_part = 0;
   int initial_overlap = 0;
-  std::vector<std::array<Vec3, 2>> loop_segments;
+  std::vector<Segment> loop_segments;
 };
 
-double loop_distance(const Vec3& p, const std::vector<std::array<Vec3, 2>>& segments) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& s : segments) best = std::min(best, point_segment_distance(p, s[0], s[1]));
-  return best;
-}
-
-std::vector<std::array<Vec3, 2>> loop_segments(const Loop& loop) {
-  std::vector<std::array<Vec3, 2>> segments;
+// The loop as segments: every tool segment and every gap, zero-length ones included.
+std::vector<Segment> loop_segments(const Loop& loop) {
+  std::vector<Segment> segments;
   const std::size_t n = loop.tools.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Polyline& tool = loop.tools[i];
@@ -406,9 +326,9 @@ Prepared prepare(const EscapeSetup& s, const EscapeOptions& o) {
   p.principal_moments = whole.moments;
 
   // Surface used for the escape distance: the given surface, else the tet boundary.
-  const TetData compact{p.nodes, p.tets};
-  p.boundary_faces = boundary_faces(compact);
-  const SurfaceMesh boundary = tet_boundary(compact);
+  const TetMesh compact{p.nodes, p.tets, {}, {}};
+  p.boundary_faces = exposed_faces(compact);
+  const SurfaceMesh boundary = boundary_surface(compact);
   const SurfaceMesh& surface = s.object.vertices.empty() ? boundary : s.object;
   Vec3 lo = surface.vertices.front(), hi = lo;
   for (const Vec3& v : surface.vertices) {
@@ -446,7 +366,7 @@ Prepared prepare(const EscapeSetup& s, const EscapeOptions& o) {
     const double reach = anchor_reach(p.nodes, f, p.median_edge);
     for (int i = 0; i < int(p.nodes.size()); ++i) {
       const Vec3& x = p.nodes[i];
-      const bool core = f.thickness > 0 && distance_to_polyline(x, f.path) <= reach;
+      const bool core = f.thickness > 0 && point_polyline_distance(x, f.path) <= reach;
       const bool wide = o.keep_wide_parts && f.end_radius > 0 && !f.path.empty() &&
                         ((x - f.path.front()).norm() <= f.end_radius ||
                          (x - f.path.back()).norm() <= f.end_radius);
@@ -485,8 +405,10 @@ Prepared prepare(const EscapeSetup& s, const EscapeOptions& o) {
       Prepared::WidePart w{best, f.end_radius, 0};
       double size = std::numeric_limits<double>::infinity();
       for (const auto& tri : p.boundary_faces)
-        size = std::min(size, point_triangle_distance(p.nodes[best], p.nodes[tri[0]],
-                                                      p.nodes[tri[1]], p.nodes[tri[2]]));
+        size = std::min(
+            size, (p.nodes[best] - closest_point_on_triangle(p.nodes[best], p.nodes[tri[0]],
+                                                             p.nodes[tri[1]], p.nodes[tri[2]]))
+                      .norm());
       w.rest_size = size;
       p.initial_wide_part = std::min(p.initial_wide_part, size);
       p.wide_parts.push_back(w);
@@ -495,7 +417,7 @@ Prepared prepare(const EscapeSetup& s, const EscapeOptions& o) {
   if (p.wide_parts.empty()) p.initial_wide_part = 0;
   // Tools that start inside the object would throw it out: count the surface vertices inside.
   for (const Vec3& v : surface.vertices)
-    for (const ObstacleBox& b : s.obstacles) {
+    for (const OrientedBox& b : s.obstacles) {
       const Vec3 local = b.rotation.transpose() * (v - b.center);
       if ((local.cwiseAbs() - b.half_extents).maxCoeff() < 0) {
         ++p.initial_overlap;
@@ -513,9 +435,9 @@ bool finite(const Vec3& v) {
 struct Obstacles {
   std::vector<std::unique_ptr<btBoxShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
-  Obstacles(const std::vector<ObstacleBox>& boxes, btDiscreteDynamicsWorld& world, double margin,
+  Obstacles(const std::vector<OrientedBox>& boxes, btDiscreteDynamicsWorld& world, double margin,
             double friction) {
-    for (const ObstacleBox& b : boxes) {
+    for (const OrientedBox& b : boxes) {
       auto shape = std::make_unique<btBoxShape>(bt(b.half_extents));
       shape->setMargin(btScalar(std::min(margin, 0.5 * b.half_extents.minCoeff())));
       btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
@@ -628,7 +550,7 @@ TrialResult rigid_trial(const Prepared& p, const EscapeSetup& s, const EscapeOpt
       for (int j = 0; j < 3; ++j) rot(i, j) = tf.getBasis()[i][j];
     double distance = std::numeric_limits<double>::infinity();
     for (const Vec3& v : p.surface_body)
-      distance = std::min(distance, loop_distance(origin + rot * v, p.loop_segments));
+      distance = std::min(distance, distance_to_segments(origin + rot * v, p.loop_segments));
     r.max_distance = std::max(r.max_distance, distance);
     r.final_position = origin;
     if (distance > p.threshold) {
@@ -770,15 +692,16 @@ TrialResult soft_trial(const Prepared& p, const EscapeSetup& s, const EscapeOpti
     for (const auto& w : p.wide_parts) {
       double size = std::numeric_limits<double>::infinity();
       for (const auto& tri : p.boundary_faces)
-        size = std::min(
-            size, point_triangle_distance(pos[w.node], pos[tri[0]], pos[tri[1]], pos[tri[2]]));
+        size = std::min(size, (pos[w.node] - closest_point_on_triangle(pos[w.node], pos[tri[0]],
+                                                                       pos[tri[1]], pos[tri[2]]))
+                                  .norm());
       r.min_wide_part = std::min(r.min_wide_part, size);
       if (size < (1 - o.feature_tolerance) * std::min(w.end_radius, w.rest_size))
         r.kept_feature = false;
     }
     double distance = std::numeric_limits<double>::infinity();
     for (int i : p.boundary_nodes)
-      distance = std::min(distance, loop_distance(pos[i], p.loop_segments));
+      distance = std::min(distance, distance_to_segments(pos[i], p.loop_segments));
     r.max_distance = std::max(r.max_distance, distance);
     if (distance > p.threshold) {
       r.escaped = true;
@@ -855,7 +778,7 @@ TrialResult run_escape_trial(const EscapeSetup& setup, const EscapeOptions& opti
   return run_prepared(prepare(setup, options), setup, options, seed);
 }
 
-double max_edge_strain(const TetData& rest, const std::vector<Vec3>& deformed) {
+double max_edge_strain(const TetMesh& rest, const std::vector<Vec3>& deformed) {
   double strain = 0;
   for (const auto& t : rest.tets)
     for (int i = 0; i < 4; ++i)
@@ -868,25 +791,7 @@ double max_edge_strain(const TetData& rest, const std::vector<Vec3>& deformed) {
 }
 
 double distance_to_loop(const Vec3& p, const Loop& loop) {
-  return loop_distance(p, loop_segments(loop));
-}
-
-SurfaceMesh tet_boundary(const TetData& tets) {
-  SurfaceMesh mesh;
-  std::vector<int> index(tets.vertices.size(), -1);
-  for (const auto& face : boundary_faces(tets)) {
-    std::array<int, 3> f;
-    for (int k = 0; k < 3; ++k) {
-      int& id = index[face[k]];
-      if (id < 0) {
-        id = int(mesh.vertices.size());
-        mesh.vertices.push_back(tets.vertices[face[k]]);
-      }
-      f[k] = id;
-    }
-    mesh.faces.push_back(f);
-  }
-  return mesh;
+  return distance_to_segments(p, loop_segments(loop));
 }
 
 }  // namespace cagebench

@@ -5,7 +5,9 @@
 // caging loop exceeds a threshold. Every trial is replayable from its own seed and bit-for-bit
 // deterministic: one Bullet world per trial, stepped single-threaded in a fixed order.
 
+#include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/mesh/tet_mesh.hpp"
 
 #include <array>
 #include <cstdint>
@@ -13,21 +15,6 @@
 #include <vector>
 
 namespace cagebench {
-
-// A world-space oriented box: centre, rotation (columns are the box's axes in world space) and
-// half extents along those axes. Metres.
-struct ObstacleBox {
-  Vec3 center = Vec3::Zero();
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Vec3 half_extents = Vec3::Zero();
-};
-
-// A solid tetrahedral mesh: vertex positions and tetrahedra as vertex index quadruples (either
-// orientation).
-struct TetData {
-  std::vector<Vec3> vertices;
-  std::vector<std::array<int, 4>> tets;
-};
 
 // A feature that the deformable object keeps (Definitions 16, 17, 19): material within
 // `thickness` of `path` moves rigidly (the thickness-preserving core), and material within
@@ -41,8 +28,8 @@ struct KeptFeature {
 
 struct EscapeSetup {
   SurfaceMesh object;                  // the object's surface (escape distance, size)
-  TetData tets;                        // the object's solid: soft body and convex pieces
-  std::vector<ObstacleBox> obstacles;  // the caging tools, static
+  TetMesh tets;                        // the object's solid: soft body and convex pieces
+  std::vector<OrientedBox> obstacles;  // the caging tools, static
   Loop loop;                           // the caging loop the escape distance is measured from
   std::vector<KeptFeature> features;   // what a deformable object keeps
 };
@@ -141,12 +128,9 @@ TrialResult run_escape_trial(const EscapeSetup& setup, const EscapeOptions& opti
                              std::uint64_t seed);
 
 // The largest relative edge-length change between two placements of the same tet mesh.
-double max_edge_strain(const TetData& rest, const std::vector<Vec3>& deformed);
+double max_edge_strain(const TetMesh& rest, const std::vector<Vec3>& deformed);
 
 // The distance from point `p` to the closed loop (tools and gap segments).
 double distance_to_loop(const Vec3& p, const Loop& loop);
-
-// The boundary triangles of a tet mesh (faces of exactly one tet), oriented outward.
-SurfaceMesh tet_boundary(const TetData& tets);
 
 }  // namespace cagebench

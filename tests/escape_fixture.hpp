@@ -31,11 +31,11 @@ struct Dumbbell {
 // Tetrahedra of the solid {f < 0} inside box [lo, hi] on a grid of spacing h: each cube split into
 // the 6 Kuhn tetrahedra around its main diagonal, kept when the centroid is inside; then every
 // boundary vertex is moved onto the surface {f = 0} unless that would flatten a tetrahedron.
-inline TetData grid_tets(const std::function<double(const Vec3&)>& f, const Vec3& lo,
+inline TetMesh grid_tets(const std::function<double(const Vec3&)>& f, const Vec3& lo,
                          const Vec3& hi, double h) {
   const Eigen::Vector3i n = ((hi - lo) / h).array().ceil().cast<int>();
   std::map<std::tuple<int, int, int>, int> ids;
-  TetData mesh;
+  TetMesh mesh;
   auto vertex = [&](int i, int j, int k) {
     auto [it, fresh] = ids.try_emplace({i, j, k}, int(mesh.vertices.size()));
     if (fresh) mesh.vertices.push_back(lo + h * Vec3(i, j, k));
@@ -108,7 +108,7 @@ inline TetData grid_tets(const std::function<double(const Vec3&)>& f, const Vec3
   return mesh;
 }
 
-inline TetData dumbbell_tets(const Dumbbell& d, double h) {
+inline TetMesh dumbbell_tets(const Dumbbell& d, double h) {
   const double z = d.ball_z() + d.R + 2 * h;
   const double xy = d.R + 2 * h;
   // The grid passes through the origin so that the bar's axis lies on grid lines.
@@ -119,15 +119,15 @@ inline TetData dumbbell_tets(const Dumbbell& d, double h) {
 // `count` boxes around the z axis in the plane z = 0, inner faces tangent to the circle of radius
 // `inner_radius`, `thickness` radially and 2 * half_height along z. Boxes whose index is in `skip`
 // are left out (an opened ring).
-inline std::vector<ObstacleBox> ring_boxes(double inner_radius, double thickness,
+inline std::vector<OrientedBox> ring_boxes(double inner_radius, double thickness,
                                            double half_height, int count,
                                            const std::vector<int>& skip = {}) {
-  std::vector<ObstacleBox> boxes;
+  std::vector<OrientedBox> boxes;
   const double pi = 3.14159265358979323846;
   for (int i = 0; i < count; ++i) {
     if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
     const double a = 2 * pi * i / count;
-    ObstacleBox b;
+    OrientedBox b;
     b.center = (inner_radius + thickness / 2) * Vec3(std::cos(a), std::sin(a), 0);
     b.rotation = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
     b.half_extents =
@@ -154,7 +154,7 @@ inline EscapeSetup dumbbell_in_ring(const Dumbbell& d, double h, double inner_ra
                                     const std::vector<int>& skip = {}, double core = 0.035) {
   EscapeSetup s;
   s.tets = dumbbell_tets(d, h);
-  s.object = tet_boundary(s.tets);
+  s.object = boundary_surface(s.tets);
   s.obstacles = ring_boxes(inner_radius, 0.02, 0.01, 8, skip);
   s.loop = circle_loop(inner_radius);
   s.features.push_back(KeptFeature{{Vec3(0, 0, -d.ball_z()), Vec3(0, 0, d.ball_z())}, d.r, core});

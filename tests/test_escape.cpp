@@ -64,8 +64,8 @@ void expect_same(const TrialResult& a, const TrialResult& b) {
 }  // namespace
 
 TEST(EscapeGeometry, GridTetMeshIsAClosedSolidOfTheDumbbellsVolume) {
-  const TetData tets = fixture::dumbbell_tets(kDumbbell, 0.01);
-  const SurfaceMesh surface = tet_boundary(tets);
+  const TetMesh tets = fixture::dumbbell_tets(kDumbbell, 0.01);
+  const SurfaceMesh surface = boundary_surface(tets);
   std::map<std::pair<int, int>, int> directed;
   for (const auto& f : surface.faces)
     for (int k = 0; k < 3; ++k) ++directed[{f[k], f[(k + 1) % 3]}];
@@ -80,7 +80,7 @@ TEST(EscapeGeometry, GridTetMeshIsAClosedSolidOfTheDumbbellsVolume) {
 }
 
 TEST(EscapeGeometry, StrainAndLoopDistance) {
-  TetData tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, {{0, 1, 2, 3}}};
+  TetMesh tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, {{0, 1, 2, 3}}, {}, {}};
   std::vector<Vec3> stretched = tet.vertices;
   for (Vec3& v : stretched) v *= 1.1;
   EXPECT_NEAR(max_edge_strain(tet, stretched), 0.1, 1e-12);
@@ -184,7 +184,7 @@ namespace {
 
 nlohmann::json ring_json(double inner_radius, double z) {
   nlohmann::json boxes = nlohmann::json::array();
-  for (ObstacleBox b : fixture::ring_boxes(inner_radius, 0.02, 0.01, 8)) {
+  for (OrientedBox b : fixture::ring_boxes(inner_radius, 0.02, 0.01, 8)) {
     b.center.z() += z;
     nlohmann::json rows = nlohmann::json::array();
     for (int i = 0; i < 3; ++i) rows.push_back(to_json(Vec3(b.rotation.row(i).transpose())));
@@ -211,7 +211,8 @@ TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
   for (Vec3& p : loop.tools[0]) p.z() = 0.15;
   write_text(dir + "/loop.json", to_json(loop).dump());
   const std::string common = cagebench::testing::shell_quote(dir + "/dumbbell.off") + " --loop " +
-                             cagebench::testing::shell_quote(dir + "/loop.json") + " --cell-size 0.02";
+                             cagebench::testing::shell_quote(dir + "/loop.json") +
+                             " --cell-size 0.02";
   const auto run = cagebench::testing::run_cagebench(
       "escape " + common + " --boxes " + cagebench::testing::shell_quote(dir + "/ring.json") +
       " --open-boxes " + cagebench::testing::shell_quote(dir + "/open.json") +
@@ -224,8 +225,8 @@ TEST(EscapeCli, CagedAndOpenedProceduralDumbbellAndBadBoxes) {
 
   write_text(dir + "/bad.json",
              R"({"boxes": [{"center": [0, 0, 0], "half_extents": [0.1, -1, 0.1]}]})");
-  const auto bad = cagebench::testing::run_cagebench("escape " + common + " --boxes " +
-                                                cagebench::testing::shell_quote(dir + "/bad.json"));
+  const auto bad = cagebench::testing::run_cagebench(
+      "escape " + common + " --boxes " + cagebench::testing::shell_quote(dir + "/bad.json"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("half_extents"), std::string::npos) << bad.err;
 }

@@ -4,11 +4,11 @@
 // the opened-gripper control lets it go; wide parts too soft to keep their size (outside the
 // neck's deformation class) let the soft dumbbell squeeze through, and the report says so.
 
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -24,7 +24,7 @@ struct SynthesisedScene {
   SurfaceMesh mesh;
   GripperModel model;
   SceneSynthesis synthesis;
-  TetData tets;
+  TetMesh tets;
 };
 
 // The scene's cage synthesised with its own seed and hands; the tet mesh at three times the
@@ -38,7 +38,7 @@ SynthesisedScene synthesise(const std::string& name) {
   TetOptions tet_options;
   tet_options.cell_size = 3 * default_cell_size(s.mesh);
   const TetMesh tets = tetrahedralize(s.mesh, tet_options);
-  s.tets = TetData{tets.vertices, tets.tets};
+  s.tets = TetMesh{tets.vertices, tets.tets, {}, {}};
   return s;
 }
 
@@ -167,8 +167,8 @@ TEST(EscapeScene, MonitorTwoHandCageHoldsRigidAndLettingGoReleasesIt) {
 
 TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
-  const auto run = cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) +
-                                                " --trials 2 --sim-time 1.5 --json");
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(scene) + " --trials 2 --sim-time 1.5 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["certified"], true);
@@ -180,8 +180,8 @@ TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
   EXPECT_EQ(j["opened"]["escape_seeds"].size(), j["opened"]["escapes"].get<std::size_t>());
   EXPECT_GT(j["caged"]["sim_time_per_trial"].get<double>(), 0);
 
-  const auto bad =
-      cagebench::testing::run_cagebench("escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
+  const auto bad = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(scene) + " --hands 3");
   EXPECT_EQ(bad.exit_code, 2);
 }
 
@@ -214,9 +214,11 @@ TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
   ASSERT_NE(config.certificate, nullptr);
   EXPECT_EQ(config.certificate->verdict, "undecided");
   EXPECT_EQ(config.feature, &s.features[0]);
-  const TetData tets{{Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)},
-                     {{0, 1, 2, 3}}};
-  const EscapeSetup setup = synthesis_escape_setup(tet_boundary(tets), tets, model, s);
+  const TetMesh tets{{Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)},
+                     {{0, 1, 2, 3}},
+                     {},
+                     {}};
+  const EscapeSetup setup = synthesis_escape_setup(boundary_surface(tets), tets, model, s);
   EXPECT_EQ(setup.obstacles.size(), link_boxes(model, pose).size());
   EXPECT_EQ(setup.loop.tools.size(), caging_loop(model, pose).tools.size());
   ASSERT_EQ(setup.features.size(), 1u);
@@ -224,5 +226,5 @@ TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
 
   s.synthesis.certificate_of = {-1, -1};  // nothing reached the verifier: nothing to test
   EXPECT_TRUE(escape_configuration(s).poses.empty());
-  EXPECT_TRUE(synthesis_escape_setup(tet_boundary(tets), tets, model, s).obstacles.empty());
+  EXPECT_TRUE(synthesis_escape_setup(boundary_surface(tets), tets, model, s).obstacles.empty());
 }

@@ -8,11 +8,11 @@
 // runs, so the soft runs at 1000 take many hours; pass a smaller count for a quick look, and
 // --benchmark_filter=rigid for the rigid runs only.
 
+#include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
-#include "cagebench/bench/escape_scene.hpp"
-#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -33,7 +33,7 @@ struct SceneCage {
   cagebench::SurfaceMesh mesh;
   cagebench::GripperModel model;
   cagebench::SceneSynthesis synthesis;
-  std::map<bool, cagebench::TetData> tets;  // by deformable
+  std::map<bool, cagebench::TetMesh> tets;  // by deformable
 };
 
 // The scene's synthesis and tet meshes, computed once per scene.
@@ -46,13 +46,13 @@ const SceneCage& scene_cage(const std::string& name) {
     entry = std::make_unique<SceneCage>();
     entry->mesh = cagebench::scene_object_mesh(scene);
     entry->model = cagebench::load_gripper(cagebench::default_gripper_path());
-    entry->synthesis =
-        cagebench::synthesize_scene(scene, entry->mesh, entry->model, cagebench::SceneSynthesisOptions{});
+    entry->synthesis = cagebench::synthesize_scene(scene, entry->mesh, entry->model,
+                                                   cagebench::SceneSynthesisOptions{});
     for (bool deformable : {false, true}) {
       cagebench::TetOptions options;
       options.cell_size = (deformable ? 3 : 1) * cagebench::default_cell_size(entry->mesh);
       const cagebench::TetMesh tets = cagebench::tetrahedralize(entry->mesh, options);
-      entry->tets[deformable] = cagebench::TetData{tets.vertices, tets.tets};
+      entry->tets[deformable] = cagebench::TetMesh{tets.vertices, tets.tets, {}, {}};
     }
   }
   return *entry;
@@ -65,8 +65,8 @@ void run(benchmark::State& state, const std::string& name, bool deformable, bool
     state.SkipWithError("no configuration to test");
     return;
   }
-  const cagebench::EscapeSetup setup =
-      cagebench::synthesis_escape_setup(s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
+  const cagebench::EscapeSetup setup = cagebench::synthesis_escape_setup(
+      s.mesh, s.tets.at(deformable), s.model, s.synthesis, opened);
   cagebench::EscapeOptions options;
   options.trials = trials_per_run();
   options.seed = s.synthesis.seed;
