@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -48,8 +49,13 @@ Point to_point(const Vec3& v) {
 struct SurfaceQueries::Impl {
   explicit Impl(const SurfaceMesh& surface) : surface(surface) {}
 
+  // The flags spare the queries the cost of std::call_once once a structure is built.
   const TriangleBvh& bvh() const {
-    std::call_once(bvh_built, [this] { bvh_tree.emplace(surface); });
+    if (!bvh_ready.load(std::memory_order_acquire))
+      std::call_once(bvh_built, [this] {
+        bvh_tree.emplace(surface);
+        bvh_ready.store(true, std::memory_order_release);
+      });
     return *bvh_tree;
   }
 
@@ -60,6 +66,7 @@ struct SurfaceQueries::Impl {
   };
   // Throws InputError when the surface is not a manifold triangle mesh.
   const CgalQueries& cgal() const {
+    if (cgal_ready.load(std::memory_order_acquire)) return cgal_queries;
     std::call_once(cgal_built, [this] {
       CgalQueries& q = cgal_queries;
       std::size_t rejected = 0;
@@ -68,13 +75,16 @@ struct SurfaceQueries::Impl {
       q.tree.emplace(faces(q.mesh).first, faces(q.mesh).second, q.mesh);
       q.tree->build();
       q.side.emplace(*q.tree);
+      cgal_ready.store(true, std::memory_order_release);
     });
     return cgal_queries;
   }
 
   SurfaceMesh surface;
+  mutable std::atomic<bool> bvh_ready{false};
   mutable std::once_flag bvh_built;
   mutable std::optional<TriangleBvh> bvh_tree;
+  mutable std::atomic<bool> cgal_ready{false};
   mutable std::once_flag cgal_built;
   mutable CgalQueries cgal_queries;
 };
