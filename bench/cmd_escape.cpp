@@ -29,13 +29,13 @@ namespace {
 // Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
 // [hx,hy,hz], "rotation": [[row], [row], [row]] (optional, identity)} in metres, world space.
 // This is the "boxes" list `cagebench gripper --json` prints.
-std::vector<ObstacleBox> boxes_from_json(const nlohmann::json& document, const std::string& file) {
+std::vector<OrientedBox> boxes_from_json(const nlohmann::json& document, const std::string& file) {
   const JsonField root(document, file);
   const JsonField list = root.has("boxes") ? root.member("boxes") : root;
   if (!list.is_array()) list.fail("expected a list of boxes or {\"boxes\": [...]}");
-  std::vector<ObstacleBox> boxes;
+  std::vector<OrientedBox> boxes;
   for (const JsonField& b : list.elements()) {
-    ObstacleBox box;
+    OrientedBox box;
     box.center = read_vec3(b.member("center"));
     const JsonField half_extents = b.member("half_extents");
     box.half_extents = read_vec3(half_extents);
@@ -119,13 +119,13 @@ struct Options {
   EscapeOptions e;
 };
 
-TetData object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
+TetMesh object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
   TetOptions tet_options;
   tet_options.cell_size = cell_size > 0
                               ? cell_size
                               : (deformable ? deformable_cell_size(mesh) : default_cell_size(mesh));
   const TetMesh tets = tetrahedralize(mesh, tet_options);
-  return TetData{tets.vertices, tets.tets};
+  return TetMesh{tets.vertices, tets.tets, {}, {}};
 }
 
 // One trial replayed, printed.
@@ -205,7 +205,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
                                                  : "no attempt reached the verifier");
     return kExitNoResult;
   }
-  const TetData tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
+  const TetMesh tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();

@@ -219,7 +219,7 @@ void escape_stage(PipelineState& state, int, json& result) {
   const Stopwatch tet_watch;
   const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
   const double tet_ms = tet_watch.elapsed_ms();
-  const TetData tets{tet_mesh.vertices, tet_mesh.tets};
+  const TetMesh tets{tet_mesh.vertices, tet_mesh.tets, {}, {}};
   const SceneSynthesis& s = *state.synthesis;
   json e = {
       {"method", to_string(s.method)},

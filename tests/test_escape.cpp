@@ -66,8 +66,8 @@ void expect_same(const TrialResult& a, const TrialResult& b) {
 }  // namespace
 
 TEST(EscapeGeometry, GridTetMeshIsAClosedSolidOfTheDumbbellsVolume) {
-  const TetData tets = fixture::dumbbell_tets(kDumbbell, 0.01);
-  const SurfaceMesh surface = tet_boundary(tets);
+  const TetMesh tets = fixture::dumbbell_tets(kDumbbell, 0.01);
+  const SurfaceMesh surface = boundary_surface(tets);
   std::map<std::pair<int, int>, int> directed;
   for (const auto& f : surface.faces)
     for (int k = 0; k < 3; ++k) ++directed[{f[k], f[(k + 1) % 3]}];
@@ -82,7 +82,7 @@ TEST(EscapeGeometry, GridTetMeshIsAClosedSolidOfTheDumbbellsVolume) {
 }
 
 TEST(EscapeGeometry, StrainAndLoopDistance) {
-  TetData tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, {{0, 1, 2, 3}}};
+  TetMesh tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, {{0, 1, 2, 3}}, {}, {}};
   std::vector<Vec3> stretched = tet.vertices;
   for (Vec3& v : stretched) v *= 1.1;
   EXPECT_NEAR(max_edge_strain(tet, stretched), 0.1, 1e-12);
@@ -186,7 +186,7 @@ namespace {
 
 nlohmann::json ring_json(double inner_radius, double z) {
   nlohmann::json boxes = nlohmann::json::array();
-  for (ObstacleBox b : fixture::ring_boxes(inner_radius, 0.02, 0.01, 8)) {
+  for (OrientedBox b : fixture::ring_boxes(inner_radius, 0.02, 0.01, 8)) {
     b.center.z() += z;
     nlohmann::json rows = nlohmann::json::array();
     for (int i = 0; i < 3; ++i) rows.push_back(to_json(Vec3(b.rotation.row(i).transpose())));

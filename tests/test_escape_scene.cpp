@@ -25,7 +25,7 @@ struct SynthesisedScene {
   SurfaceMesh mesh;
   GripperModel model;
   SceneSynthesis synthesis;
-  TetData tets;
+  TetMesh tets;
 };
 
 // The scene's cage synthesised with its own seed and hands; the tet mesh at three times the
@@ -39,7 +39,7 @@ SynthesisedScene synthesise(const std::string& name) {
   TetOptions tet_options;
   tet_options.cell_size = 3 * default_cell_size(s.mesh);
   const TetMesh tets = tetrahedralize(s.mesh, tet_options);
-  s.tets = TetData{tets.vertices, tets.tets};
+  s.tets = TetMesh{tets.vertices, tets.tets, {}, {}};
   return s;
 }
 
@@ -215,9 +215,11 @@ TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
   ASSERT_NE(config.certificate, nullptr);
   EXPECT_EQ(config.certificate->verdict, Verdict::kUndecided);
   EXPECT_EQ(config.feature, &s.features[0]);
-  const TetData tets{{Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)},
-                     {{0, 1, 2, 3}}};
-  const EscapeSetup setup = synthesis_escape_setup(tet_boundary(tets), tets, model, s);
+  const TetMesh tets{{Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)},
+                     {{0, 1, 2, 3}},
+                     {},
+                     {}};
+  const EscapeSetup setup = synthesis_escape_setup(boundary_surface(tets), tets, model, s);
   EXPECT_EQ(setup.obstacles.size(), link_boxes(model, pose).size());
   EXPECT_EQ(setup.loop.tools.size(), caging_loop(model, pose).tools.size());
   ASSERT_EQ(setup.features.size(), 1u);
@@ -225,5 +227,5 @@ TEST(EscapeScene, UncertifiedSynthesisTestsTheLastVerifiedAttemptAndSaysSo) {
 
   s.synthesis.certificate_of = {-1, -1};  // nothing reached the verifier: nothing to test
   EXPECT_TRUE(escape_configuration(s).poses.empty());
-  EXPECT_TRUE(synthesis_escape_setup(tet_boundary(tets), tets, model, s).obstacles.empty());
+  EXPECT_TRUE(synthesis_escape_setup(boundary_surface(tets), tets, model, s).obstacles.empty());
 }

@@ -34,7 +34,7 @@ struct SceneCage {
   cagebench::SurfaceMesh mesh;
   cagebench::GripperModel model;
   cagebench::SceneSynthesis synthesis;
-  std::map<bool, cagebench::TetData> tets;  // by deformable
+  std::map<bool, cagebench::TetMesh> tets;  // by deformable
 };
 
 // The scene's synthesis and tet meshes, computed once per scene.
@@ -54,7 +54,7 @@ const SceneCage& scene_cage(const std::string& name) {
       options.cell_size = deformable ? cagebench::deformable_cell_size(entry->mesh)
                                      : cagebench::default_cell_size(entry->mesh);
       const cagebench::TetMesh tets = cagebench::tetrahedralize(entry->mesh, options);
-      entry->tets[deformable] = cagebench::TetData{tets.vertices, tets.tets};
+      entry->tets[deformable] = cagebench::TetMesh{tets.vertices, tets.tets, {}, {}};
     }
   }
   return *entry;
