@@ -231,8 +231,8 @@ TEST(Gripper, TwoHandLoopJoinsCrossingPadsWithoutGap) {
 class GripperJsonErrors : public ::testing::Test {
  protected:
   nlohmann::json base() {
-    return cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) +
-                                     "/robots/pr2_gripper.json");
+    return cagebench::read_json_file(
+        (std::filesystem::path(CAGEBENCH_SOURCE_DIR) / "robots" / "pr2_gripper.json").string());
   }
   std::string error_of(const nlohmann::json& j) {
     const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_gripper";
