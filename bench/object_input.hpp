@@ -20,7 +20,7 @@ struct ObjectInput {
   std::optional<Scene> scene;        // set when the argument was a scene file
 };
 
-// Loads MESH or SCENE (*.json, caging/scene.hpp: the scene's object, scaled and posed, in
+// Loads MESH or SCENE (*.json, bench/scene.hpp: the scene's object, scaled and posed, in
 // metres). A mesh is used in its own units. With `repair`, the mesh is repaired first and the
 // changes are listed. Throws InputError when the result is not a solid surface (open,
 // non-manifold, self-intersecting, inverted), naming what is wrong. With

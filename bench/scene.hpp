@@ -26,7 +26,7 @@ struct SceneObject {
   // bounding box is centred on the z axis with its lowest point at z = 0; "center" moves the
   // bounding-box centre to the origin. Applied after the rotation, before the translation.
   std::string align = "none";
-  // Alpha wrapping (caging/mesh_wrap.hpp) after scaling and rotating, before aligning, in metres;
+  // Alpha wrapping (mesh/wrap.hpp) after scaling and rotating, before aligning, in metres;
   // 0 = no wrapping. Turns a flawed mesh (self-intersecting, open) into a solid surface.
   double wrap_alpha = 0;
   double wrap_offset = 0;
