@@ -1,10 +1,10 @@
 // `cagebench forks MESH|SCENE`: the curve skeleton of an object and its double forks.
 
-#include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/base/atomic_file.hpp"
-#include "cagebench/features/double_fork.hpp"
+#include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+#include "cagebench/features/double_fork.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,8 +1,8 @@
 // `cagebench necks MESH|SCENE`: the necks of an object (section VI-A, Algorithm 1).
 
 #include "cagebench/bench/command.hpp"
-#include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/object_input.hpp"
 #include "cagebench/features/necks.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 

@@ -1,12 +1,12 @@
 // `cagebench object RECIPE|SCENE`: builds a procedural object (or a scene's object), writes its
 // mesh and reports its analytic sizes and volume.
 
-#include "cagebench/bench/command.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/command.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
-#include "cagebench/bench/scene.hpp"
 
 #include <nlohmann/json.hpp>
 

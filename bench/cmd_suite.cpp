@@ -1,11 +1,11 @@
 // `cagebench suite SUITE.json --out DIR`: every scene of a suite through its stages, in parallel,
 // with result tables, images and one JSON file of every number.
 
+#include "cagebench/base/error.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/pipeline.hpp"
-#include "cagebench/bench/suite.hpp"
-#include "cagebench/base/error.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/suite.hpp"
 
 #include <iostream>
 

@@ -1,9 +1,9 @@
 // `cagebench table`: regenerate result tables from suite result folders (merging shards), or
 // compare two result folders.
 
+#include "cagebench/base/error.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/suite.hpp"
-#include "cagebench/base/error.hpp"
 
 #include <iostream>
 

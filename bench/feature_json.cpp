@@ -1,12 +1,12 @@
 #include "cagebench/bench/feature_json.hpp"
 
+#include <nlohmann/json.hpp>
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/geometry/json_points.hpp"
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <optional>

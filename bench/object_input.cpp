@@ -1,9 +1,9 @@
 #include "cagebench/bench/object_input.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
-#include "cagebench/bench/scene.hpp"
 
 #include <filesystem>
 

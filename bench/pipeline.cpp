@@ -1,5 +1,6 @@
 #include "cagebench/bench/pipeline.hpp"
 
+#include <nlohmann/json.hpp>
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
@@ -10,7 +11,6 @@
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/sim/escape.hpp"
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>

@@ -227,7 +227,8 @@ TEST(Linking, ADegenerateProjectionIsRejectedAndAnotherDirectionCounted) {
 
 TEST(Linking, SimplicityAndMeetingOfPolylines) {
   EXPECT_TRUE(cagebench::is_simple_closed(hopf().first));
-  EXPECT_FALSE(cagebench::is_simple_closed({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}));  // bow tie
+  EXPECT_FALSE(
+      cagebench::is_simple_closed({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}));  // bow tie
   EXPECT_TRUE(cagebench::is_simple_path({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}));
   EXPECT_FALSE(cagebench::is_simple_path({{0, 0, 0}, {2, 0, 0}, {1, 0, 0}}));  // doubles back
   EXPECT_TRUE(cagebench::polylines_meet({{0, 0, 0}, {2, 0, 0}}, {{1, -1, 0}, {1, 1, 0}}));

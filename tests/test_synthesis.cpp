@@ -143,7 +143,8 @@ TEST(Synthesis, RefusedLoopsUseAllTriesPerEdge) {
   EXPECT_EQ(r.attempts[5].site, 0u);
   EXPECT_EQ(r.attempts[6].site, 1u);
   for (const cagebench::Attempt& a : r.attempts) {
-    EXPECT_EQ(a.outcome, cagebench::AttemptOutcome::kNotVerified) << cagebench::outcome_name(a.outcome);
+    EXPECT_EQ(a.outcome, cagebench::AttemptOutcome::kNotVerified)
+        << cagebench::outcome_name(a.outcome);
     EXPECT_NEAR(a.v1[0].dot(Vec3::UnitZ()), 0, 1e-12);
   }
 }
@@ -186,7 +187,8 @@ TEST(Synthesis, SameSeedSameConfigurationBitForBit) {
     cagebench::GripperWorld world(spool(0.015, 0.08), pr2());
     cagebench::SynthesisOptions options;
     options.seed = seed;
-    return cagebench::region_based_synthesis(world, kNeckPath, {}, winds_around_neck(0.03), options);
+    return cagebench::region_based_synthesis(world, kNeckPath, {}, winds_around_neck(0.03),
+                                             options);
   };
   const cagebench::SynthesisResult a = run(11), b = run(11);
   ASSERT_TRUE(a.caged);

@@ -13,8 +13,8 @@
 //        --benchmark_report_aggregates_only=true
 
 #include "cagebench/features/double_fork.hpp"
-#include "cagebench/mesh/procedural.hpp"
 #include "cagebench/features/skeleton.hpp"
+#include "cagebench/mesh/procedural.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -2,9 +2,9 @@
 // neck (the bear scene: 0.4 m tall, 13,826 surface vertices), certificate included, with the
 // surface graph and queries prebuilt; and their preparation timed apart. Medians are reported.
 
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/necks.hpp"
-#include "cagebench/bench/scene.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -18,7 +18,8 @@ struct BearNeck {
 const BearNeck& bear() {
   static const BearNeck b = [] {
     BearNeck out;
-    out.mesh = cagebench::scene_object_mesh(cagebench::load_scene(CAGEBENCH_SOURCE_DIR "/scenes/bear.json"));
+    out.mesh = cagebench::scene_object_mesh(
+        cagebench::load_scene(CAGEBENCH_SOURCE_DIR "/scenes/bear.json"));
     out.neck = cagebench::find_necks(out.mesh).necks.at(0);
     return out;
   }();
@@ -33,7 +34,8 @@ void BM_BearNeckLoop(benchmark::State& state) {
   options.shorten = state.range(0) != 0;
   bool found = false;
   for (auto _ : state) {
-    const cagebench::FeatureLoop loop = cagebench::neck_caging_loop(graph, surface, b.neck, options);
+    const cagebench::FeatureLoop loop =
+        cagebench::neck_caging_loop(graph, surface, b.neck, options);
     found = loop.found;
     benchmark::DoNotOptimize(loop.length);
   }

@@ -1,7 +1,7 @@
 // Building the procedural objects at their default resolution, and loading a scene's object.
 
-#include "cagebench/mesh/procedural.hpp"
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/mesh/procedural.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -20,7 +20,8 @@ void BM_MakeProcedural(benchmark::State& state, const std::string& recipe) {
 void BM_SceneObjectMesh(benchmark::State& state, const std::string& scene_name) {
   const cagebench::Scene scene =
       cagebench::load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + scene_name + ".json");
-  for (auto _ : state) benchmark::DoNotOptimize(cagebench::scene_object_mesh(scene).vertices.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(cagebench::scene_object_mesh(scene).vertices.data());
 }
 
 const bool registered = [] {

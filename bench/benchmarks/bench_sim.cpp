@@ -16,7 +16,8 @@
 namespace {
 
 const cagebench::GripperModel& pr2() {
-  static const cagebench::GripperModel model = cagebench::load_gripper(cagebench::default_gripper_path());
+  static const cagebench::GripperModel model =
+      cagebench::load_gripper(cagebench::default_gripper_path());
   return model;
 }
 
