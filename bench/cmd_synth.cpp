@@ -52,7 +52,7 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
     std::cout << "not caged: " << r.attempts.size() << " attempts failed\n";
   }
   std::map<std::string, int> counts;
-  for (const Attempt& a : r.attempts) ++counts[outcome_name(a.outcome)];
+  for (const Attempt& a : r.attempts) ++counts[to_string(a.outcome)];
   std::cout << "attempts:";
   for (const auto& [outcome, n] : counts) std::cout << ' ' << outcome << " " << n << ';';
   std::cout << '\n';

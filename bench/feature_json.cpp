@@ -196,7 +196,7 @@ json to_json(const GripperModel& model, const SynthesisResult& result) {
   for (const Attempt& a : result.attempts)
     attempts.push_back({{"site", a.site},
                         {"trial", a.trial},
-                        {"outcome", outcome_name(a.outcome)},
+                        {"outcome", to_string(a.outcome)},
                         {"v1", to_json(Polyline(a.v1))},
                         {"v2", to_json(Polyline(a.v2))},
                         {"penetration", a.penetration},

@@ -72,4 +72,24 @@ SynthesisMethod synthesis_method_from_string(const std::string& name) {
   throw InputError("synthesis: method must be region or loop, not " + name);
 }
 
+std::string to_string(AttemptOutcome outcome) {
+  switch (outcome) {
+    case AttemptOutcome::kNoFreeStart:
+      return "no collision-free start";
+    case AttemptOutcome::kNoContact:
+      return "no contact on approach";
+    case AttemptOutcome::kPenetration:
+      return "penetration";
+    case AttemptOutcome::kHandsCollide:
+      return "hands collide";
+    case AttemptOutcome::kNotOpposed:
+      return "hands not opposed";
+    case AttemptOutcome::kNotVerified:
+      return "certificate refused";
+    case AttemptOutcome::kCaged:
+      return "caged";
+  }
+  return "unknown";
+}
+
 }  // namespace cagebench

@@ -33,6 +33,9 @@ std::string to_string(AugmentationMethod method);
 // "region" or "loop".
 std::string to_string(SynthesisMethod method);
 
+// Why a synthesis attempt ended, for messages and JSON ("no collision-free start", "caged", ...).
+std::string to_string(AttemptOutcome outcome);
+
 // The names synthesis_method_from_string accepts: "region", "loop".
 const std::vector<std::string>& synthesis_method_names();
 

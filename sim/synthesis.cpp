@@ -121,26 +121,6 @@ std::optional<std::array<Vec3, 3>> loop_vertex_approach(const Polyline& loop, co
 
 }  // namespace
 
-std::string outcome_name(AttemptOutcome outcome) {
-  switch (outcome) {
-    case AttemptOutcome::kNoFreeStart:
-      return "no collision-free start";
-    case AttemptOutcome::kNoContact:
-      return "no contact on approach";
-    case AttemptOutcome::kPenetration:
-      return "penetration";
-    case AttemptOutcome::kHandsCollide:
-      return "hands collide";
-    case AttemptOutcome::kNotOpposed:
-      return "hands not opposed";
-    case AttemptOutcome::kNotVerified:
-      return "certificate refused";
-    case AttemptOutcome::kCaged:
-      return "caged";
-  }
-  return "unknown";
-}
-
 std::vector<std::pair<Vec3, Vec3>> cageable_edges(const Polyline& p, const Polyline& p_prime) {
   std::vector<std::pair<Vec3, Vec3>> edges;
   if (p_prime.empty()) {

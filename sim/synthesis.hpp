@@ -45,9 +45,6 @@ enum class AttemptOutcome {
   kCaged,         // the verifier accepted the loop
 };
 
-// A short name for messages and JSON ("no free start", "caged", ...).
-std::string outcome_name(AttemptOutcome outcome);
-
 struct Attempt {
   std::size_t site = 0;  // edge index (region-based) or loop vertex index (loop-based)
   int trial = 0;

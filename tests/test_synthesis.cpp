@@ -4,6 +4,7 @@
 // winds once around the neck's axis with every gap narrower than the neck.
 
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/synthesis.hpp"
 #include "cagebench/sim/world.hpp"
@@ -144,7 +145,7 @@ TEST(Synthesis, RefusedLoopsUseAllTriesPerEdge) {
   EXPECT_EQ(r.attempts[6].site, 1u);
   for (const cagebench::Attempt& a : r.attempts) {
     EXPECT_EQ(a.outcome, cagebench::AttemptOutcome::kNotVerified)
-        << cagebench::outcome_name(a.outcome);
+        << cagebench::to_string(a.outcome);
     EXPECT_NEAR(a.v1[0].dot(Vec3::UnitZ()), 0, 1e-12);
   }
 }
