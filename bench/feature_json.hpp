@@ -40,7 +40,8 @@ Loop loop_from_json(const nlohmann::json& j, const std::string& file, std::size_
 nlohmann::json to_json(const Certificate& certificate);
 
 // {"caged", "poses": [pose_to_json], "loop" (when caged), "attempts": [{"site", "trial",
-// "outcome" (to_string(AttemptOutcome)), "v1": [...], "v2": [...], "penetration", "poses": [...]}]}.
+// "outcome" (to_string(AttemptOutcome)), "v1": [...], "v2": [...], "penetration", "poses":
+// [...]}]}.
 nlohmann::json to_json(const GripperModel& model, const SynthesisResult& result);
 
 }  // namespace cagebench
