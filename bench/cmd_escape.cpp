@@ -12,6 +12,7 @@
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/robots/gripper.hpp"
@@ -75,7 +76,8 @@ double per_trial(double total, int trials) {
   return trials > 0 ? total / trials : 0.0;
 }
 
-void print_report(const std::string& title, const EscapeReport& r) {
+void print_report(const std::string& title, const TimedEscapeReport& run) {
+  const EscapeReport& r = run.report;
   std::printf("%s: %d / %d escapes", title.c_str(), r.escapes, r.trials);
   if (r.unstable) std::printf(" (%d unstable trials discarded)", r.unstable);
   if (r.initial_overlap)
@@ -86,8 +88,8 @@ void print_report(const std::string& title, const EscapeReport& r) {
   std::printf(
       "  largest distance from the loop %.4g m; per trial simulated %.3g s in %.3g s wall "
       "(%.3g x)\n",
-      r.max_distance, per_trial(r.sim_time, counted), per_trial(r.wall_time, counted),
-      r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0);
+      r.max_distance, per_trial(r.sim_time, counted), per_trial(run.wall_ms() / 1000, counted),
+      run.sim_to_wall());
   if (r.deformable) {
     std::printf("  %d of %d trials reached the minimum strain (largest strain %.3g)",
                 r.deformed_trials, r.trials, r.max_strain);
@@ -119,26 +121,28 @@ struct Options {
   EscapeOptions e;
 };
 
-TetMesh object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
+// The object's tet mesh for rigid and deformable trials alike, of the suite's escape stage's cell
+// size unless `cell_size` > 0 is given, so that a trial here is the suite's trial.
+TetMesh object_tets(const SurfaceMesh& mesh, double cell_size) {
   TetOptions tet_options;
-  tet_options.cell_size = cell_size > 0
-                              ? cell_size
-                              : (deformable ? deformable_cell_size(mesh) : default_cell_size(mesh));
+  tet_options.cell_size = cell_size > 0 ? cell_size : deformable_cell_size(mesh);
   const TetMesh tets = tetrahedralize(mesh, tet_options);
   return TetMesh{tets.vertices, tets.tets, {}, {}};
 }
 
 // One trial replayed, printed.
 int print_replay(const Options& o, const EscapeSetup& setup) {
+  const Stopwatch watch;
   const TrialResult t = run_escape_trial(setup, o.e, *o.replay);
+  const double wall_ms = watch.elapsed_ms();
   if (o.json) {
-    std::cout << to_json(t, o.e.deformable).dump(2) << '\n';
+    std::cout << to_json(t, o.e.deformable, wall_ms).dump(2) << '\n';
   } else {
     std::printf(
         "replay of seed %llu: %s; largest distance from the loop %.4g m; "
         "simulated %.3g s in %.3g s wall\n",
         (unsigned long long)t.seed, t.escaped ? "escaped" : "no escape", t.max_distance, t.sim_time,
-        t.wall_time);
+        wall_ms / 1000);
     if (o.e.deformable)
       std::printf("  largest strain %.3g, smallest wide part %.4g m, feature %s\n", t.max_strain,
                   t.min_wide_part, t.kept_feature ? "kept" : "not kept");
@@ -205,17 +209,17 @@ int run_scene(const Options& o, const ObjectInput& object) {
                                                  : "no attempt reached the verifier");
     return kExitNoResult;
   }
-  const TetMesh tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
+  const TetMesh tets = object_tets(object.mesh, o.cell_size);
   EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();
-  const EscapeReport caged = run_escape_trials(setup, o.e);
+  const TimedEscapeReport caged = run_timed_escape_trials(setup, o.e);
   j["caged"] = to_json(caged);
-  std::optional<EscapeReport> control;
+  std::optional<TimedEscapeReport> control;
   if (!o.no_control) {
     setup.obstacles = gripper_obstacles(
         model, o.open_in_place ? opened(model, config.poses) : released(model, config.poses));
-    control = run_escape_trials(setup, o.e);
+    control = run_timed_escape_trials(setup, o.e);
     j["opened"] = to_json(*control);
   }
   if (o.json) {
@@ -237,7 +241,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
 int run_files(const Options& o, const ObjectInput& object) {
   EscapeSetup setup;
   setup.object = object.mesh;
-  setup.tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
+  setup.tets = object_tets(object.mesh, o.cell_size);
   std::optional<GripperModel> model;
   std::vector<GripperPose> poses;
   if (!o.grippers.empty()) {
@@ -265,16 +269,16 @@ int run_files(const Options& o, const ObjectInput& object) {
   if (o.e.deformable && setup.features.empty())
     std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
   if (o.replay) return print_replay(o, setup);
-  const EscapeReport caged = run_escape_trials(setup, o.e);
+  const TimedEscapeReport caged = run_timed_escape_trials(setup, o.e);
   nlohmann::json j = {
       {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", to_json(caged)}};
-  std::optional<EscapeReport> control;
+  std::optional<TimedEscapeReport> control;
   if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper)) {
     EscapeSetup open_setup = setup;
     open_setup.obstacles = o.open_gripper
                                ? gripper_obstacles(*model, opened(*model, poses))
                                : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
-    control = run_escape_trials(open_setup, o.e);
+    control = run_timed_escape_trials(open_setup, o.e);
     j["opened"] = to_json(*control);
   }
   if (o.json) {
@@ -350,8 +354,8 @@ const CommandRegistration registration{Command{
           "Control: do not keep the neck's wide parts (outside the deformation class)");
       app.add_option(
           "--cell-size", o->cell_size,
-          "Tetrahedral mesh cell size (m; 0 = default: 1/70 of the bounding-box diagonal, "
-          "rigid; 3/70 deformable)");
+          "Tetrahedral mesh cell size (m; 0 = default: 2/70 of the bounding-box diagonal, "
+          "rigid and deformable, as in the suite)");
       app.add_flag("--repair", o->repair, "Repair the mesh first");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {

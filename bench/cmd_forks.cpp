@@ -4,6 +4,7 @@
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/features/double_fork.hpp"
 
 #include <nlohmann/json.hpp>
@@ -78,8 +79,11 @@ const CommandRegistration registration{Command{
         ForkSearchOptions search_options;
         search_options.min_d = o->d;
         search_options.max_forks = o->max_forks;
+        StageTimes times;
         const DoubleForkAnalysis a =
-            analyze_double_forks(input.mesh, skeleton_options, search_options);
+            analyze_double_forks(input.mesh, skeleton_options, search_options, times.listener());
+        const double skeleton_ms = times.ms(Stage::kSkeleton);
+        const double search_ms = times.ms(Stage::kForkSearch);
 
         nlohmann::json forks = nlohmann::json::array();
         for (std::size_t i = 0; i < a.forks.size(); ++i)
@@ -90,7 +94,7 @@ const CommandRegistration registration{Command{
                             {"skeleton", skeleton_json(a.skeleton, a.skeleton_stats)},
                             {"leaves", a.search_stats.leaves},
                             {"forks", forks},
-                            {"timing_ms", {{"skeleton", a.skeleton_ms}, {"search", a.search_ms}}}};
+                            {"timing_ms", {{"skeleton", skeleton_ms}, {"search", search_ms}}}};
         if (o->d >= 0) {
           j["min_d"] = o->d;
           j["qualifying"] = a.search_stats.qualifying;
@@ -123,7 +127,7 @@ const CommandRegistration registration{Command{
                     << "  p' " << point_text(f.p_prime.front()) << " -> "
                     << point_text(f.p_prime.back()) << " (" << f.p_prime.size() << " points)\n";
         }
-        std::cout << "time: skeleton " << a.skeleton_ms << " ms, search " << a.search_ms << " ms\n";
+        std::cout << "time: skeleton " << skeleton_ms << " ms, search " << search_ms << " ms\n";
         if (!o->out.empty()) std::cout << "written to " << o->out << '\n';
         return kExitOk;
       };

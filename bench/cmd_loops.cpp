@@ -73,7 +73,8 @@ const CommandRegistration registration{Command{
         if (o->features == "forks") fo.necks = false;
         if (o->features == "both") fo.forks_always = true;
         if (o->d >= 0) fo.neck.min_d = o->d;
-        const FeatureAnalysis features = detect_features(input.mesh, fo);
+        StageTimes times;
+        const FeatureAnalysis features = detect_features(input.mesh, fo, times.listener());
 
         const Stopwatch prepare;
         const SurfaceGraph graph(input.mesh);
@@ -110,14 +111,13 @@ const CommandRegistration registration{Command{
                             {"timing_ms", {{"prepare", prepare_ms}}}};
         if (features.necks) {
           j["tet_vertices"] = features.necks->tet_vertices;
-          j["timing_ms"]["necks"] =
-              features.necks->timing.distance_field_ms + features.necks->timing.filtration_ms;
-          j["timing_ms"]["tetrahedralisation"] = features.necks->timing.tetrahedralisation_ms;
+          j["timing_ms"]["necks"] = times.ms(Stage::kDistanceField) + times.ms(Stage::kNeckSearch);
+          j["timing_ms"]["tetrahedralisation"] = times.ms(Stage::kTetrahedralisation);
         }
         if (features.forks) {
           j["skeleton_vertices"] = features.forks->skeleton.vertices.size();
-          j["timing_ms"]["skeleton"] = features.forks->skeleton_ms;
-          j["timing_ms"]["forks"] = features.forks->search_ms;
+          j["timing_ms"]["skeleton"] = times.ms(Stage::kSkeleton);
+          j["timing_ms"]["forks"] = times.ms(Stage::kForkSearch);
         }
         if (!o->out.empty()) write_file_atomic(o->out, j.dump(2) + "\n");
         if (o->json) {

@@ -3,6 +3,7 @@
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/features/necks.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 
@@ -15,7 +16,7 @@ namespace cagebench::cli {
 namespace {
 
 nlohmann::json report_json(const std::string& name, const ObjectInput& input,
-                           const NeckReport& report) {
+                           const NeckReport& report, const StageTimes& times) {
   nlohmann::json necks = nlohmann::json::array();
   for (std::size_t i = 0; i < report.necks.size(); ++i) {
     const Neck& neck = report.necks[i];
@@ -26,7 +27,9 @@ nlohmann::json report_json(const std::string& name, const ObjectInput& input,
     j["d_minus_epsilon"] = neck.d - neck.epsilon;
     necks.push_back(j);
   }
-  const NeckTimings& t = report.timing;
+  const double tet_ms = times.ms(Stage::kTetrahedralisation);
+  const double distance_ms = times.ms(Stage::kDistanceField);
+  const double search_ms = times.ms(Stage::kNeckSearch);
   return {{"object", name},
           {"repairs", input.repairs},
           {"necks", necks},
@@ -40,17 +43,18 @@ nlohmann::json report_json(const std::string& name, const ObjectInput& input,
           {"persistence_pairs", report.persistence_pairs},
           {"candidates", report.candidates},
           {"timing_ms",
-           {{"tetrahedralisation", t.tetrahedralisation_ms},
-            {"distance_field", t.distance_field_ms},
-            {"filtration_and_paths", t.filtration_ms},
-            {"total", t.tetrahedralisation_ms + t.distance_field_ms + t.filtration_ms}}}};
+           {{"tetrahedralisation", tet_ms},
+            {"distance_field", distance_ms},
+            {"filtration_and_paths", search_ms},
+            {"total", tet_ms + distance_ms + search_ms}}}};
 }
 
 void print_point(const Vec3& p) {
   std::printf("(%.4f, %.4f, %.4f)", p.x(), p.y(), p.z());
 }
 
-void print_report(const std::string& name, const ObjectInput& input, const NeckReport& report) {
+void print_report(const std::string& name, const ObjectInput& input, const NeckReport& report,
+                  const StageTimes& times) {
   for (const auto& change : input.repairs) std::printf("repaired: %s\n", change.c_str());
   std::printf("%s: %zu neck%s with d >= %.4g (largest inscribed radius %.4g)\n", name.c_str(),
               report.necks.size(), report.necks.size() == 1 ? "" : "s", report.min_d,
@@ -72,8 +76,8 @@ void print_report(const std::string& name, const ObjectInput& input, const NeckR
   std::printf(
       "time: tetrahedralisation %.1f ms, distance field %.1f ms, filtration and paths "
       "%.1f ms\n",
-      report.timing.tetrahedralisation_ms, report.timing.distance_field_ms,
-      report.timing.filtration_ms);
+      times.ms(Stage::kTetrahedralisation), times.ms(Stage::kDistanceField),
+      times.ms(Stage::kNeckSearch));
 }
 
 const CommandRegistration registration{Command{
@@ -111,16 +115,17 @@ const CommandRegistration registration{Command{
         options.min_d = o->d;
         options.min_relative_persistence = o->min_persistence;
         options.tet.cell_size = o->cell_size;
-        const NeckReport report = find_necks(input.mesh, options);
+        StageTimes times;
+        const NeckReport report = find_necks(input.mesh, options, times.listener());
         if (!o->tetgen.empty()) {
           TetOptions tet = options.tet;
           tet.cell_size = report.cell_size;
           write_tetgen(tetrahedralize(input.mesh, tet), o->tetgen);
         }
         if (o->json)
-          std::cout << report_json(input.name, input, report).dump(2) << '\n';
+          std::cout << report_json(input.name, input, report, times).dump(2) << '\n';
         else
-          print_report(input.name, input, report);
+          print_report(input.name, input, report, times);
         return kExitOk;
       };
     }}};

@@ -1,5 +1,6 @@
 #include "cagebench/bench/escape_json.hpp"
 
+#include "cagebench/bench/timer.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 
 #include <nlohmann/json.hpp>
@@ -12,10 +13,30 @@ double deformable_cell_size(const SurfaceMesh& object) {
   return kDeformableCellFactor * default_cell_size(object);
 }
 
-json to_json(const TrialResult& t, bool deformable) {
+double TimedEscapeReport::wall_ms() const {
+  double sum = 0;
+  for (double ms : trial_ms) sum += ms;
+  return sum;
+}
+
+double TimedEscapeReport::sim_to_wall() const {
+  const double wall = wall_ms();
+  return wall > 0 ? 1000 * report.sim_time / wall : 0.0;
+}
+
+TimedEscapeReport run_timed_escape_trials(const EscapeSetup& setup, const EscapeOptions& options) {
+  StageTimes times;
+  TimedEscapeReport run;
+  run.report = run_escape_trials(setup, options, times.listener());
+  for (std::size_t i = 0; i < run.report.results.size(); ++i)
+    run.trial_ms.push_back(times.ms(Stage::kEscapeTrial, i));
+  return run;
+}
+
+json to_json(const TrialResult& t, bool deformable, double wall_ms) {
   json j = {{"seed", t.seed},         {"escaped", t.escaped},
             {"unstable", t.unstable}, {"max_distance", t.max_distance},
-            {"sim_time", t.sim_time}, {"wall_ms", 1000 * t.wall_time},
+            {"sim_time", t.sim_time}, {"wall_ms", wall_ms},
             {"steps", t.steps}};
   if (deformable) {
     j["max_strain"] = t.max_strain;
@@ -26,9 +47,12 @@ json to_json(const TrialResult& t, bool deformable) {
   return j;
 }
 
-json to_json(const EscapeReport& r) {
+json to_json(const TimedEscapeReport& run) {
+  const EscapeReport& r = run.report;
   json trials = json::array();
-  for (const TrialResult& t : r.results) trials.push_back(to_json(t, r.deformable));
+  for (std::size_t i = 0; i < r.results.size(); ++i)
+    trials.push_back(to_json(r.results[i], r.deformable, run.trial_ms.at(i)));
+  const double wall_ms = run.wall_ms();
   const int counted = r.trials - r.unstable;
   json j = {{"trials", r.trials},
             {"escapes", r.escapes},
@@ -44,8 +68,8 @@ json to_json(const EscapeReport& r) {
             {"escape_seeds", r.escape_seeds},
             {"sim_time", r.sim_time},
             {"sim_time_per_trial", counted > 0 ? r.sim_time / counted : 0.0},
-            {"wall_ms", 1000 * r.wall_time},
-            {"trial_ms", r.trials > 0 ? 1000 * r.wall_time / r.trials : 0.0},
+            {"wall_ms", wall_ms},
+            {"trial_ms", r.trials > 0 ? wall_ms / r.trials : 0.0},
             {"results", trials}};
   if (r.deformable) {
     j["deformed_trials"] = r.deformed_trials;

@@ -1,12 +1,14 @@
 #pragma once
 // The JSON form of an escape report, shared by `cagebench escape` and the suite's escape stage
-// (keys documented in docs/cli.md, section escape), and the deformable object's default cell size
-// both use.
+// (keys documented in docs/cli.md, section escape), the trials' wall-clock times it shows, and the
+// deformable object's default cell size both use.
 
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/sim/escape.hpp"
 
 #include <nlohmann/json_fwd.hpp>
+
+#include <vector>
 
 namespace cagebench {
 
@@ -17,6 +19,17 @@ constexpr double kDeformableCellFactor = 2;
 // kDeformableCellFactor * default_cell_size(object), in metres.
 double deformable_cell_size(const SurfaceMesh& object);
 
+// An escape run and the wall-clock milliseconds of each of its trials (in trial order).
+struct TimedEscapeReport {
+  EscapeReport report;
+  std::vector<double> trial_ms;
+  double wall_ms() const;      // summed over the trials
+  double sim_to_wall() const;  // simulated over wall-clock time, 0 without wall time
+};
+
+// run_escape_trials(setup, options) with each trial timed.
+TimedEscapeReport run_timed_escape_trials(const EscapeSetup& setup, const EscapeOptions& options);
+
 // {"trials", "escapes", "unstable", "deformable", "threshold", "object_size", "mass", "force",
 //  "torque", "max_distance", "initial_overlap", "escape_seeds", "sim_time" (s, summed),
 //  "sim_time_per_trial" (s, over the trials not unstable), "wall_ms" (summed over the trials),
@@ -25,9 +38,10 @@ double deformable_cell_size(const SurfaceMesh& object);
 //  "kept_feature"}], rigid: "rigid_pieces", deformable: "deformed_trials",
 //  "escapes_keeping_feature", "max_strain", "initial_wide_part", "min_wide_part", "soft_nodes",
 //  "soft_links"}.
-nlohmann::json to_json(const EscapeReport& report);
+nlohmann::json to_json(const TimedEscapeReport& run);
 
-// One trial as in the report's "results" list; `deformable` adds the deformable keys.
-nlohmann::json to_json(const TrialResult& trial, bool deformable);
+// One trial as in the report's "results" list, `wall_ms` its wall-clock time; `deformable` adds
+// the deformable keys.
+nlohmann::json to_json(const TrialResult& trial, bool deformable, double wall_ms);
 
 }  // namespace cagebench

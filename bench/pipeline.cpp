@@ -36,14 +36,15 @@ void features_stage(PipelineState& state, int repeat, json& result) {
   const FeatureOptions options = feature_options(state.scene);
   std::vector<double> tet_ms, necks_ms, skeleton_ms, forks_ms;
   for (int r = 0; r < std::max(1, repeat); ++r) {
-    FeatureAnalysis a = detect_features(state.mesh, options);
+    StageTimes times;
+    FeatureAnalysis a = detect_features(state.mesh, options, times.listener());
     if (a.necks) {
-      tet_ms.push_back(a.necks->timing.tetrahedralisation_ms);
-      necks_ms.push_back(a.necks->timing.distance_field_ms + a.necks->timing.filtration_ms);
+      tet_ms.push_back(times.ms(Stage::kTetrahedralisation));
+      necks_ms.push_back(times.ms(Stage::kDistanceField) + times.ms(Stage::kNeckSearch));
     }
     if (a.forks) {
-      skeleton_ms.push_back(a.forks->skeleton_ms);
-      forks_ms.push_back(a.forks->search_ms);
+      skeleton_ms.push_back(times.ms(Stage::kSkeleton));
+      forks_ms.push_back(times.ms(Stage::kForkSearch));
     }
     if (r == 0) state.features = std::move(a);
   }
@@ -242,7 +243,7 @@ void escape_stage(PipelineState& state, int, json& result) {
     EscapeOptions opt = options;
     opt.deformable = deformable;
     if (deformable) opt.trials = o.deformable_trials;
-    return to_json(run_escape_trials(set_up, opt));
+    return to_json(run_timed_escape_trials(set_up, opt));
   };
   e["rigid"] = run(setup, false);
   if (o.deformable_trials > 0) e["deformable"] = run(setup, true);

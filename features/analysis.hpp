@@ -27,7 +27,10 @@ struct FeatureAnalysis {
   std::optional<DoubleForkAnalysis> forks;  // set when double forks were searched
 };
 
-// Runs the searches FeatureOptions asks for on the closed surface `mesh` (metres).
-FeatureAnalysis detect_features(const SurfaceMesh& mesh, const FeatureOptions& options = {});
+// Runs the searches FeatureOptions asks for on the closed surface `mesh` (metres), reporting
+// their stages to `listener` (the fork search may be entered twice: the widest fork, then the
+// others).
+FeatureAnalysis detect_features(const SurfaceMesh& mesh, const FeatureOptions& options = {},
+                                const StageListener& listener = {});
 
 }  // namespace cagebench

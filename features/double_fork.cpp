@@ -5,7 +5,6 @@
 #include "cagebench/geometry/rooted_forest.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -210,21 +209,19 @@ DoubleFork to_double_fork(const Skeleton& s, const SkeletonFork& f) {
 
 DoubleForkAnalysis analyze_double_forks(const SurfaceMesh& mesh,
                                         const SkeletonOptions& skeleton_options,
-                                        const ForkSearchOptions& search_options) {
-  using Clock = std::chrono::steady_clock;
-  auto ms = [](Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
-  };
+                                        const ForkSearchOptions& search_options,
+                                        const StageListener& listener) {
   DoubleForkAnalysis out;
-  const auto t0 = Clock::now();
-  out.skeleton = skeletonize(mesh, skeleton_options, &out.skeleton_stats);
-  const auto t1 = Clock::now();
-  out.skeleton_forks = find_double_forks(out.skeleton, search_options, &out.search_stats);
-  const auto t2 = Clock::now();
+  {
+    const StageScope stage(listener, Stage::kSkeleton);
+    out.skeleton = skeletonize(mesh, skeleton_options, &out.skeleton_stats);
+  }
+  {
+    const StageScope stage(listener, Stage::kForkSearch);
+    out.skeleton_forks = find_double_forks(out.skeleton, search_options, &out.search_stats);
+  }
   for (const SkeletonFork& f : out.skeleton_forks)
     out.forks.push_back(to_double_fork(out.skeleton, f));
-  out.skeleton_ms = ms(t0, t1);
-  out.search_ms = ms(t1, t2);
   return out;
 }
 

@@ -8,6 +8,7 @@
 // form a double fork of diameter d' (Definition 12, strict inequalities) for every d' < d, provided
 // p and p' share a vertex. The search takes the ends among the skeleton's leaves.
 
+#include "cagebench/base/stage.hpp"
 #include "cagebench/features/skeleton.hpp"
 #include "cagebench/geometry/types.hpp"
 
@@ -51,21 +52,20 @@ std::vector<SkeletonFork> find_double_forks(const Skeleton& skeleton,
 // The fork as points: p, p_prime, d, epsilon and the central vertices' positions.
 DoubleFork to_double_fork(const Skeleton& skeleton, const SkeletonFork& fork);
 
-// The double fork analysis of an object: skeleton, then search, each timed.
+// The double fork analysis of an object: skeleton, then search.
 struct DoubleForkAnalysis {
   Skeleton skeleton;
   SkeletonStats skeleton_stats;
   ForkSearchStats search_stats;
   std::vector<SkeletonFork> skeleton_forks;
   std::vector<DoubleFork> forks;  // skeleton_forks as points, same order
-  double skeleton_ms = 0;
-  double search_ms = 0;
 };
 
-// Skeletonizes the closed surface and searches it for double forks. Throws InputError as
-// skeletonize() does.
+// Skeletonizes the closed surface and searches it for double forks, reporting the stages
+// kSkeleton and kForkSearch to `listener`. Throws InputError as skeletonize() does.
 DoubleForkAnalysis analyze_double_forks(const SurfaceMesh& mesh,
                                         const SkeletonOptions& skeleton_options = {},
-                                        const ForkSearchOptions& search_options = {});
+                                        const ForkSearchOptions& search_options = {},
+                                        const StageListener& listener = {});
 
 }  // namespace cagebench

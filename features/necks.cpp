@@ -12,19 +12,13 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <numeric>
+#include <optional>
 
 namespace cagebench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
 
 // Removes interior points where the path turns back (by more than a right angle), until none is
 // left: the climbs and the centring can leave such zig-zags.
@@ -195,10 +189,11 @@ SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
 }
 
 NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
-                      const NeckOptions& options, const SurfaceQueries* surface) {
+                      const NeckOptions& options, const SurfaceQueries* surface,
+                      const StageListener& listener) {
   if (distance.size() != mesh.vertices.size())
     throw std::invalid_argument("find_necks: one distance per tet-mesh vertex needed");
-  const auto start = Clock::now();
+  const StageScope stage(listener, Stage::kNeckSearch);
   NeckReport report;
   report.tet_vertices = mesh.vertices.size();
   report.tets = mesh.tets.size();
@@ -297,30 +292,29 @@ NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
     report.necks.push_back(f.neck);
     report.details.push_back(f.detail);
   }
-  report.timing.filtration_ms = elapsed_ms(start);
   return report;
 }
 
-NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options) {
+NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options,
+                      const StageListener& listener) {
   require_solid_surface(analyze_mesh(surface), "neck detection input");
   TetOptions tet = options.tet;
   if (tet.cell_size <= 0) tet.cell_size = default_cell_size(surface);
 
-  auto start = Clock::now();
-  const TetMesh mesh = tetrahedralize(surface, tet);
-  const double tet_ms = elapsed_ms(start);
+  const TetMesh mesh = [&] {
+    const StageScope stage(listener, Stage::kTetrahedralisation);
+    return tetrahedralize(surface, tet);
+  }();
 
-  start = Clock::now();
   // Distances to the tet mesh's own boundary (the paper's dO): 0 at its vertices, and a third of
   // the triangles of a typical input surface to search.
+  std::optional<StageScope> distance_stage(std::in_place, listener, Stage::kDistanceField);
   const SurfaceQueries distance_to_surface(boundary_surface(mesh));
   const std::vector<double> distance = distance_field(mesh, distance_to_surface);
-  const double distance_ms = elapsed_ms(start);
+  distance_stage.reset();
 
-  NeckReport report = find_necks(mesh, distance, options, &distance_to_surface);
+  NeckReport report = find_necks(mesh, distance, options, &distance_to_surface, listener);
   report.cell_size = tet.cell_size;
-  report.timing.tetrahedralisation_ms = tet_ms;
-  report.timing.distance_field_ms = distance_ms;
   return report;
 }
 

@@ -2,6 +2,7 @@
 // Neck detection (section VI-A, Algorithm 1): the superlevel filtration of the distance to the
 // surface over a tetrahedral mesh, read with 0-dimensional persistence.
 
+#include "cagebench/base/stage.hpp"
 #include "cagebench/features/distance_field.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
@@ -66,12 +67,6 @@ struct NeckDetail {
   int death_vertex = -1;
 };
 
-struct NeckTimings {
-  double tetrahedralisation_ms = 0;
-  double distance_field_ms = 0;
-  double filtration_ms = 0;  // filtration and paths
-};
-
 struct NeckReport {
   std::vector<Neck> necks;          // most cageable first: larger d, then larger d - epsilon
   std::vector<NeckDetail> details;  // details[i] belongs to necks[i]
@@ -83,7 +78,6 @@ struct NeckReport {
   double min_d = 0;                   // the threshold applied
   std::size_t persistence_pairs = 0;  // positive-persistence pairs of the filtration
   std::size_t candidates = 0;         // pairs passing the thresholds, before merging duplicates
-  NeckTimings timing;
 };
 
 // Finds the necks of the solid bounded by `surface` (closed, outward, not self-intersecting;
@@ -93,13 +87,16 @@ struct NeckReport {
 // spanning forest (a maximin path: its smallest vertex distance is the merge level); d is the
 // smaller distance of its ends and epsilon the certified minimum distance along the polyline.
 // Necks with d <= epsilon are dropped; of near-duplicates (merge points within epsilon of each
-// other and ends within d) the more cageable is kept.
-NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options = {});
+// other and ends within d) the more cageable is kept. Reports the stages kTetrahedralisation,
+// kDistanceField and kNeckSearch to `listener`.
+NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options = {},
+                      const StageListener& listener = {});
 
 // The same from a tetrahedral mesh and the distance of its vertices. With `surface`, the ends are
 // refined (options.refine_ends) and epsilon is certified along the segments; without it, d and
-// epsilon are the vertex values (birth and merge level). Timings of the filtration only.
+// epsilon are the vertex values (birth and merge level). Reports the stage kNeckSearch.
 NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
-                      const NeckOptions& options = {}, const SurfaceQueries* surface = nullptr);
+                      const NeckOptions& options = {}, const SurfaceQueries* surface = nullptr,
+                      const StageListener& listener = {});
 
 }  // namespace cagebench

@@ -16,7 +16,6 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -505,11 +504,8 @@ MassProperties whole_body(const Prepared& p) {
   return m;
 }
 
-using Clock = std::chrono::steady_clock;
-
 TrialResult rigid_trial(const Prepared& p, const EscapeSetup& s, const EscapeOptions& o,
                         std::uint64_t seed) {
-  const auto start = Clock::now();
   TrialResult r;
   r.seed = seed;
   std::mt19937_64 rng(seed);
@@ -560,13 +556,11 @@ TrialResult rigid_trial(const Prepared& p, const EscapeSetup& s, const EscapeOpt
   }
   world.removeRigidBody(&body);
   obstacles.remove(world);
-  r.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   return r;
 }
 
 TrialResult soft_trial(const Prepared& p, const EscapeSetup& s, const EscapeOptions& o,
                        std::uint64_t seed) {
-  const auto start = Clock::now();
   TrialResult r;
   r.seed = seed;
   std::mt19937_64 rng(seed);
@@ -717,7 +711,6 @@ TrialResult soft_trial(const Prepared& p, const EscapeSetup& s, const EscapeOpti
   delete body;
   for (auto& core : cores) world.removeRigidBody(core->body.get());
   obstacles.remove(world);
-  r.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   return r;
 }
 
@@ -732,7 +725,8 @@ std::uint64_t trial_seed(std::uint64_t seed, int index) {
   return splitmix64(splitmix64(seed) ^ (0xD1B54A32D192ED03ull * std::uint64_t(index + 1)));
 }
 
-EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& options) {
+EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& options,
+                               const StageListener& listener) {
   const Prepared p = prepare(setup, options);
   EscapeReport report;
   report.trials = options.trials;
@@ -750,6 +744,7 @@ EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& op
   report.min_wide_part = p.initial_wide_part;
   report.results.resize(options.trials);
   tbb::parallel_for(0, options.trials, [&](int i) {
+    const StageScope stage(listener, Stage::kEscapeTrial, std::size_t(i));
     report.results[i] = run_prepared(p, setup, options, trial_seed(options.seed, i));
   });
   for (const TrialResult& r : report.results) {
@@ -768,7 +763,6 @@ EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& op
     if (options.deformable && !p.wide_parts.empty())
       report.min_wide_part = std::min(report.min_wide_part, r.min_wide_part);
     report.sim_time += r.sim_time;
-    report.wall_time += r.wall_time;
   }
   return report;
 }

@@ -5,6 +5,7 @@
 // caging loop exceeds a threshold. Every trial is replayable from its own seed and bit-for-bit
 // deterministic: one Bullet world per trial, stepped single-threaded in a fixed order.
 
+#include "cagebench/base/stage.hpp"
 #include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
@@ -82,7 +83,6 @@ struct TrialResult {
   bool unstable = false;    // the simulation produced non-finite positions (trial discarded)
   double max_distance = 0;  // largest distance of the object from the loop
   double sim_time = 0;      // simulated seconds
-  double wall_time = 0;     // seconds (not part of the deterministic result)
   std::uint64_t steps = 0;
   // Deformable only:
   double max_strain = 0;               // largest relative change of a tet edge length
@@ -110,8 +110,8 @@ struct EscapeReport {
   int initial_overlap = 0;  // surface vertices inside a tool at the start (tools penetrate)
   double max_distance = 0;  // over all trials
   double max_strain = 0;    // over all trials
-  double sim_time = 0, wall_time = 0;  // summed over the trials
-  std::vector<TrialResult> results;    // in trial order
+  double sim_time = 0;      // simulated seconds, summed over the trials
+  std::vector<TrialResult> results;  // in trial order
   std::vector<std::uint64_t> escape_seeds;
 };
 
@@ -119,9 +119,11 @@ struct EscapeReport {
 std::uint64_t trial_seed(std::uint64_t seed, int index);
 
 // Runs options.trials trials in parallel (TBB; one Bullet world per trial), results in trial
-// order; identical inputs give identical reports except wall times. Throws InputError for an
+// order; identical inputs give identical reports. Reports each trial as the stage kEscapeTrial
+// with the trial's index to `listener` (from the threads running them). Throws InputError for an
 // empty object or tet mesh, a non-positive density, dt > 1/480 s, or a bad option.
-EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& options);
+EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& options,
+                               const StageListener& listener = {});
 
 // Runs the single trial whose seed is `seed` (as reported in TrialResult::seed).
 TrialResult run_escape_trial(const EscapeSetup& setup, const EscapeOptions& options,

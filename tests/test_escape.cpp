@@ -3,6 +3,7 @@
 // neck's wide parts kept; inner radius 0.06 (> R): an opened gripper the object falls out of.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
@@ -14,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -123,12 +125,38 @@ TEST(EscapeRigid, CagedDumbbellNeverEscapesAndReplaysBitForBit) {
   EXPECT_EQ(report.escapes, 0);
   EXPECT_LT(report.max_distance, 0.1);  // the ring stays on the bar
   for (const auto& r : report.results) EXPECT_NEAR(r.sim_time, 1.5, 1e-9);
-  // Same seed, same result: the whole run again (in parallel), and one trial replayed alone.
-  const EscapeReport again = run_escape_trials(setup, rigid_options());
-  for (int i = 0; i < report.trials; ++i) expect_same(report.results[i], again.results[i]);
+  // Same seed, same result: the whole run again (in parallel, each trial reported as a stage,
+  // begun and ended once), and one trial replayed alone.
+  std::vector<std::atomic<int>> begun(report.trials), ended(report.trials);
+  const EscapeReport again = run_escape_trials(
+      setup, rigid_options(), [&](Stage stage, StageEvent event, std::size_t index) {
+        EXPECT_EQ(stage, Stage::kEscapeTrial);
+        ASSERT_LT(index, begun.size());
+        ++(event == StageEvent::kBegin ? begun : ended)[index];
+      });
+  for (int i = 0; i < report.trials; ++i) {
+    expect_same(report.results[i], again.results[i]);
+    EXPECT_EQ(begun[i], 1);
+    EXPECT_EQ(ended[i], 1);
+  }
   expect_same(report.results[3], run_escape_trial(setup, rigid_options(), report.results[3].seed));
   EXPECT_EQ(report.results[3].seed, trial_seed(7, 3));
   EXPECT_NE(trial_seed(7, 3), trial_seed(8, 3));
+}
+
+TEST(EscapeRigid, TheBenchTimesEachTrialAndReportsItsOwnTimes) {
+  const EscapeSetup setup = fixture::dumbbell_in_ring(kDumbbell, 0.01, kCagingRadius);
+  EscapeOptions options = rigid_options();
+  options.trials = 3;
+  const TimedEscapeReport run = run_timed_escape_trials(setup, options);
+  ASSERT_EQ(run.trial_ms.size(), 3u);
+  for (double ms : run.trial_ms) EXPECT_GT(ms, 0);
+  const nlohmann::json j = to_json(run);
+  EXPECT_DOUBLE_EQ(j.at("wall_ms").get<double>(), run.wall_ms());
+  EXPECT_DOUBLE_EQ(j.at("trial_ms").get<double>(), run.wall_ms() / 3);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_DOUBLE_EQ(j.at("results").at(i).at("wall_ms").get<double>(), run.trial_ms[i]);
+  EXPECT_NEAR(run.sim_to_wall(), 1000 * run.report.sim_time / run.wall_ms(), 1e-12);
 }
 
 TEST(EscapeRigid, OpenedRingLetsTheDumbbellEscapeInMostTrials) {

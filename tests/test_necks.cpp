@@ -297,7 +297,21 @@ TEST(Necks, DumbbellHasOneNeckAcrossItsBar) {
   const double R = dumbbell.params.at("R"), r = dumbbell.params.at("r");
   ASSERT_EQ(R, 0.05);
   ASSERT_EQ(r, 0.015);
-  const NeckReport report = find_necks(dumbbell.mesh);
+  std::vector<std::pair<Stage, StageEvent>> events;
+  const NeckReport report =
+      find_necks(dumbbell.mesh, {}, [&](Stage stage, StageEvent event, std::size_t index) {
+        EXPECT_EQ(index, 0u);
+        events.emplace_back(stage, event);
+      });
+  // The stages are reported in the order they run, each left before the next begins.
+  const std::vector<std::pair<Stage, StageEvent>> expected{
+      {Stage::kTetrahedralisation, StageEvent::kBegin},
+      {Stage::kTetrahedralisation, StageEvent::kEnd},
+      {Stage::kDistanceField, StageEvent::kBegin},
+      {Stage::kDistanceField, StageEvent::kEnd},
+      {Stage::kNeckSearch, StageEvent::kBegin},
+      {Stage::kNeckSearch, StageEvent::kEnd}};
+  EXPECT_EQ(events, expected);
   ASSERT_EQ(report.necks.size(), 1u);
   const Neck& neck = report.necks[0];
   EXPECT_NEAR(neck.d, R, 0.05 * R);

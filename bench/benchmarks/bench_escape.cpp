@@ -76,9 +76,11 @@ void run(benchmark::State& state, const std::string& name, bool deformable, bool
   std::vector<double> ratios;
   int escapes = 0, trials = 0, deformed = 0, overlap = 0;
   for (auto _ : state) {
-    const cagebench::EscapeReport report = cagebench::run_escape_trials(setup, options);
-    for (const auto& r : report.results)
-      if (r.wall_time > 0) ratios.push_back(r.sim_time / r.wall_time);
+    const cagebench::TimedEscapeReport run = cagebench::run_timed_escape_trials(setup, options);
+    const cagebench::EscapeReport& report = run.report;
+    for (std::size_t i = 0; i < report.results.size(); ++i)
+      if (run.trial_ms[i] > 0)
+        ratios.push_back(1000 * report.results[i].sim_time / run.trial_ms[i]);
     escapes += report.escapes;
     deformed += report.deformed_trials;
     trials += report.trials;
