@@ -5,21 +5,27 @@ list(FILTER CAGEBENCH_APP_SOURCES EXCLUDE REGEX "/(cmd_[a-z_]+|main)\\.cpp$")
 file(GLOB CAGEBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_library(cagebench_app STATIC ${CAGEBENCH_APP_SOURCES})
 target_link_libraries(cagebench_app PUBLIC cagebench_core cagebench_robots cagebench_sim
-  cagebench_render nlohmann_json::nlohmann_json CLI11::CLI11
+  cagebench_render nlohmann_json::nlohmann_json
   PRIVATE cagebench_warnings TBB::tbb)
 set_source_files_properties(versions.cpp PROPERTIES
   COMPILE_DEFINITIONS CAGEBENCH_VERSION="${PROJECT_VERSION}")
-# The headers almost every file of the program includes, parsed once (the CLI, the JSON library,
-# Eigen); the executable and the benchmarks reuse the same precompiled header.
-target_precompile_headers(cagebench_app PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
-  <Eigen/Geometry> <functional> <map> <memory> <optional> <string> <vector>)
+# The headers almost every file of the program includes, parsed once (the JSON library, Eigen);
+# the executable and the benchmarks reuse the same precompiled header. The command-line library
+# is not among them: each file including it compiles its validators' initialisation (some
+# seconds of code generation), so only the executable's files include it.
+target_precompile_headers(cagebench_app PRIVATE <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry>
+  <functional> <map> <memory> <optional> <string> <vector>)
 
+# The subcommands are compiled in batches (a unity build: each command file keeps its own
+# namespace), so that the command-line and JSON templates they share are compiled a few times,
+# not once per command.
 add_executable(cagebench main.cpp ${CAGEBENCH_CLI_SOURCES})
 target_link_libraries(cagebench PRIVATE cagebench_app cagebench_warnings cagebench_pch_compatible
-  TBB::tbb)
+  CLI11::CLI11 TBB::tbb)
 target_compile_definitions(cagebench PRIVATE CAGEBENCH_VERSION="${PROJECT_VERSION}"
   CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(cagebench REUSE_FROM cagebench_app)
+set_target_properties(cagebench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 set_target_properties(cagebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS cagebench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -24,7 +24,7 @@
 #include <iostream>
 #include <optional>
 
-namespace cagebench::cli {
+namespace cagebench::cli::escape_command {
 namespace {
 
 // Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
@@ -369,4 +369,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::escape_command

@@ -13,7 +13,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::forks_command {
 namespace {
 
 nlohmann::json skeleton_json(const Skeleton& s, const SkeletonStats& stats) {
@@ -134,4 +134,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::forks_command

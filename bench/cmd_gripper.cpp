@@ -13,7 +13,7 @@
 #include <optional>
 #include <sstream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::gripper_command {
 namespace {
 
 std::string point_text(const Vec3& p) {
@@ -102,4 +102,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::gripper_command

@@ -8,7 +8,7 @@
 
 #include <iostream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::info_command {
 namespace {
 
 nlohmann::json box_json(const Box& b) {
@@ -126,4 +126,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::info_command

@@ -14,7 +14,7 @@
 
 #include <iostream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::loops_command {
 namespace {
 
 nlohmann::json loop_entry(const FeatureLoop& f, std::size_t feature_index, double ms) {
@@ -145,4 +145,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::loops_command

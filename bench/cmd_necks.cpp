@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <iostream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::necks_command {
 namespace {
 
 nlohmann::json report_json(const std::string& name, const ObjectInput& input,
@@ -131,4 +131,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::necks_command

@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <iostream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::object_command {
 namespace {
 
 // Parses "key=value" into the map; throws InputError for anything else.
@@ -137,4 +137,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::object_command

@@ -18,7 +18,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::render_command {
 namespace {
 
 // How many entries a file holds: 1 when it is the value itself, else the length of its list.
@@ -200,4 +200,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::render_command

@@ -9,7 +9,7 @@
 
 #include <iostream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::suite_command {
 namespace {
 
 const CommandRegistration registration{Command{
@@ -64,4 +64,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::suite_command

@@ -18,7 +18,7 @@
 #include <regex>
 #include <sstream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::synth_command {
 namespace {
 
 std::string vec_text(const Vec3& p) {
@@ -122,4 +122,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::synth_command

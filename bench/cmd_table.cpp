@@ -7,7 +7,7 @@
 
 #include <iostream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::table_command {
 namespace {
 
 const CommandRegistration registration{Command{
@@ -41,4 +41,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::table_command

@@ -14,7 +14,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace cagebench::cli {
+namespace cagebench::cli::verify_command {
 namespace {
 
 std::string point_text(const Vec3& p) {
@@ -137,4 +137,4 @@ const CommandRegistration registration{Command{
     }}};
 
 }  // namespace
-}  // namespace cagebench::cli
+}  // namespace cagebench::cli::verify_command

@@ -17,11 +17,16 @@ set(test_suite_LIBS cagebench_base)
 # that the reference is computed once and not once per test.
 set(one_process_tests test_suite test_certificate test_forks)
 
+# The tests' own code (assertions, fixtures, small oracles) is compiled with light optimisation:
+# the code under test is the libraries', built as the build type says.
+add_library(cagebench_test_options INTERFACE)
+target_compile_options(cagebench_test_options INTERFACE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+
 # GoogleTest, GoogleMock, the JSON library and Eigen, parsed once for every test.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/precompiled.cpp "")
 add_library(cagebench_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled.cpp)
 target_link_libraries(cagebench_test_pch PRIVATE cagebench_geometry cagebench_warnings
-  cagebench_pch_compatible GTest::gtest GTest::gmock)
+  cagebench_test_options cagebench_pch_compatible GTest::gtest GTest::gmock)
 target_precompile_headers(cagebench_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h>
   <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry> <filesystem> <functional> <map> <memory>
   <optional> <string> <vector>)
@@ -34,7 +39,7 @@ foreach(src ${CAGEBENCH_TESTS})
   endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${${name}_LIBS} cagebench_warnings
-    cagebench_pch_compatible GTest::gtest_main GTest::gmock)
+    cagebench_test_options cagebench_pch_compatible GTest::gtest_main GTest::gmock)
   target_precompile_headers(${name} REUSE_FROM cagebench_test_pch)
   target_compile_definitions(${name} PRIVATE CAGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAGEBENCH_BINARY="$<TARGET_FILE:cagebench>")
