@@ -167,10 +167,9 @@ BENCHMARK(BM_BearFiltrationAndPaths)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
-// Neck detection as find_necks does it after tetrahedralisation: the AABB tree, the distance
-// field, the filtration and the paths (target: 25 ms median).
-void BM_BearNeckDetection(benchmark::State& state) {
-  const Meshed& m = paper_size_bear();
+// Neck detection as find_necks does it after tetrahedralisation: the surface queries, the
+// distance field, the filtration and the paths.
+void neck_detection(benchmark::State& state, const Meshed& m) {
   std::size_t necks = 0;
   for (auto _ : state) {
     const SurfaceQueries surface(boundary_surface(m.mesh));
@@ -179,6 +178,11 @@ void BM_BearNeckDetection(benchmark::State& state) {
   }
   counters(state, m);
   state.counters["necks"] = static_cast<double>(necks);
+}
+
+// Target: 25 ms median.
+void BM_BearNeckDetection(benchmark::State& state) {
+  neck_detection(state, paper_size_bear());
 }
 BENCHMARK(BM_BearNeckDetection)
     ->Unit(benchmark::kMillisecond)
@@ -213,15 +217,7 @@ BENCHMARK(BM_LargeBearFiltrationAndPaths)
 
 // Neck detection after tetrahedralisation on about 1M tet vertices (target: 5 s).
 void BM_LargeBearNeckDetection(benchmark::State& state) {
-  const Meshed& m = large_bear();
-  std::size_t necks = 0;
-  for (auto _ : state) {
-    const SurfaceQueries surface(boundary_surface(m.mesh));
-    const std::vector<double> distance = distance_field(m.mesh, surface);
-    necks = find_necks(m.mesh, distance, {}, &surface).necks.size();
-  }
-  counters(state, m);
-  state.counters["necks"] = static_cast<double>(necks);
+  neck_detection(state, large_bear());
 }
 BENCHMARK(BM_LargeBearNeckDetection)
     ->Unit(benchmark::kMillisecond)
