@@ -12,8 +12,44 @@ std::string short_name(FeatureKind kind) {
   return kind == FeatureKind::kNeck ? "neck" : "fork";
 }
 
+const std::vector<std::string>& feature_kind_names() {
+  static const std::vector<std::string> names{to_string(FeatureKind::kNeck),
+                                              to_string(FeatureKind::kDoubleFork)};
+  return names;
+}
+
+FeatureKind feature_kind_from_string(const std::string& name) {
+  for (FeatureKind kind : {FeatureKind::kNeck, FeatureKind::kDoubleFork})
+    if (name == to_string(kind)) return kind;
+  throw InputError("feature kind must be neck or double fork, not " + name);
+}
+
+const std::vector<std::string>& feature_kind_short_names() {
+  static const std::vector<std::string> names{short_name(FeatureKind::kNeck),
+                                              short_name(FeatureKind::kDoubleFork)};
+  return names;
+}
+
+FeatureKind feature_kind_from_short_name(const std::string& name) {
+  for (FeatureKind kind : {FeatureKind::kNeck, FeatureKind::kDoubleFork})
+    if (name == short_name(kind)) return kind;
+  throw InputError("loop kind must be neck or fork, not " + name);
+}
+
 std::string to_string(Verdict verdict) {
   return verdict == Verdict::kCaged ? "caged" : "undecided";
+}
+
+const std::vector<std::string>& verdict_names() {
+  static const std::vector<std::string> names{to_string(Verdict::kCaged),
+                                              to_string(Verdict::kUndecided)};
+  return names;
+}
+
+Verdict verdict_from_string(const std::string& name) {
+  for (Verdict verdict : {Verdict::kCaged, Verdict::kUndecided})
+    if (name == to_string(verdict)) return verdict;
+  throw InputError("verdict must be caged or undecided, not " + name);
 }
 
 std::string to_string(const Theorem& theorem) {
@@ -38,6 +74,39 @@ std::string to_string(const Theorem& theorem) {
   if (theorem.corollary_1) name += " with Corollary 1";
   if (theorem.gap_reach) name += " (gap reach)";
   return name;
+}
+
+Theorem theorem_from_string(const std::string& name) {
+  Theorem theorem;
+  if (name.empty()) return theorem;
+  const auto bad = [&name] {
+    return InputError(
+        "theorem must be named as a certificate names it (e.g. \"Theorem 2 (reach)\"), not \"" +
+        name + "\"");
+  };
+  // The kind's name (none is the start of another), then the qualifiers in to_string's order.
+  std::string rest;
+  for (TheoremKind kind : {TheoremKind::kTheorem1, TheoremKind::kTheorem2,
+                           TheoremKind::kProposition2, TheoremKind::kCorollary1}) {
+    Theorem plain;
+    plain.kind = kind;
+    const std::string kind_name = to_string(plain);
+    if (name.compare(0, kind_name.size(), kind_name) == 0) {
+      theorem.kind = kind;
+      rest = name.substr(kind_name.size());
+    }
+  }
+  if (theorem.kind == TheoremKind::kNone) throw bad();
+  const auto take = [&rest](const std::string& qualifier) {
+    if (rest.compare(0, qualifier.size(), qualifier) != 0) return false;
+    rest.erase(0, qualifier.size());
+    return true;
+  };
+  theorem.reach = take(" (reach)");
+  theorem.corollary_1 = take(" with Corollary 1");
+  theorem.gap_reach = take(" (gap reach)");
+  if (!rest.empty()) throw bad();
+  return theorem;
 }
 
 std::string to_string(FeaturePath path) {

@@ -17,12 +17,34 @@ std::string to_string(FeatureKind kind);
 // "neck" or "fork": a surface loop's kind in the loops reports.
 std::string short_name(FeatureKind kind);
 
+// The names feature_kind_from_string accepts: "neck", "double fork".
+const std::vector<std::string>& feature_kind_names();
+
+// The kind named `name` (as to_string prints it); InputError for any other name.
+FeatureKind feature_kind_from_string(const std::string& name);
+
+// The names feature_kind_from_short_name accepts: "neck", "fork".
+const std::vector<std::string>& feature_kind_short_names();
+
+// The kind named `name` (as short_name prints it); InputError for any other name.
+FeatureKind feature_kind_from_short_name(const std::string& name);
+
 // "caged" or "undecided".
 std::string to_string(Verdict verdict);
+
+// The names verdict_from_string accepts: "caged", "undecided".
+const std::vector<std::string>& verdict_names();
+
+// The verdict named `name` (as to_string prints it); InputError for any other name.
+Verdict verdict_from_string(const std::string& name);
 
 // The theorem with its qualifiers, e.g. "Theorem 2", "Theorem 2 (reach) with Corollary 1 (gap
 // reach)", "Proposition 2 (gap reach)"; "" for TheoremKind::kNone.
 std::string to_string(const Theorem& theorem);
+
+// The theorem `name` names, with its qualifiers (as to_string prints it; "" is TheoremKind::kNone);
+// InputError for any other text.
+Theorem theorem_from_string(const std::string& name);
 
 // "p" or "p_prime".
 std::string to_string(FeaturePath path);

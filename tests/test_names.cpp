@@ -65,5 +65,39 @@ TEST(Names, SynthesisMethodsRoundTripAndABadNameIsAnInputError) {
   EXPECT_THROW(synthesis_method_from_string(""), InputError);
 }
 
+TEST(Names, KindsVerdictsAndTheoremsReadBackFromTheirNames) {
+  for (FeatureKind kind : {FeatureKind::kNeck, FeatureKind::kDoubleFork}) {
+    EXPECT_EQ(feature_kind_from_string(to_string(kind)), kind);
+    EXPECT_EQ(feature_kind_from_short_name(short_name(kind)), kind);
+  }
+  EXPECT_EQ(feature_kind_names(), (std::vector<std::string>{"neck", "double fork"}));
+  EXPECT_EQ(feature_kind_short_names(), (std::vector<std::string>{"neck", "fork"}));
+  for (Verdict verdict : {Verdict::kCaged, Verdict::kUndecided})
+    EXPECT_EQ(verdict_from_string(to_string(verdict)), verdict);
+  EXPECT_EQ(verdict_names(), (std::vector<std::string>{"caged", "undecided"}));
+  EXPECT_EQ(theorem_from_string(""), theorem(TheoremKind::kNone));
+  for (TheoremKind kind : {TheoremKind::kTheorem1, TheoremKind::kTheorem2,
+                           TheoremKind::kProposition2, TheoremKind::kCorollary1})
+    for (int flags = 0; flags < 8; ++flags) {
+      const Theorem t = theorem(kind, (flags & 1) != 0, (flags & 2) != 0, (flags & 4) != 0);
+      EXPECT_EQ(theorem_from_string(to_string(t)), t) << to_string(t);
+    }
+}
+
+TEST(Names, ABadKindVerdictOrTheoremNameIsAnInputError) {
+  EXPECT_THROW(feature_kind_from_string("fork"), InputError);
+  EXPECT_THROW(feature_kind_from_short_name("double fork"), InputError);
+  EXPECT_THROW(verdict_from_string("Caged"), InputError);
+  for (const char* name : {"Theorem 3", "theorem 2", "Theorem 2 ", "Theorem 2 (gap reach) (reach)",
+                           "(reach)", "Proposition 2 with Corollary 1 with Corollary 1"})
+    EXPECT_THROW(theorem_from_string(name), InputError) << name;
+  try {
+    verdict_from_string("maybe");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "verdict must be caged or undecided, not maybe");
+  }
+}
+
 }  // namespace
 }  // namespace cagebench
