@@ -88,7 +88,10 @@ JsonField select(const JsonField& root, const std::string& list_key, const std::
 }  // namespace
 
 Neck neck_from_json(const json& root, const std::string& file, std::size_t index) {
-  const JsonField j = select(JsonField(root, file), "necks", "path", index);
+  return neck_from_json(select(JsonField(root, file), "necks", "path", index));
+}
+
+Neck neck_from_json(const JsonField& j) {
   j.require_object();
   Neck neck;
   neck.path = read_polyline(j.member("path"), 2);
@@ -100,7 +103,10 @@ Neck neck_from_json(const json& root, const std::string& file, std::size_t index
 }
 
 DoubleFork fork_from_json(const json& root, const std::string& file, std::size_t index) {
-  const JsonField j = select(JsonField(root, file), "forks", "p", index);
+  return fork_from_json(select(JsonField(root, file), "forks", "p", index));
+}
+
+DoubleFork fork_from_json(const JsonField& j) {
   j.require_object();
   DoubleFork fork;
   fork.p = read_polyline(j.member("p"), 2);
@@ -122,17 +128,21 @@ Loop loop_from_json(const json& root, const std::string& file, std::size_t index
     j = select(top, "loops", "tools", index);
     if (j->has("loop")) j = j->member("loop");
   }
-  j->require_object();
+  return loop_from_json(*j);
+}
+
+Loop loop_from_json(const JsonField& j) {
+  j.require_object();
   Loop loop;
-  if (const auto tools = j->optional_member("tools")) {
+  if (const auto tools = j.optional_member("tools")) {
     for (const JsonField& tool : tools->elements(true))
       loop.tools.push_back(read_polyline(tool, 1));
-  } else if (const auto points_field = j->optional_member("points")) {
+  } else if (const auto points_field = j.optional_member("points")) {
     Polyline points = read_polyline(*points_field, 3);
     if ((points.front() - points.back()).norm() > 0) points.push_back(points.front());
     loop.tools.push_back(std::move(points));
   } else {
-    j->fail("expected \"tools\" or \"points\"");
+    j.fail("expected \"tools\" or \"points\"");
   }
   return loop;
 }

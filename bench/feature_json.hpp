@@ -2,6 +2,7 @@
 // JSON forms of the values that commands print and read back: necks, double forks, loops.
 // Points are [x, y, z] arrays in metres.
 
+#include "cagebench/base/json_read.hpp"
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
@@ -35,6 +36,12 @@ nlohmann::json to_json(const Loop& loop);
 Neck neck_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
 DoubleFork fork_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
 Loop loop_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
+
+// The same readers for a field that is the object itself (a neck, a double fork, a loop with
+// "tools" or "points"), e.g. an entry of a scene result; errors name the field's path.
+Neck neck_from_json(const JsonField& field);
+DoubleFork fork_from_json(const JsonField& field);
+Loop loop_from_json(const JsonField& field);
 
 // Every number of the certificate (keys documented in docs/cli.md, section verify).
 nlohmann::json to_json(const Certificate& certificate);
