@@ -1,0 +1,359 @@
+#include "cagebench/bench/stage_results.hpp"
+
+#include "cagebench/base/error.hpp"
+#include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/names.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <limits>
+
+namespace cagebench::cli {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::int64_t kLargestInteger = std::numeric_limits<std::int64_t>::max();
+
+// A non-negative integer: a count, an index or a seed.
+std::size_t read_count(const JsonField& field) {
+  return static_cast<std::size_t>(field.integer_in(0, kLargestInteger));
+}
+
+std::uint64_t read_seed(const JsonField& field) {
+  return static_cast<std::uint64_t>(field.integer_in(0, kLargestInteger));
+}
+
+int read_int(const JsonField& field) {
+  return static_cast<int>(
+      field.integer_in(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+}
+
+SynthesisMethod read_method(const JsonField& field) {
+  return synthesis_method_from_string(field.one_of(synthesis_method_names()));
+}
+
+Theorem read_theorem(const JsonField& field) {
+  const std::string name = field.string();
+  try {
+    return theorem_from_string(name);
+  } catch (const InputError& e) {
+    field.fail(e.what());
+  }
+}
+
+// "none" stands for no feature.
+constexpr const char* kNoFeature = "none";
+
+// The synthesis stage's "candidates_from": the features stage's candidates, or detected anew.
+constexpr const char* kCandidatesFromFeatures = "features stage";
+constexpr const char* kCandidatesDetected = "detected";
+
+// An array of the JSON of each item.
+template <class T>
+json json_array(const std::vector<T>& items) {
+  json a = json::array();
+  for (const T& item : items) a.push_back(to_json(item));
+  return a;
+}
+
+// The items read from each element of an array.
+template <class Read>
+auto read_array(const JsonField& field, Read read) {
+  std::vector<decltype(read(field))> items;
+  for (const JsonField& element : field.elements()) items.push_back(read(element));
+  return items;
+}
+
+std::optional<EscapeTrialsResult> optional_trials(const JsonField& field, const char* key) {
+  if (const auto trials = field.optional_member(key)) return escape_trials_from_json(*trials);
+  return std::nullopt;
+}
+
+}  // namespace
+
+CertificateSummary certificate_summary(const Certificate& c) {
+  return {c.verdict, c.theorem, c.gap, c.gap_reach, c.epsilon};
+}
+
+json to_json(const CertificateSummary& c) {
+  return {{"verdict", to_string(c.verdict)},
+          {"theorem", to_string(c.theorem)},
+          {"gap", c.gap},
+          {"gap_reach", c.gap_reach},
+          {"epsilon", c.epsilon}};
+}
+
+CertificateSummary certificate_summary_from_json(const JsonField& f) {
+  CertificateSummary c;
+  c.verdict = verdict_from_string(f.member("verdict").one_of(verdict_names()));
+  c.theorem = read_theorem(f.member("theorem"));
+  c.gap = f.member("gap").number();
+  c.gap_reach = f.member("gap_reach").number();
+  c.epsilon = f.member("epsilon").number();
+  return c;
+}
+
+json to_json(const FeaturesStageResult& f) {
+  json j = {{"surface_vertices", f.surface_vertices}, {"surface_faces", f.surface_faces}};
+  json timing = json::object();
+  if (f.necks) {
+    j["necks"] = json_array(f.necks->necks);
+    j["tet_vertices"] = f.necks->tet_vertices;
+    j["min_d"] = f.necks->min_d;
+    timing["tetrahedralisation"] = f.necks->tetrahedralisation_ms;
+    timing["necks"] = f.necks->necks_ms;
+  }
+  if (f.forks) {
+    j["forks"] = json_array(f.forks->forks);
+    j["skeleton_vertices"] = f.forks->skeleton_vertices;
+    timing["skeleton"] = f.forks->skeleton_ms;
+    timing["forks"] = f.forks->forks_ms;
+  }
+  j["timing_ms"] = timing;
+  return j;
+}
+
+FeaturesStageResult features_stage_from_json(const JsonField& f) {
+  FeaturesStageResult r;
+  r.surface_vertices = read_count(f.member("surface_vertices"));
+  r.surface_faces = read_count(f.member("surface_faces"));
+  const JsonField timing = f.member("timing_ms");
+  if (const auto necks = f.optional_member("necks")) {
+    NeckStageResult n;
+    n.necks = read_array(*necks, [](const JsonField& e) { return neck_from_json(e); });
+    n.tet_vertices = read_count(f.member("tet_vertices"));
+    n.min_d = f.member("min_d").number();
+    n.tetrahedralisation_ms = timing.member("tetrahedralisation").number();
+    n.necks_ms = timing.member("necks").number();
+    r.necks = std::move(n);
+  }
+  if (const auto forks = f.optional_member("forks")) {
+    ForkStageResult d;
+    d.forks = read_array(*forks, [](const JsonField& e) { return fork_from_json(e); });
+    d.skeleton_vertices = read_count(f.member("skeleton_vertices"));
+    d.skeleton_ms = timing.member("skeleton").number();
+    d.forks_ms = timing.member("forks").number();
+    r.forks = std::move(d);
+  }
+  return r;
+}
+
+json to_json(const LoopStageEntry& e) {
+  json j = {{"kind", short_name(e.kind)}, {"feature_index", e.feature_index},
+            {"found", e.found},           {"length", e.length},
+            {"candidates", e.candidates}, {"certificate", to_json(e.certificate)},
+            {"timing_ms", e.timing_ms}};
+  if (!e.found) j["reason"] = e.reason;
+  if (e.loop) j["loop"] = to_json(*e.loop);
+  return j;
+}
+
+LoopStageEntry loop_stage_entry_from_json(const JsonField& f) {
+  LoopStageEntry e;
+  e.kind = feature_kind_from_short_name(f.member("kind").one_of(feature_kind_short_names()));
+  e.feature_index = read_count(f.member("feature_index"));
+  e.found = f.member("found").boolean();
+  e.length = f.member("length").number();
+  e.candidates = read_count(f.member("candidates"));
+  e.certificate = certificate_summary_from_json(f.member("certificate"));
+  e.timing_ms = f.member("timing_ms").number();
+  if (!e.found) e.reason = f.member("reason").string();
+  if (const auto loop = f.optional_member("loop")) e.loop = loop_from_json(*loop);
+  return e;
+}
+
+json to_json(const LoopsStageResult& r) {
+  return {{"loops", json_array(r.loops)}};
+}
+
+LoopsStageResult loops_stage_from_json(const JsonField& f) {
+  return {read_array(f.member("loops"), loop_stage_entry_from_json)};
+}
+
+json to_json(const SynthesisSeedResult& s) {
+  json j = {
+      {"seed", s.seed}, {"caged", s.caged}, {"attempts", s.attempts}, {"timing_ms", s.timing_ms}};
+  if (s.caged) j["theorem"] = to_string(s.theorem);
+  return j;
+}
+
+SynthesisSeedResult synthesis_seed_from_json(const JsonField& f) {
+  SynthesisSeedResult s;
+  s.seed = read_seed(f.member("seed"));
+  s.caged = f.member("caged").boolean();
+  s.attempts = read_count(f.member("attempts"));
+  s.timing_ms = f.member("timing_ms").number();
+  if (s.caged) s.theorem = read_theorem(f.member("theorem"));
+  return s;
+}
+
+json to_json(const SynthesisMethodResult& m) {
+  json j = {{"method", to_string(m.method)},
+            {"hands", m.hands},
+            {"candidates", m.candidates},
+            {"seeds", json_array(m.seeds)},
+            {"caged_seeds", m.caged_seeds},
+            {"success_rate", m.success_rate},
+            {"attempts", m.attempts},
+            {"time_per_cage_ms", m.time_per_cage_ms ? json(*m.time_per_cage_ms) : json()},
+            {"feature", m.feature ? to_string(*m.feature) : kNoFeature},
+            {"seed", m.seed},
+            {"caged", m.caged}};
+  if (m.certificate) j["certificate"] = to_json(*m.certificate);
+  if (m.penetration_mm) j["penetration_mm"] = *m.penetration_mm;
+  return j;
+}
+
+SynthesisMethodResult synthesis_method_from_json(const JsonField& f) {
+  SynthesisMethodResult m;
+  m.method = read_method(f.member("method"));
+  m.hands = read_int(f.member("hands"));
+  m.candidates = read_count(f.member("candidates"));
+  m.seeds = read_array(f.member("seeds"), synthesis_seed_from_json);
+  m.caged_seeds = read_int(f.member("caged_seeds"));
+  m.success_rate = f.member("success_rate").number();
+  m.attempts = f.member("attempts").integer();
+  const JsonField time_per_cage = f.member("time_per_cage_ms");
+  if (!time_per_cage.value().is_null()) m.time_per_cage_ms = time_per_cage.number();
+  std::vector<std::string> features = feature_kind_names();
+  features.push_back(kNoFeature);
+  const std::string feature = f.member("feature").one_of(features);
+  if (feature != kNoFeature) m.feature = feature_kind_from_string(feature);
+  m.seed = read_seed(f.member("seed"));
+  m.caged = f.member("caged").boolean();
+  if (m.caged) {
+    m.certificate = certificate_summary_from_json(f.member("certificate"));
+    m.penetration_mm = f.member("penetration_mm").number();
+  }
+  return m;
+}
+
+json to_json(const SynthesisStageResult& r) {
+  return {{"methods", json_array(r.methods)},
+          {"candidates_from",
+           r.candidates_from_features ? kCandidatesFromFeatures : kCandidatesDetected},
+          {"timing_ms", {{"candidates", r.candidates_ms}}}};
+}
+
+SynthesisStageResult synthesis_stage_from_json(const JsonField& f) {
+  SynthesisStageResult r;
+  r.methods = read_array(f.member("methods"), synthesis_method_from_json);
+  r.candidates_from_features =
+      f.member("candidates_from").one_of({kCandidatesFromFeatures, kCandidatesDetected}) ==
+      kCandidatesFromFeatures;
+  r.candidates_ms = f.member("timing_ms").member("candidates").number();
+  return r;
+}
+
+json to_json(const EscapeTrialsResult& t) {
+  json j = {{"trials", t.trials},
+            {"escapes", t.escapes},
+            {"deformable", t.deformable},
+            {"trial_ms", t.trial_ms}};
+  if (t.deformable) {
+    j["deformed_trials"] = t.deformed_trials;
+    j["max_strain"] = t.max_strain;
+  }
+  return j;
+}
+
+EscapeTrialsResult escape_trials_from_json(const JsonField& f) {
+  EscapeTrialsResult t;
+  t.trials = read_int(f.member("trials"));
+  t.escapes = read_int(f.member("escapes"));
+  t.deformable = f.member("deformable").boolean();
+  t.trial_ms = f.member("trial_ms").number();
+  if (t.deformable) {
+    t.deformed_trials = read_int(f.member("deformed_trials"));
+    t.max_strain = f.member("max_strain").number();
+  }
+  return t;
+}
+
+json to_json(const EscapeStageResult& e) {
+  json j = {{"method", to_string(e.method)},
+            {"seed", e.seed},
+            {"configuration", e.configuration},
+            {"tet_vertices", e.tet_vertices},
+            {"cell_size", e.cell_size},
+            {"timing_ms", {{"tetrahedralisation", e.tetrahedralisation_ms}}}};
+  if (e.rigid) j["rigid"] = to_json(*e.rigid);
+  if (e.deformable) j["deformable"] = to_json(*e.deformable);
+  if (e.control_rigid) j["control_rigid"] = to_json(*e.control_rigid);
+  if (e.control_deformable) j["control_deformable"] = to_json(*e.control_deformable);
+  return j;
+}
+
+EscapeStageResult escape_stage_from_json(const JsonField& f) {
+  EscapeStageResult e;
+  e.method = read_method(f.member("method"));
+  e.seed = read_seed(f.member("seed"));
+  e.configuration = f.member("configuration").string();
+  e.tet_vertices = read_count(f.member("tet_vertices"));
+  e.cell_size = f.member("cell_size").number();
+  e.tetrahedralisation_ms = f.member("timing_ms").member("tetrahedralisation").number();
+  e.rigid = optional_trials(f, "rigid");
+  e.deformable = optional_trials(f, "deformable");
+  e.control_rigid = optional_trials(f, "control_rigid");
+  e.control_deformable = optional_trials(f, "control_deformable");
+  return e;
+}
+
+json to_json(const ImagesStageResult& r) {
+  return {{"file", r.file}, {"grippers", r.grippers}};
+}
+
+ImagesStageResult images_stage_from_json(const JsonField& f) {
+  return {f.member("file").string(), f.member("grippers").boolean()};
+}
+
+json to_json(const SceneResult& s) {
+  json j = {{"scene", s.scene}, {"index", s.index}, {"file", s.file},
+            {"suite", s.suite}, {"seed", s.seed},   {"complete", s.complete}};
+  if (s.error) j["error"] = *s.error;
+  if (s.features) j["features"] = to_json(*s.features);
+  if (s.loops) j["loops"] = to_json(*s.loops);
+  if (s.synthesis) j["synthesis"] = to_json(*s.synthesis);
+  if (s.escape) j["escape"] = to_json(*s.escape);
+  if (s.images) j["images"] = to_json(*s.images);
+  return j;
+}
+
+SceneResult scene_result_from_json(const JsonField& f) {
+  SceneResult s;
+  s.scene = f.member("scene").string();
+  s.index = read_count(f.member("index"));
+  s.file = f.member("file").string();
+  s.suite = f.member("suite").string();
+  s.seed = read_seed(f.member("seed"));
+  s.complete = f.member("complete").boolean();
+  if (const auto error = f.optional_member("error")) s.error = error->string();
+  if (const auto features = f.optional_member("features"))
+    s.features = features_stage_from_json(*features);
+  if (const auto loops = f.optional_member("loops")) s.loops = loops_stage_from_json(*loops);
+  if (const auto synthesis = f.optional_member("synthesis"))
+    s.synthesis = synthesis_stage_from_json(*synthesis);
+  if (const auto escape = f.optional_member("escape")) s.escape = escape_stage_from_json(*escape);
+  if (const auto images = f.optional_member("images")) s.images = images_stage_from_json(*images);
+  return s;
+}
+
+json merge_details(json typed, const json& details) {
+  if (typed.is_object() && details.is_object()) {
+    for (auto it = details.begin(); it != details.end(); ++it) {
+      const auto own = typed.find(it.key());
+      if (own == typed.end())
+        typed[it.key()] = *it;
+      else
+        *own = merge_details(std::move(*own), *it);
+    }
+  } else if (typed.is_array() && details.is_array() && typed.size() == details.size()) {
+    for (std::size_t i = 0; i < typed.size(); ++i)
+      typed[i] = merge_details(std::move(typed[i]), details[i]);
+  }
+  return typed;
+}
+
+}  // namespace cagebench::cli

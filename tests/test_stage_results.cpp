@@ -1,0 +1,279 @@
+// The typed stage results a suite's tables read: each JSON form reads back to the same JSON.
+
+#include "cagebench/bench/stage_results.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace cagebench::cli {
+namespace {
+
+using nlohmann::json;
+
+Theorem theorem(TheoremKind kind, bool reach = false, bool corollary_1 = false,
+                bool gap_reach = false) {
+  Theorem t;
+  t.kind = kind;
+  t.reach = reach;
+  t.corollary_1 = corollary_1;
+  t.gap_reach = gap_reach;
+  return t;
+}
+
+CertificateSummary certificate(Verdict verdict, const Theorem& t) {
+  CertificateSummary c;
+  c.verdict = verdict;
+  c.theorem = t;
+  c.gap = 0.0025;
+  c.gap_reach = 0.0011;
+  c.epsilon = 0.004;
+  return c;
+}
+
+Neck neck(double d, double epsilon) {
+  Neck n;
+  n.path = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0.02, 0.001, 0)};
+  n.d = d;
+  n.epsilon = epsilon;
+  n.persistence = 0.003;
+  return n;
+}
+
+DoubleFork fork(double d) {
+  DoubleFork f;
+  f.p = {Vec3(0, 0, 0), Vec3(0, 0.1, 0)};
+  f.p_prime = {Vec3(0.1, 0, 0), Vec3(0.1, 0.1, 0.05)};
+  f.d = d;
+  f.epsilon = 0.002;
+  f.central = {Vec3(0.05, 0.05, 0)};
+  return f;
+}
+
+Loop square_loop() {
+  Loop loop;
+  loop.tools = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)}, {Vec3(0, 1, 0), Vec3(0, 0, 0)}};
+  return loop;
+}
+
+FeaturesStageResult features_with_necks_and_forks() {
+  FeaturesStageResult f;
+  f.surface_vertices = 500;
+  f.surface_faces = 996;
+  NeckStageResult necks;
+  necks.necks = {neck(0.012, 0.005), neck(0.008, 0.002)};
+  necks.tet_vertices = 1234;
+  necks.min_d = 0.001;
+  necks.tetrahedralisation_ms = 300.3;
+  necks.necks_ms = 12.5;
+  f.necks = necks;
+  ForkStageResult forks;
+  forks.forks = {fork(0.03)};
+  forks.skeleton_vertices = 77;
+  forks.skeleton_ms = 410.0;
+  forks.forks_ms = 0.375;
+  f.forks = forks;
+  return f;
+}
+
+LoopStageEntry loop_entry(FeatureKind kind, std::size_t index, bool found, double length) {
+  LoopStageEntry e;
+  e.kind = kind;
+  e.feature_index = index;
+  e.found = found;
+  e.length = length;
+  e.candidates = 3;
+  e.certificate = certificate(found ? Verdict::kCaged : Verdict::kUndecided,
+                              theorem(TheoremKind::kTheorem2, true));
+  e.timing_ms = 4.25 + static_cast<double>(index);
+  if (!found) e.reason = "the loop is not simple";
+  e.loop = square_loop();
+  return e;
+}
+
+SynthesisMethodResult caged_method() {
+  SynthesisMethodResult m;
+  m.method = SynthesisMethod::kRegion;
+  m.hands = 2;
+  m.candidates = 4;
+  SynthesisSeedResult first;
+  first.seed = 7;
+  first.caged = true;
+  first.attempts = 17;
+  first.timing_ms = 103.5;
+  first.theorem = theorem(TheoremKind::kTheorem2, true, true, true);
+  SynthesisSeedResult second;
+  second.seed = 8;
+  second.caged = false;
+  second.attempts = 40;
+  second.timing_ms = 250.0;
+  m.seeds = {first, second};
+  m.caged_seeds = 1;
+  m.success_rate = 0.5;
+  m.attempts = 28;
+  m.time_per_cage_ms = 103.5;
+  m.feature = FeatureKind::kNeck;
+  m.seed = 7;
+  m.caged = true;
+  m.certificate = certificate(Verdict::kCaged, theorem(TheoremKind::kTheorem2, true, true, true));
+  m.penetration_mm = 0.75;
+  return m;
+}
+
+SynthesisMethodResult uncaged_method() {
+  SynthesisMethodResult m;
+  m.method = SynthesisMethod::kLoop;
+  m.hands = 1;
+  m.candidates = 0;
+  SynthesisSeedResult only;
+  only.seed = 7;
+  only.attempts = 702;
+  only.timing_ms = 912.5;
+  m.seeds = {only};
+  m.attempts = 702;
+  m.seed = 7;
+  return m;
+}
+
+EscapeTrialsResult trials(int count, int escapes, bool deformable) {
+  EscapeTrialsResult t;
+  t.trials = count;
+  t.escapes = escapes;
+  t.deformable = deformable;
+  t.trial_ms = deformable ? 2500.4 : 130.3;
+  if (deformable) {
+    t.deformed_trials = 1;
+    t.max_strain = 0.125;
+  }
+  return t;
+}
+
+EscapeStageResult escape_with_every_part() {
+  EscapeStageResult e;
+  e.method = SynthesisMethod::kRegion;
+  e.seed = 7;
+  e.configuration = "certified cage";
+  e.tet_vertices = 900;
+  e.cell_size = 0.004;
+  e.tetrahedralisation_ms = 55.5;
+  e.rigid = trials(8, 0, false);
+  e.deformable = trials(2, 1, true);
+  e.control_rigid = trials(8, 8, false);
+  e.control_deformable = trials(2, 2, true);
+  return e;
+}
+
+SceneResult full_scene() {
+  SceneResult s;
+  s.scene = "toy";
+  s.index = 3;
+  s.file = "scenes/toy.json";
+  s.suite = "demo";
+  s.seed = 7;
+  s.complete = true;
+  s.features = features_with_necks_and_forks();
+  LoopsStageResult loops;
+  // The table shows the first neck loop that verified (the second), the only fork loop.
+  loops.loops = {loop_entry(FeatureKind::kNeck, 0, false, 0.25),
+                 loop_entry(FeatureKind::kNeck, 1, true, 0.1),
+                 loop_entry(FeatureKind::kDoubleFork, 0, false, 0.5)};
+  s.loops = loops;
+  SynthesisStageResult synthesis;
+  synthesis.methods = {caged_method(), uncaged_method()};
+  synthesis.candidates_from_features = true;
+  synthesis.candidates_ms = 1.5;
+  s.synthesis = synthesis;
+  s.escape = escape_with_every_part();
+  s.images = ImagesStageResult{"images/toy.png", true};
+  return s;
+}
+
+// to_json, written out and parsed as a result file is, read back and written again: the same
+// text (dump() tells integers from floating-point numbers, which == on JSON values does not).
+template <class T, class Read>
+void expect_round_trip(const T& value, Read read) {
+  const json written = json::parse(to_json(value).dump());
+  const T read_back = read(JsonField(written, "result.json"));
+  EXPECT_EQ(to_json(read_back).dump(), written.dump());
+}
+
+TEST(StageResults, EveryResultReadsBackToTheSameJson) {
+  expect_round_trip(
+      certificate(Verdict::kCaged, theorem(TheoremKind::kProposition2, false, false, true)),
+      certificate_summary_from_json);
+  expect_round_trip(certificate(Verdict::kUndecided, Theorem{}), certificate_summary_from_json);
+  expect_round_trip(features_with_necks_and_forks(), features_stage_from_json);
+  FeaturesStageResult bare;
+  bare.surface_vertices = 8;
+  bare.surface_faces = 12;
+  expect_round_trip(bare, features_stage_from_json);
+  expect_round_trip(loop_entry(FeatureKind::kNeck, 0, true, 0.1), loop_stage_entry_from_json);
+  LoopStageEntry without_loop = loop_entry(FeatureKind::kDoubleFork, 2, false, 0);
+  without_loop.loop.reset();
+  expect_round_trip(without_loop, loop_stage_entry_from_json);
+  expect_round_trip(*full_scene().loops, loops_stage_from_json);
+  expect_round_trip(caged_method().seeds[0], synthesis_seed_from_json);
+  expect_round_trip(caged_method().seeds[1], synthesis_seed_from_json);
+  expect_round_trip(caged_method(), synthesis_method_from_json);
+  expect_round_trip(uncaged_method(), synthesis_method_from_json);
+  expect_round_trip(*full_scene().synthesis, synthesis_stage_from_json);
+  expect_round_trip(trials(8, 3, false), escape_trials_from_json);
+  expect_round_trip(trials(2, 1, true), escape_trials_from_json);
+  expect_round_trip(escape_with_every_part(), escape_stage_from_json);
+  EscapeStageResult no_trials = escape_with_every_part();
+  no_trials.configuration = "none";
+  no_trials.rigid = no_trials.deformable = no_trials.control_rigid = no_trials.control_deformable =
+      std::nullopt;
+  expect_round_trip(no_trials, escape_stage_from_json);
+  expect_round_trip(ImagesStageResult{"images/toy.png", false}, images_stage_from_json);
+  expect_round_trip(full_scene(), scene_result_from_json);
+  SceneResult failed;
+  failed.scene = "broken";
+  failed.complete = true;
+  failed.error = "broken.json: object.scale: expected a positive number";
+  expect_round_trip(failed, scene_result_from_json);
+}
+
+TEST(StageResults, JsonHoldsTheKeysTheResultFilesHave) {
+  const json scene = to_json(full_scene());
+  EXPECT_EQ(scene["features"]["timing_ms"]["necks"], 12.5);
+  EXPECT_EQ(scene["features"]["timing_ms"]["skeleton"], 410.0);
+  EXPECT_EQ(scene["features"]["necks"][0]["ends"].size(), 2u);  // as to_json(Neck) writes it
+  const json& loop = scene["loops"]["loops"][0];
+  EXPECT_EQ(loop["kind"], "neck");
+  EXPECT_EQ(loop["reason"], "the loop is not simple");
+  EXPECT_EQ(loop["certificate"]["theorem"], "Theorem 2 (reach)");
+  EXPECT_EQ(loop["loop"]["tools"].size(), 2u);
+  EXPECT_FALSE(scene["loops"]["loops"][1].contains("reason"));  // found
+  const json& region = scene["synthesis"]["methods"][0];
+  EXPECT_EQ(region["certificate"]["theorem"], "Theorem 2 (reach) with Corollary 1 (gap reach)");
+  EXPECT_EQ(region["seeds"][0]["theorem"], region["certificate"]["theorem"]);
+  EXPECT_FALSE(region["seeds"][1].contains("theorem"));  // not caged
+  const json& loop_method = scene["synthesis"]["methods"][1];
+  EXPECT_TRUE(loop_method["time_per_cage_ms"].is_null());
+  EXPECT_EQ(loop_method["feature"], "none");
+  EXPECT_FALSE(loop_method.contains("certificate"));
+  EXPECT_FALSE(loop_method.contains("penetration_mm"));
+  EXPECT_EQ(scene["synthesis"]["candidates_from"], "features stage");
+  EXPECT_EQ(scene["escape"]["deformable"]["deformed_trials"], 1);
+  EXPECT_FALSE(scene["escape"]["rigid"].contains("max_strain"));
+  EXPECT_EQ(scene["escape"]["timing_ms"]["tetrahedralisation"], 55.5);
+}
+
+TEST(StageResults, DetailsGoAroundTheTypedKeys) {
+  const json typed = {{"a", 1}, {"o", {{"x", 1}}}, {"list", {{{"k", 1}}, {{"k", 2}}}}};
+  const json details = {{"a", 99},
+                        {"b", 2},
+                        {"o", {{"x", 99}, {"y", 2}}},
+                        {"list", {{{"k", 99}, {"extra", 1}}, {{"extra", 2}}}}};
+  const json merged = merge_details(typed, details);
+  EXPECT_EQ(merged, json::parse(R"({"a": 1, "b": 2, "o": {"x": 1, "y": 2},
+                                    "list": [{"k": 1, "extra": 1}, {"k": 2, "extra": 2}]})"));
+  // Arrays of different lengths are not merged.
+  EXPECT_EQ(merge_details({{"list", {1, 2}}}, {{"list", {1, 2, 3}}}), json({{"list", {1, 2}}}));
+}
+
+}  // namespace
+}  // namespace cagebench::cli
