@@ -6,6 +6,7 @@
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/names.hpp"
+#include "cagebench/bench/stage_results.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
@@ -48,28 +49,27 @@ void features_stage(PipelineState& state, int repeat, json& result) {
     if (r == 0) state.features = std::move(a);
   }
   const FeatureAnalysis& a = *state.features;
-  json f = {{"surface_vertices", state.mesh.vertices.size()},
-            {"surface_faces", state.mesh.faces.size()}};
-  json timing = json::object();
+  FeaturesStageResult f;
+  f.surface_vertices = state.mesh.vertices.size();
+  f.surface_faces = state.mesh.faces.size();
   if (a.necks) {
-    json necks = json::array();
-    for (const Neck& n : a.necks->necks) necks.push_back(to_json(n));
-    f["necks"] = necks;
-    f["tet_vertices"] = a.necks->tet_vertices;
-    f["min_d"] = a.necks->min_d;
-    timing["tetrahedralisation"] = median(tet_ms);
-    timing["necks"] = median(necks_ms);
+    NeckStageResult necks;
+    necks.necks = a.necks->necks;
+    necks.tet_vertices = a.necks->tet_vertices;
+    necks.min_d = a.necks->min_d;
+    necks.tetrahedralisation_ms = median(tet_ms);
+    necks.necks_ms = median(necks_ms);
+    f.necks = std::move(necks);
   }
   if (a.forks) {
-    json forks = json::array();
-    for (const DoubleFork& d : a.forks->forks) forks.push_back(to_json(d));
-    f["forks"] = forks;
-    f["skeleton_vertices"] = a.forks->skeleton.vertices.size();
-    timing["skeleton"] = median(skeleton_ms);
-    timing["forks"] = median(forks_ms);
+    ForkStageResult forks;
+    forks.forks = a.forks->forks;
+    forks.skeleton_vertices = a.forks->skeleton.vertices.size();
+    forks.skeleton_ms = median(skeleton_ms);
+    forks.forks_ms = median(forks_ms);
+    f.forks = std::move(forks);
   }
-  f["timing_ms"] = timing;
-  result["features"] = f;
+  result["features"] = to_json(f);
 }
 
 void loops_stage(PipelineState& state, int repeat, json& result) {
@@ -77,7 +77,8 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
   const SurfaceGraph graph(state.mesh);
   const SurfaceQueries surface(state.mesh);
   const FeatureAnalysis& a = *state.features;
-  json loops = json::array();
+  LoopsStageResult loops;
+  json certificates = json::array();  // every number of each loop's certificate
   auto run = [&](FeatureKind kind, std::size_t index, auto&& make) {
     std::vector<double> ms;
     FeatureLoop loop;
@@ -87,13 +88,18 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
       ms.push_back(watch.elapsed_ms());
       if (r == 0) loop = std::move(l);
     }
-    json j = {{"kind", short_name(kind)},      {"feature_index", index},
-              {"found", loop.found},           {"length", loop.length},
-              {"candidates", loop.candidates}, {"certificate", to_json(loop.certificate)},
-              {"timing_ms", median(ms)}};
-    if (!loop.found) j["reason"] = loop.reason;
-    if (!loop.loop.tools.empty()) j["loop"] = to_json(loop.loop);
-    loops.push_back(j);
+    LoopStageEntry entry;
+    entry.kind = kind;
+    entry.feature_index = index;
+    entry.found = loop.found;
+    entry.length = loop.length;
+    entry.candidates = loop.candidates;
+    entry.certificate = certificate_summary(loop.certificate);
+    entry.timing_ms = median(ms);
+    if (!loop.found) entry.reason = loop.reason;
+    if (!loop.loop.tools.empty()) entry.loop = loop.loop;
+    loops.loops.push_back(std::move(entry));
+    certificates.push_back({{"certificate", to_json(loop.certificate)}});
     state.feature_of_loop.push_back({kind, index});
     state.loops.push_back(std::move(loop));
   };
@@ -105,7 +111,7 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
     for (std::size_t i = 0; i < a.forks->forks.size(); ++i)
       run(FeatureKind::kDoubleFork, i,
           [&] { return fork_caging_loop(graph, surface, a.forks->forks[i]); });
-  result["loops"] = {{"loops", loops}};
+  result["loops"] = merge_details(to_json(loops), {{"loops", certificates}});
 }
 
 const Suite& suite_of(const PipelineState& state) {
@@ -118,12 +124,15 @@ bool listed(const std::vector<std::string>& stages, const std::string& stage) {
 }
 
 // One synthesis method over the suite's seeds: success rate, attempts, time per cage (medians),
-// and the certificate of the first caged seed. `primary` receives that run (else the first).
-json synthesis_method(const PipelineState& state, const std::vector<CagingFeature>& candidates,
-                      SynthesisMethod method, int repeat, SceneSynthesis& primary) {
+// and the certificate of the first caged seed. `primary` receives that run (else the first),
+// `details` its poses, and when caged its loop and every number of its certificate.
+SynthesisMethodResult synthesis_method(const PipelineState& state,
+                                       const std::vector<CagingFeature>& candidates,
+                                       SynthesisMethod method, int repeat, SceneSynthesis& primary,
+                                       json& details) {
   const SuiteSynthesisOptions& o = suite_of(state).synthesis;
   std::vector<double> cage_ms, attempts;
-  json seeds = json::array();
+  SynthesisMethodResult m;
   int caged = 0;
   bool have_primary = false;
   for (int k = 0; k < o.seeds; ++k) {
@@ -140,42 +149,43 @@ json synthesis_method(const PipelineState& state, const std::vector<CagingFeatur
       if (r == 0) run = std::move(s);
     }
     const SynthesisResult& result = run.synthesis.result;
-    json j = {{"seed", run.seed},
-              {"caged", result.caged},
-              {"attempts", result.attempts.size()},
-              {"timing_ms", median(ms)}};
+    SynthesisSeedResult seed;
+    seed.seed = run.seed;
+    seed.caged = result.caged;
+    seed.attempts = result.attempts.size();
+    seed.timing_ms = median(ms);
     if (result.caged) {
       ++caged;
       cage_ms.push_back(median(ms));
-      j["theorem"] = to_string(run.synthesis.certificate.theorem);
+      seed.theorem = run.synthesis.certificate.theorem;
     }
     attempts.push_back(static_cast<double>(result.attempts.size()));
-    seeds.push_back(j);
+    m.seeds.push_back(seed);
     if (!have_primary && (result.caged || k == 0)) {
       have_primary = result.caged;
       primary = std::move(run);
     }
   }
   const SynthesisResult& result = primary.synthesis.result;
-  json j = {{"method", to_string(method)},
-            {"hands", primary.hands},
-            {"candidates", candidates.size()},
-            {"seeds", seeds},
-            {"caged_seeds", caged},
-            {"success_rate", static_cast<double>(caged) / o.seeds},
-            {"attempts", static_cast<std::int64_t>(median(attempts))},
-            {"time_per_cage_ms", cage_ms.empty() ? json() : json(median(cage_ms))}};
+  m.method = method;
+  m.hands = primary.hands;
+  m.candidates = candidates.size();
+  m.caged_seeds = caged;
+  m.success_rate = static_cast<double>(caged) / o.seeds;
+  m.attempts = static_cast<std::int64_t>(median(attempts));
+  if (!cage_ms.empty()) m.time_per_cage_ms = median(cage_ms);
+  if (const CagingFeature* feature = primary.feature()) m.feature = feature_kind(*feature);
+  m.seed = primary.seed;
+  m.caged = result.caged;
   const json full = to_json(*state.gripper, primary);
-  j["feature"] = full["feature"];
-  j["seed"] = primary.seed;
-  j["caged"] = result.caged;
-  j["poses"] = full["poses"];
+  details = {{"poses", full["poses"]}};
   if (result.caged) {
-    j["loop"] = full["loop"];
-    j["certificate"] = full["certificate"];
-    j["penetration_mm"] = 1000 * result.attempts.back().penetration;
+    m.certificate = certificate_summary(primary.synthesis.certificate);
+    m.penetration_mm = 1000 * result.attempts.back().penetration;
+    details["loop"] = full["loop"];
+    details["certificate"] = full["certificate"];
   }
-  return j;
+  return m;
 }
 
 void synthesis_stage(PipelineState& state, int repeat, json& result) {
@@ -193,17 +203,33 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
                                                     ? caging_candidates(*state.features, search)
                                                     : detect_caging_features(state.mesh, search);
   const double candidates_ms = candidates_watch.elapsed_ms();
-  json methods = json::array();
+  SynthesisStageResult synthesis;
+  synthesis.candidates_from_features = state.features.has_value();
+  synthesis.candidates_ms = candidates_ms;
+  json method_details = json::array();
   for (const SynthesisMethod method : o.methods) {
     SceneSynthesis primary;
-    methods.push_back(synthesis_method(state, candidates, method, repeat, primary));
+    json details;
+    synthesis.methods.push_back(
+        synthesis_method(state, candidates, method, repeat, primary, details));
+    method_details.push_back(details);
     const bool better = !state.synthesis || (!state.synthesis->synthesis.result.caged &&
                                              primary.synthesis.result.caged);
     if (better) state.synthesis = std::move(primary);
   }
-  result["synthesis"] = {{"methods", methods},
-                         {"candidates_from", state.features ? "features stage" : "detected"},
-                         {"timing_ms", {{"candidates", candidates_ms}}}};
+  result["synthesis"] = merge_details(to_json(synthesis), {{"methods", method_details}});
+}
+
+// The numbers of `report` the escape table shows.
+EscapeTrialsResult escape_trials_result(const EscapeReport& report) {
+  EscapeTrialsResult t;
+  t.trials = report.trials;
+  t.escapes = report.escapes;
+  t.deformable = report.deformable;
+  t.trial_ms = report.trials > 0 ? 1000 * report.wall_time / report.trials : 0.0;
+  t.deformed_trials = report.deformed_trials;
+  t.max_strain = report.max_strain;
+  return t;
 }
 
 void escape_stage(PipelineState& state, int, json& result) {
@@ -221,37 +247,40 @@ void escape_stage(PipelineState& state, int, json& result) {
   const double tet_ms = tet_watch.elapsed_ms();
   const TetMesh tets{tet_mesh.vertices, tet_mesh.tets, {}, {}};
   const SceneSynthesis& s = *state.synthesis;
-  json e = {
-      {"method", to_string(s.method)},
-      {"seed", state.scene.seed},
-      {"configuration", s.synthesis.result.caged ? "certified cage" : "last verified attempt"},
-      {"tet_vertices", tets.vertices.size()},
-      {"cell_size", tet_options.cell_size},
-      {"timing_ms", {{"tetrahedralisation", tet_ms}}}};
+  EscapeStageResult e;
+  e.method = s.method;
+  e.seed = state.scene.seed;
+  e.configuration = s.synthesis.result.caged ? "certified cage" : "last verified attempt";
+  e.tet_vertices = tets.vertices.size();
+  e.cell_size = tet_options.cell_size;
+  e.tetrahedralisation_ms = tet_ms;
   const EscapeSetup setup = synthesis_escape_setup(state.mesh, tets, *state.gripper, s, false);
   if (setup.obstacles.empty()) {
-    e["configuration"] = "none";
-    result["escape"] = e;
+    e.configuration = "none";
+    result["escape"] = to_json(e);
     return;
   }
   EscapeOptions options;
   options.trials = o.trials;
   options.seed = state.scene.seed;
   options.sim_time = o.sim_time;
-  auto run = [&](const EscapeSetup& set_up, bool deformable) {
+  json reports = json::object();  // every number of each set of trials, by the part's name
+  auto run = [&](const EscapeSetup& set_up, bool deformable, const char* part) {
     EscapeOptions opt = options;
     opt.deformable = deformable;
     if (deformable) opt.trials = o.deformable_trials;
-    return to_json(run_escape_trials(set_up, opt));
+    const EscapeReport report = run_escape_trials(set_up, opt);
+    reports[part] = to_json(report);
+    return escape_trials_result(report);
   };
-  e["rigid"] = run(setup, false);
-  if (o.deformable_trials > 0) e["deformable"] = run(setup, true);
+  e.rigid = run(setup, false, "rigid");
+  if (o.deformable_trials > 0) e.deformable = run(setup, true, "deformable");
   if (o.control) {
     const EscapeSetup open = synthesis_escape_setup(state.mesh, tets, *state.gripper, s, true);
-    e["control_rigid"] = run(open, false);
-    if (o.deformable_trials > 0) e["control_deformable"] = run(open, true);
+    e.control_rigid = run(open, false, "control_rigid");
+    if (o.deformable_trials > 0) e.control_deformable = run(open, true, "control_deformable");
   }
-  result["escape"] = e;
+  result["escape"] = merge_details(to_json(e), reports);
 }
 
 void images_stage(PipelineState& state, int, json& result) {
@@ -299,7 +328,10 @@ void images_stage(PipelineState& state, int, json& result) {
   options.views = 2;
   const std::string relative = "images/" + state.scene.name + ".png";
   write_png(state.out_dir + "/" + relative, render_scene(scene, options));
-  result["images"] = {{"file", relative}, {"grippers", synthesis_drawn}};
+  ImagesStageResult images;
+  images.file = relative;
+  images.grippers = synthesis_drawn;
+  result["images"] = to_json(images);
 }
 
 }  // namespace
