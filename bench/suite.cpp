@@ -8,6 +8,7 @@
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/pipeline.hpp"
 #include "cagebench/bench/progress.hpp"
+#include "cagebench/bench/stage_results.hpp"
 #include "cagebench/bench/table.hpp"
 #include "cagebench/bench/versions.hpp"
 
@@ -20,6 +21,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -74,36 +76,54 @@ std::string cpu_model() {
   return "unknown";
 }
 
-const json& at(const json& j, std::initializer_list<const char*> keys) {
-  static const json null_value;
-  const json* p = &j;
-  for (const char* k : keys) {
-    if (!p->is_object() || !p->contains(k)) return null_value;
-    p = &(*p)[k];
-  }
-  return *p;
+// The cell of a value a table has nothing for.
+const std::string kNoValue = "-";
+
+// The table cell of a number, a count or a string (Table's cell()).
+template <class T>
+std::string value_cell(const T& value) {
+  return cell(json(value));
 }
 
-std::size_t list_size(const json& j) {
-  return j.is_array() ? j.size() : 0;
+// The cell of an optional value: kNoValue when there is none.
+template <class T>
+std::string value_cell(const std::optional<T>& value) {
+  return value ? value_cell(*value) : kNoValue;
 }
 
 // The loop of the given feature kind that the tables show: the first verified one, else the
-// first one tried.
-const json& first_loop(const json& scene, FeatureKind kind) {
-  static const json null_value;
-  const json& loops = at(scene, {"loops", "loops"});
-  if (!loops.is_array()) return null_value;
-  const json* first = &null_value;
-  for (const json& l : loops) {
-    if (l.value("kind", "") != short_name(kind)) continue;
-    if (l.value("found", false)) return l;
-    if (first->is_null()) first = &l;
+// first one tried; null when there is none.
+const LoopStageEntry* shown_loop(const SceneResult& scene, FeatureKind kind) {
+  if (!scene.loops) return nullptr;
+  const LoopStageEntry* first = nullptr;
+  for (const LoopStageEntry& l : scene.loops->loops) {
+    if (l.kind != kind) continue;
+    if (l.found) return &l;
+    if (!first) first = &l;
   }
-  return *first;
+  return first;
 }
 
-std::vector<Table> build_tables(const std::vector<json>& scenes) {
+// "escapes/trials", or "-" for trials not run.
+std::string escapes_cell(const std::optional<EscapeTrialsResult>& trials) {
+  return trials ? value_cell(trials->escapes) + "/" + value_cell(trials->trials) : kNoValue;
+}
+
+std::string table_file_name(const std::string& title) {
+  std::string name;
+  for (char c : title) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      name += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!name.empty() && name.back() != '_')
+      name += '_';
+  }
+  while (!name.empty() && name.back() == '_') name.pop_back();
+  return name;
+}
+
+}  // namespace
+
+std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
   Table necks{
       "Necks",
       {"model", "tet vertices", "surface vertices", "necks", "d", "epsilon", "necks detection ms",
@@ -123,71 +143,61 @@ std::vector<Table> build_tables(const std::vector<json>& scenes) {
                 "max strain", "control rigid escapes", "control deformable escapes",
                 "rigid trial ms", "deformable trial ms"},
                {}};
-  auto ratio = [](const json& part) {
-    if (!part.is_object()) return std::string("-");
-    return cell(part.value("escapes", json())) + "/" + cell(part.value("trials", json()));
-  };
-  for (const json& s : scenes) {
-    const std::string model = s.value("scene", "?");
-    const json& f = at(s, {"features"});
-    if (f.contains("necks")) {
-      const json& first = list_size(f["necks"]) ? f["necks"][0] : json();
-      const json& loop = first_loop(s, FeatureKind::kNeck);
-      necks.rows.push_back({model, cell(at(f, {"tet_vertices"})), cell(at(f, {"surface_vertices"})),
-                            cell(json(list_size(f["necks"]))), cell(at(first, {"d"})),
-                            cell(at(first, {"epsilon"})), cell(at(f, {"timing_ms", "necks"})),
-                            cell(at(f, {"timing_ms", "tetrahedralisation"})),
-                            cell(at(loop, {"timing_ms"})), cell(at(loop, {"length"})),
-                            cell(at(loop, {"certificate", "verdict"}))});
+  for (const SceneResult& s : scenes) {
+    const std::string& model = s.scene;
+    if (s.features && s.features->necks) {
+      const NeckStageResult& n = *s.features->necks;
+      const Neck* first = n.necks.empty() ? nullptr : &n.necks.front();
+      const LoopStageEntry* loop = shown_loop(s, FeatureKind::kNeck);
+      necks.rows.push_back(
+          {model, value_cell(n.tet_vertices), value_cell(s.features->surface_vertices),
+           value_cell(n.necks.size()), first ? value_cell(first->d) : kNoValue,
+           first ? value_cell(first->epsilon) : kNoValue, value_cell(n.necks_ms),
+           value_cell(n.tetrahedralisation_ms), loop ? value_cell(loop->timing_ms) : kNoValue,
+           loop ? value_cell(loop->length) : kNoValue,
+           loop ? to_string(loop->certificate.verdict) : kNoValue});
     }
-    if (f.contains("forks")) {
-      const json& first = list_size(f["forks"]) ? f["forks"][0] : json();
-      const json& loop = first_loop(s, FeatureKind::kDoubleFork);
-      forks.rows.push_back({model, cell(at(f, {"skeleton_vertices"})),
-                            cell(at(f, {"surface_vertices"})), cell(json(list_size(f["forks"]))),
-                            cell(at(first, {"d"})), cell(at(f, {"timing_ms", "forks"})),
-                            cell(at(f, {"timing_ms", "skeleton"})), cell(at(loop, {"timing_ms"})),
-                            cell(at(loop, {"certificate", "verdict"}))});
+    if (s.features && s.features->forks) {
+      const ForkStageResult& d = *s.features->forks;
+      const DoubleFork* first = d.forks.empty() ? nullptr : &d.forks.front();
+      const LoopStageEntry* loop = shown_loop(s, FeatureKind::kDoubleFork);
+      forks.rows.push_back({model, value_cell(d.skeleton_vertices),
+                            value_cell(s.features->surface_vertices), value_cell(d.forks.size()),
+                            first ? value_cell(first->d) : kNoValue, value_cell(d.forks_ms),
+                            value_cell(d.skeleton_ms),
+                            loop ? value_cell(loop->timing_ms) : kNoValue,
+                            loop ? to_string(loop->certificate.verdict) : kNoValue});
     }
-    const json& methods = at(s, {"synthesis", "methods"});
-    if (methods.is_array())
-      for (const json& y : methods)
+    if (s.synthesis)
+      for (const SynthesisMethodResult& m : s.synthesis->methods) {
+        const CertificateSummary* c = m.certificate ? &*m.certificate : nullptr;
+        std::string verdict = "not caged";
+        if (m.caged) verdict = c ? to_string(c->verdict) : kNoValue;
         synthesis.rows.push_back(
-            {model, cell(at(y, {"method"})), cell(at(y, {"hands"})), cell(at(y, {"feature"})),
-             cell(json(list_size(at(y, {"seeds"})))), cell(at(y, {"success_rate"})),
-             cell(at(y, {"attempts"})), cell(at(y, {"time_per_cage_ms"})),
-             cell(y.value("caged", false) ? at(y, {"certificate", "verdict"}) : json("not caged")),
-             cell(at(y, {"certificate", "theorem"})), cell(at(y, {"certificate", "gap"})),
-             cell(at(y, {"certificate", "gap_reach"})), cell(at(y, {"certificate", "epsilon"})),
-             cell(at(y, {"penetration_mm"}))});
-    const json& e = at(s, {"escape"});
-    if (e.is_object())
+            {model, to_string(m.method), value_cell(m.hands),
+             m.feature ? to_string(*m.feature) : std::string("none"), value_cell(m.seeds.size()),
+             value_cell(m.success_rate), value_cell(m.attempts), value_cell(m.time_per_cage_ms),
+             verdict, c ? to_string(c->theorem) : kNoValue, c ? value_cell(c->gap) : kNoValue,
+             c ? value_cell(c->gap_reach) : kNoValue, c ? value_cell(c->epsilon) : kNoValue,
+             value_cell(m.penetration_mm)});
+      }
+    if (s.escape) {
+      const EscapeStageResult& e = *s.escape;
+      const EscapeTrialsResult* d =
+          e.deformable && e.deformable->deformable ? &*e.deformable : nullptr;
       escape.rows.push_back(
-          {model, cell(at(e, {"configuration"})), ratio(at(e, {"rigid"})),
-           ratio(at(e, {"deformable"})), cell(at(e, {"deformable", "deformed_trials"})),
-           cell(at(e, {"deformable", "max_strain"})), ratio(at(e, {"control_rigid"})),
-           ratio(at(e, {"control_deformable"})), cell(at(e, {"rigid", "trial_ms"})),
-           cell(at(e, {"deformable", "trial_ms"}))});
+          {model, e.configuration, escapes_cell(e.rigid), escapes_cell(e.deformable),
+           d ? value_cell(d->deformed_trials) : kNoValue, d ? value_cell(d->max_strain) : kNoValue,
+           escapes_cell(e.control_rigid), escapes_cell(e.control_deformable),
+           e.rigid ? value_cell(e.rigid->trial_ms) : kNoValue,
+           e.deformable ? value_cell(e.deformable->trial_ms) : kNoValue});
+    }
   }
   std::vector<Table> tables;
   for (Table* t : {&necks, &forks, &synthesis, &escape})
     if (!t->rows.empty()) tables.push_back(*t);
   return tables;
 }
-
-std::string table_file_name(const std::string& title) {
-  std::string name;
-  for (char c : title) {
-    if (std::isalnum(static_cast<unsigned char>(c)))
-      name += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    else if (!name.empty() && name.back() != '_')
-      name += '_';
-  }
-  while (!name.empty() && name.back() == '_') name.pop_back();
-  return name;
-}
-
-}  // namespace
 
 int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
               const SuiteRunOptions& options) {
@@ -216,17 +226,23 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
         progress.step(scene.name + " (kept)");
         return;
       }
-      json result = {{"scene", scene.name}, {"index", todo[i]},   {"file", scene.file},
-                     {"suite", suite.name}, {"seed", scene.seed}, {"run_key", key},
-                     {"complete", false}};
+      SceneResult record;  // the file's own keys; the stages add theirs to `result`
+      record.scene = scene.name;
+      record.index = todo[i];
+      record.file = scene.file;
+      record.suite = suite.name;
+      record.seed = scene.seed;
+      json result = to_json(record);
+      result["run_key"] = key;
       try {
         PipelineState state = make_pipeline_state(scene, options.out_dir, &suite);
         for (const auto& stage : suite.stages) stages.at(stage)(state, options.repeat, result);
       } catch (const std::exception& e) {
-        result["error"] = e.what();
+        record.error = e.what();
         failed[i] = 1;
       }
-      result["complete"] = true;
+      record.complete = true;
+      result = merge_details(to_json(record), result);
       write_file_atomic(path, result.dump(2) + "\n");
       progress.step(scene.name + (failed[i] ? " (error)" : ""));
     });
@@ -236,7 +252,12 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
 }
 
 std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  std::map<std::pair<std::size_t, std::string>, json> by_scene;
+  // Each scene's file as read: the document (results.json holds it as it is) and its typed part.
+  struct SceneFile {
+    json document;
+    SceneResult result;
+  };
+  std::map<std::pair<std::size_t, std::string>, SceneFile> by_scene;
   std::string suite_name;
   for (const auto& dir : dirs) {
     const fs::path scenes_dir = fs::path(dir) / "scenes";
@@ -247,22 +268,24 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
       if (entry.path().extension() == ".json") files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     for (const auto& file : files) {
-      json scene = read_json_file(file.string());
-      const JsonField f(scene, file.string());
+      json document = read_json_file(file.string());
+      const JsonField f(document, file.string());
       if (!f.member("complete").boolean()) continue;
-      if (suite_name.empty()) suite_name = f.member("suite").string();
-      std::pair<std::size_t, std::string> key{
-          static_cast<std::size_t>(f.member("index").integer_in(0, 1 << 30)),
-          f.member("scene").string()};
-      if (const auto error = f.optional_member("error")) error->string();
-      by_scene[key] = std::move(scene);
+      SceneResult result = scene_result_from_json(f);
+      if (suite_name.empty()) suite_name = result.suite;
+      std::pair<std::size_t, std::string> key{result.index, result.scene};
+      by_scene[key] = {std::move(document), std::move(result)};
     }
   }
-  std::vector<json> scenes;
-  for (auto& [key, scene] : by_scene) scenes.push_back(scene);
+  std::vector<SceneResult> scenes;
+  std::vector<json> documents;
+  for (auto& [key, scene] : by_scene) {
+    scenes.push_back(std::move(scene.result));
+    documents.push_back(std::move(scene.document));
+  }
 
   fs::create_directories(out_dir);
-  const std::vector<Table> tables = build_tables(scenes);
+  const std::vector<Table> tables = suite_tables(scenes);
   std::string all = "# " + (suite_name.empty() ? std::string("results") : suite_name) + "\n\n";
   for (const Table& t : tables) {
     const std::string base = out_dir + "/" + table_file_name(t.title);
@@ -271,9 +294,8 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
     all += to_markdown(t) + "\n";
   }
   std::vector<std::string> errors;
-  for (const json& s : scenes)
-    if (s.contains("error"))
-      errors.push_back(s.value("scene", "?") + ": " + s["error"].get<std::string>());
+  for (const SceneResult& s : scenes)
+    if (s.error) errors.push_back(s.scene + ": " + *s.error);
   if (!errors.empty()) {
     all += "### Errors\n\n";
     for (const auto& e : errors) all += "- " + e + "\n";
@@ -286,7 +308,7 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
       {"suite", suite_name},
       {"machine", {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}}},
       {"versions", versions},
-      {"scenes", scenes}};
+      {"scenes", documents}};
   write_file_atomic(out_dir + "/results.json", results.dump(2) + "\n");
   return scenes.size();
 }

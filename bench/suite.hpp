@@ -4,6 +4,8 @@
 // tables regenerated from the result files.
 
 #include "cagebench/bench/scene.hpp"
+#include "cagebench/bench/stage_results.hpp"
+#include "cagebench/bench/table.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -40,8 +42,15 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
 // Merges the scene result files under each of `dirs` (shards of one suite; a later directory's
 // file for the same scene wins) and writes, into `out_dir`: per table NAME.csv and NAME.md,
 // tables.md with all of them, and results.json with every scene's numbers, the machine and the
-// library versions. Returns the number of scenes merged.
+// library versions. A complete scene file is read as a SceneResult (bench/stage_results.hpp):
+// InputError "FILE: FIELD: problem" when it lacks a key the tables read. Returns the number of
+// scenes merged.
 std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+// The suite's tables, one row per scene (the synthesis table one per scene and method), scenes in
+// the order given: necks, double forks, cage synthesis (PR2), escape trials; a table without rows
+// is left out. Cells with nothing to show (no loop, not caged, trials not run) are "-".
+std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes);
 
 // The ratios of every timing and the changes of every verdict between two result folders, as
 // readable text.

@@ -1,16 +1,25 @@
-// The typed stage results a suite's tables read: each JSON form reads back to the same JSON.
+// The typed stage results a suite's tables read: each JSON form reads back to the same JSON, a
+// scene file without a field the tables need is an InputError naming the file and the field, and
+// the tables show the cells of a hand-made scene result.
 
+#include "cagebench/base/atomic_file.hpp"
+#include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/stage_results.hpp"
+#include "cagebench/bench/suite.hpp"
+#include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace cagebench::cli {
 namespace {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 Theorem theorem(TheoremKind kind, bool reach = false, bool corollary_1 = false,
@@ -273,6 +282,147 @@ TEST(StageResults, DetailsGoAroundTheTypedKeys) {
                                     "list": [{"k": 1, "extra": 1}, {"k": 2, "extra": 2}]})"));
   // Arrays of different lengths are not merged.
   EXPECT_EQ(merge_details({{"list", {1, 2}}}, {{"list", {1, 2, 3}}}), json({{"list", {1, 2}}}));
+}
+
+TEST(StageResults, TablesShowTheCellsOfAHandMadeScene) {
+  const std::vector<Table> tables = suite_tables({full_scene()});
+  ASSERT_EQ(tables.size(), 4u);
+  EXPECT_EQ(tables[0].title, "Necks");
+  ASSERT_EQ(tables[0].rows.size(), 1u);
+  EXPECT_EQ(tables[0].rows[0],
+            (std::vector<std::string>{"toy", "1234", "500", "2", "0.012", "0.005", "12.5", "300.3",
+                                      "5.25", "0.1", "caged"}));
+  EXPECT_EQ(tables[1].title, "Double forks");
+  EXPECT_EQ(tables[1].rows.at(0), (std::vector<std::string>{"toy", "77", "500", "1", "0.03",
+                                                            "0.375", "410", "4.25", "undecided"}));
+  EXPECT_EQ(tables[2].title, "Cage synthesis (PR2)");
+  ASSERT_EQ(tables[2].rows.size(), 2u);
+  EXPECT_EQ(tables[2].rows[0],
+            (std::vector<std::string>{"toy", "region", "2", "neck", "2", "0.5", "28", "103.5",
+                                      "caged", "Theorem 2 (reach) with Corollary 1 (gap reach)",
+                                      "0.0025", "0.0011", "0.004", "0.75"}));
+  EXPECT_EQ(tables[2].rows[1],
+            (std::vector<std::string>{"toy", "loop", "1", "none", "1", "0", "702", "-", "not caged",
+                                      "-", "-", "-", "-", "-"}));
+  EXPECT_EQ(tables[3].title, "Escape trials");
+  EXPECT_EQ(tables[3].rows.at(0),
+            (std::vector<std::string>{"toy", "certified cage", "0/8", "1/2", "1", "0.125", "8/8",
+                                      "2/2", "130.3", "2500"}));
+}
+
+TEST(StageResults, TablesLeaveOutWhatAStageDidNotGive) {
+  SceneResult s = full_scene();
+  s.features->forks.reset();
+  s.features->necks->necks.clear();
+  s.loops.reset();
+  s.synthesis.reset();
+  EscapeStageResult& e = *s.escape;
+  e.configuration = "none";
+  e.rigid = e.deformable = e.control_rigid = e.control_deformable = std::nullopt;
+  const std::vector<Table> tables = suite_tables({s});
+  ASSERT_EQ(tables.size(), 2u);  // no double fork, no synthesis rows
+  EXPECT_EQ(tables[0].rows.at(0), (std::vector<std::string>{"toy", "1234", "500", "0", "-", "-",
+                                                            "12.5", "300.3", "-", "-", "-"}));
+  EXPECT_EQ(tables[1].rows.at(0),
+            (std::vector<std::string>{"toy", "none", "-", "-", "-", "-", "-", "-", "-", "-"}));
+}
+
+class SceneFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = cagebench::testing::fresh_temp_dir("stage_results");
+    fs::create_directories(dir_ + "/scenes");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write_scene(const json& scene) {
+    const std::string path = dir_ + "/scenes/" + scene["scene"].get<std::string>() + ".json";
+    write_file_atomic(path, scene.dump(2) + "\n");
+    return path;
+  }
+
+  // The message of the InputError write_suite_tables throws, "" for none.
+  std::string table_error() {
+    try {
+      write_suite_tables({dir_}, dir_ + "/out");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  std::string dir_;
+};
+
+TEST_F(SceneFiles, TablesAndResultsComeFromTheFiles) {
+  json scene = to_json(full_scene());
+  scene["run_key"] = {{"hash", "abc"}};
+  scene["loops"]["loops"][0]["certificate"]["reasons"] = {"a detail the tables do not read"};
+  write_scene(scene);
+  EXPECT_EQ(write_suite_tables({dir_}, dir_ + "/out"), 1u);
+  EXPECT_EQ(read_file(dir_ + "/out/escape_trials.csv"),
+            "model,configuration,rigid escapes,deformable escapes,deformed trials,max strain,"
+            "control rigid escapes,control deformable escapes,rigid trial ms,deformable trial ms\n"
+            "toy,certified cage,0/8,1/2,1,0.125,8/8,2/2,130.3,2500\n");
+  const json results = read_json_file(dir_ + "/out/results.json");
+  EXPECT_EQ(results["suite"], "demo");
+  ASSERT_EQ(results["scenes"].size(), 1u);
+  EXPECT_EQ(results["scenes"][0], scene);  // the file as it is, details included
+}
+
+TEST_F(SceneFiles, AMissingFieldTheTablesNeedNamesTheFileAndTheField) {
+  json scene = to_json(full_scene());
+  scene["features"]["timing_ms"].erase("necks");
+  const std::string path = write_scene(scene);
+  EXPECT_EQ(table_error(), path + ": features.timing_ms.necks: missing");
+
+  scene = to_json(full_scene());
+  scene["loops"]["loops"][1]["certificate"].erase("verdict");
+  write_scene(scene);
+  EXPECT_EQ(table_error(), path + ": loops.loops[1].certificate.verdict: missing");
+
+  scene = to_json(full_scene());
+  scene["synthesis"]["methods"][0].erase("certificate");  // caged: the table shows it
+  write_scene(scene);
+  EXPECT_EQ(table_error(), path + ": synthesis.methods[0].certificate: missing");
+
+  scene = to_json(full_scene());
+  scene["escape"]["deformable"].erase("trial_ms");
+  write_scene(scene);
+  EXPECT_EQ(table_error(), path + ": escape.deformable.trial_ms: missing");
+
+  scene = to_json(full_scene());
+  scene["features"]["necks"][1].erase("d");
+  write_scene(scene);
+  EXPECT_EQ(table_error(), path + ": features.necks[1].d: missing");
+}
+
+TEST_F(SceneFiles, AWrongNameOrTypeNamesTheFileAndTheField) {
+  json scene = to_json(full_scene());
+  scene["loops"]["loops"][0]["kind"] = "handle";
+  const std::string path = write_scene(scene);
+  EXPECT_EQ(table_error(),
+            path + ": loops.loops[0].kind: expected one of \"neck\", \"fork\" (got \"handle\")");
+
+  scene = to_json(full_scene());
+  scene["synthesis"]["methods"][0]["certificate"]["theorem"] = "Theorem 3";
+  write_scene(scene);
+  const std::string theorem_error = table_error();
+  EXPECT_EQ(theorem_error.rfind(path + ": synthesis.methods[0].certificate.theorem: ", 0), 0u)
+      << theorem_error;
+  EXPECT_NE(theorem_error.find("Theorem 3"), std::string::npos) << theorem_error;
+
+  scene = to_json(full_scene());
+  scene["escape"]["rigid"]["escapes"] = "none";
+  write_scene(scene);
+  EXPECT_EQ(table_error().rfind(path + ": escape.rigid.escapes: expected an integer", 0), 0u);
+}
+
+TEST_F(SceneFiles, AnIncompleteFileIsSkipped) {
+  write_scene({{"scene", "half"}, {"complete", false}});
+  json scene = to_json(full_scene());
+  write_scene(scene);
+  EXPECT_EQ(write_suite_tables({dir_}, dir_ + "/out"), 1u);
 }
 
 }  // namespace
