@@ -21,19 +21,23 @@ std::size_t read_count(const JsonField& field) {
   return static_cast<std::size_t>(field.integer_in(0, kLargestInteger));
 }
 
+// A seed: a non-negative integer below 2^63.
 std::uint64_t read_seed(const JsonField& field) {
   return static_cast<std::uint64_t>(field.integer_in(0, kLargestInteger));
 }
 
+// An integer that fits an int.
 int read_int(const JsonField& field) {
   return static_cast<int>(
       field.integer_in(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
 }
 
+// A synthesis method by its name (synthesis_method_names()).
 SynthesisMethod read_method(const JsonField& field) {
   return synthesis_method_from_string(field.one_of(synthesis_method_names()));
 }
 
+// A theorem by its name (theorem_from_string); a bad name fails at the field.
 Theorem read_theorem(const JsonField& field) {
   const std::string name = field.string();
   try {
@@ -66,6 +70,7 @@ auto read_array(const JsonField& field, Read read) {
   return items;
 }
 
+// The trials under `key`, when the object has them.
 std::optional<EscapeTrialsResult> optional_trials(const JsonField& field, const char* key) {
   if (const auto trials = field.optional_member(key)) return escape_trials_from_json(*trials);
   return std::nullopt;
