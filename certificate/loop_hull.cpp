@@ -10,7 +10,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
-#include <CGAL/intersections.h>
+#include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
