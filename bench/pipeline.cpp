@@ -1,6 +1,7 @@
 #include "cagebench/bench/pipeline.hpp"
 
 #include <nlohmann/json.hpp>
+#include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
@@ -329,7 +330,9 @@ void images_stage(PipelineState& state, int, json& result) {
   options.height = 768;
   options.views = 2;
   const std::string relative = "images/" + state.scene.name + ".png";
-  write_png(state.out_dir + "/" + relative, render_scene(scene, options));
+  const std::string path = state.out_dir + "/" + relative;
+  require_inside_folder(path, state.out_dir);
+  write_png(path, render_scene(scene, options));
   ImagesStageResult images;
   images.file = relative;
   images.grippers = synthesis_drawn;

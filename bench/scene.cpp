@@ -145,11 +145,37 @@ std::vector<SceneGripper> parse_grippers(const Field& f) {
   return grippers;
 }
 
+// The longest scene name: it and ".json" plus write_file_atomic's ".tmp.PID" fit in a file name.
+constexpr std::size_t kMaxSceneNameBytes = 200;
+
+// Why `name` cannot name a scene's result files (NAME.json, NAME.png in the output folder), or
+// "" when it can: a plain file name, not hidden, without separators or control characters.
+std::string scene_name_problem(const std::string& name) {
+  if (name.empty()) return "expected a non-empty name";
+  if (name.size() > kMaxSceneNameBytes)
+    return "longer than " + std::to_string(kMaxSceneNameBytes) + " bytes";
+  for (unsigned char c : name) {
+    if (c == '/' || c == '\\') return "must not contain '/' or '\\' (it names the result files)";
+    if (c < 0x20 || c == 0x7f) return "must not contain control characters";
+  }
+  if (name.front() == '.') return "must not start with '.' (it names the result files)";
+  return "";
+}
+
 Scene parse_scene(const Field& f, const fs::path& base_dir, const std::string& default_name) {
   f.require_object({"name", "description", "object", "grippers", "features", "seed"});
   Scene scene;
   scene.file = f.file();
-  scene.name = f.has("name") ? f.member("name").non_empty_string() : default_name;
+  if (f.has("name")) {
+    const Field name = f.member("name");
+    scene.name = name.string();
+    if (const std::string problem = scene_name_problem(scene.name); !problem.empty())
+      name.fail(problem);
+  } else {
+    scene.name = default_name;
+    if (const std::string problem = scene_name_problem(scene.name); !problem.empty())
+      f.fail_at("name", "missing, and the default name from the file name " + problem);
+  }
   if (f.has("description")) f.member("description").string();
   scene.object = parse_object(f.member("object"), base_dir);
   if (f.has("grippers")) scene.grippers = parse_grippers(f.member("grippers"));

@@ -49,7 +49,10 @@ struct SceneFeatures {
 };
 
 struct Scene {
-  std::string name;  // "name" in the file, else the file's stem
+  // "name" in the file, else the file's stem. It names the result files (NAME.json, NAME.png),
+  // so load_scene and load_suite refuse a name that is not a plain file name: empty, over 200
+  // bytes, starting with '.', or holding '/', '\' or a control character.
+  std::string name;
   std::string file;  // the file it was read from (empty for a scene built in code)
   SceneObject object;
   std::vector<SceneGripper> grippers{SceneGripper{}};
