@@ -34,7 +34,9 @@ const CommandRegistration registration{Command{
       app.add_option("--shard", o->shard,
                      "K/N: run scenes K, K+N, K+2N, ... (0 <= K < N); merge shards with "
                      "`cagebench table`");
-      app.add_flag("--resume", o->resume, "Keep complete results of an earlier run of this suite");
+      app.add_flag("--resume", o->resume,
+                   "Keep complete results of an earlier run with the same suite, scene and mesh "
+                   "files; remove temporary files a killed run left");
       app.add_option("--repeat", o->repeat, "Timed work is repeated R times; timings are medians")
           ->check(CLI::PositiveNumber);
       app.add_flag("--quiet", o->quiet, "No progress output");

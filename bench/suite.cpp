@@ -42,16 +42,45 @@ std::string fnv1a_hex(const std::string& text) {
   return out.str();
 }
 
-// What makes an earlier result file reusable by --resume: the same suite and scene files, stages
-// and repeat count.
+// The files a scene's results are computed from: the suite file, the scene file and the mesh
+// file its object names (each that there is).
+std::vector<std::string> scene_inputs(const Suite& suite, const Scene& scene) {
+  std::vector<std::string> inputs;
+  for (const std::string* file : {&suite.file, &scene.file, &scene.object.mesh_path})
+    if (!file->empty()) inputs.push_back(*file);
+  return inputs;
+}
+
+// What makes an earlier result file reusable by --resume: the same content of every input file
+// (suite, scene and mesh), stages and repeat count. A file that cannot be read hashes as a marker,
+// so that the scene runs again and reports the problem in its result.
 json run_key(const Suite& suite, const Scene& scene, int repeat) {
-  std::string text = suite.file.empty() ? std::string() : read_file(suite.file);
-  if (!scene.file.empty()) text += read_file(scene.file);
+  std::string text;
+  for (const std::string& file : scene_inputs(suite, scene)) {
+    try {
+      text += fnv1a_hex(read_file(file));
+    } catch (const InputError&) {
+      text += "unreadable";
+    }
+    text += '\n';
+  }
   return {{"hash", fnv1a_hex(text)}, {"stages", suite.stages}, {"repeat", repeat}};
 }
 
-std::string result_path(const std::string& out_dir, const Scene& scene) {
-  return out_dir + "/scenes/" + scene.name + ".json";
+// out_dir/scenes/NAME.json; InputError when that is not inside out_dir (load_suite already
+// refuses scene names that would climb out) or is one of the scene's input files.
+std::string result_path(const std::string& out_dir, const Suite& suite, const Scene& scene) {
+  const std::string path = out_dir + "/scenes/" + scene.name + ".json";
+  require_inside_folder(path, out_dir);
+  require_safe_output("--out", path, scene_inputs(suite, scene));
+  return path;
+}
+
+// Removes what write_file_atomic left in the result folders when an earlier run was killed
+// between writing a file and renaming it into place.
+void remove_stale_results(const std::string& out_dir) {
+  for (const char* folder : {"", "/scenes", "/images"})
+    remove_stale_temporary_files(out_dir + folder);
 }
 
 bool reusable(const std::string& path, const json& key) {
@@ -209,7 +238,14 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < suite.scenes.size(); ++i)
     if (static_cast<int>(i % options.shard_count) == options.shard_index) todo.push_back(i);
-  fs::create_directories(options.out_dir + "/scenes");
+  std::error_code ec;
+  fs::create_directories(options.out_dir + "/scenes", ec);
+  if (ec || !fs::is_directory(options.out_dir + "/scenes"))
+    throw InputError("--out: cannot create the folder " + options.out_dir + "/scenes");
+  if (options.resume) remove_stale_results(options.out_dir);
+  std::vector<std::string> paths;  // checked before any scene runs
+  for (std::size_t index : todo)
+    paths.push_back(result_path(options.out_dir, suite, suite.scenes[index]));
 
   Progress progress(todo.size(), suite.name, options.quiet);
   std::vector<int> failed(todo.size(), 0);
@@ -221,7 +257,7 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
     tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
       const Scene& scene = suite.scenes[todo[i]];
       const json key = run_key(suite, scene, options.repeat);
-      const std::string path = result_path(options.out_dir, scene);
+      const std::string& path = paths[i];
       if (options.resume && reusable(path, key)) {
         progress.step(scene.name + " (kept)");
         return;

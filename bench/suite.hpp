@@ -27,7 +27,9 @@ struct SuiteRunOptions {
   int jobs = 0;         // 0: the core count
   int shard_index = 0;  // run scenes with index % shard_count == shard_index
   int shard_count = 1;
-  bool resume = false;  // keep complete result files from an earlier run of the same suite
+  // Keep complete result files from an earlier run with the same input files (suite, scene and
+  // mesh content), stages and repeat count; remove the temporary files a killed run left.
+  bool resume = false;
   int repeat = 1;
   bool quiet = false;  // no progress output
 };
@@ -35,7 +37,8 @@ struct SuiteRunOptions {
 // Runs the suite's scenes (scene i belongs to shard i % N) through its stages, looked up in
 // `stages`, and writes out_dir/scenes/NAME.json per scene, then the tables (write_suite_tables). A
 // scene whose stage throws gets its error in its result ("error": message) and the run goes on.
-// Returns the number of scenes with errors.
+// Before any scene runs, throws InputError when a result file would lie outside out_dir or be one
+// of the scene's input files. Returns the number of scenes with errors.
 int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
               const SuiteRunOptions& options);
 
