@@ -73,6 +73,7 @@ const CommandRegistration registration{Command{
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_option("--out", o->out, "Also write the JSON report to this file");
       return [o]() {
+        require_safe_output("--out", o->out, object_argument_files(o->object));
         const ObjectInput input = load_object_argument(o->object, o->repair, true);
         SkeletonOptions skeleton_options;
         skeleton_options.min_edge_length = o->min_edge_length;

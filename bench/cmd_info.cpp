@@ -1,5 +1,6 @@
 // `cagebench info MESH`: what a mesh file holds and whether it is a usable solid surface.
 
+#include "cagebench/base/atomic_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
@@ -83,6 +84,7 @@ const CommandRegistration registration{Command{
       app.add_option("--out", o->out,
                      "With --repair: write the repaired mesh here (.off, .obj, .stl)");
       return [o]() {
+        require_safe_output("--out", o->out, {o->mesh});
         MeshReadInfo read_info;
         const SurfaceMesh mesh = read_mesh(o->mesh, &read_info);
         const MeshReport report = analyze_mesh(mesh);

@@ -62,6 +62,7 @@ const CommandRegistration registration{Command{
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_option("--out", o->out, "Also write the JSON report to this file");
       return [o]() {
+        require_safe_output("--out", o->out, object_argument_files(o->object));
         const ObjectInput input = load_object_argument(o->object, o->repair);
         FeatureOptions fo;
         if (o->features == "auto" && input.scene) {

@@ -1,5 +1,6 @@
 // `cagebench necks MESH|SCENE`: the necks of an object (section VI-A, Algorithm 1).
 
+#include "cagebench/base/atomic_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
@@ -110,6 +111,10 @@ const CommandRegistration registration{Command{
                      "Also write the tetrahedral mesh as STEM.node and STEM.ele (TetGen format)");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
+        if (!o->tetgen.empty())
+          for (const char* extension : {".node", ".ele"})
+            require_safe_output("--tetgen", o->tetgen + extension,
+                                object_argument_files(o->object));
         const ObjectInput input = load_object_argument(o->object, o->repair);
         NeckOptions options;
         options.min_d = o->d;

@@ -1,6 +1,7 @@
 // `cagebench object RECIPE|SCENE`: builds a procedural object (or a scene's object), writes its
 // mesh and reports its analytic sizes and volume.
 
+#include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/scene.hpp"
@@ -80,6 +81,7 @@ const CommandRegistration registration{Command{
         double scale = 1;
         if (is_scene) {
           Scene scene = load_scene(o->object);
+          require_safe_output("--out", o->out, {o->object, scene.object.mesh_path});
           if (scene.object.recipe.empty() && (!params.empty() || o->resolution != 0))
             throw InputError(o->object + ": --param and --resolution need a scene with a recipe");
           for (const auto& [key, value] : params) scene.object.params[key] = value;

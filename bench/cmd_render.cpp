@@ -103,6 +103,10 @@ const CommandRegistration registration{Command{
         render::validate(o->render);
         if (std::filesystem::path(o->out).extension() != ".png")
           throw InputError("--out: the image file must end in .png: " + o->out);
+        std::vector<std::string> inputs = object_argument_files(o->object);
+        for (const auto* files : {&o->necks, &o->forks, &o->loops})
+          inputs.insert(inputs.end(), files->begin(), files->end());
+        require_safe_output("--out", o->out, inputs);
         const ObjectInput object = load_object_argument(o->object, o->repair);
         render::RenderScene scene;
         scene.object = object.mesh;

@@ -9,6 +9,15 @@
 
 namespace cagebench::cli {
 
+std::vector<std::string> object_argument_files(const std::string& path) {
+  std::vector<std::string> files{path};
+  if (std::filesystem::path(path).extension() == ".json") {
+    const Scene scene = load_scene(path);
+    if (!scene.object.mesh_path.empty()) files.push_back(scene.object.mesh_path);
+  }
+  return files;
+}
+
 ObjectInput load_object_argument(const std::string& path, bool repair,
                                  bool allow_self_intersections) {
   ObjectInput input;

@@ -26,6 +26,11 @@ struct ObjectInput {
 // non-manifold, self-intersecting, inverted), naming what is wrong. With
 // `allow_self_intersections` a surface that is solid but for self-intersections is accepted
 // (for analyses that need only a closed manifold, such as the curve skeleton) and flagged.
+// The files MESH or SCENE is read from: the argument itself, and for a scene (*.json) the mesh
+// file its object names (none for a recipe). Throws InputError for a malformed scene file. For
+// refusing an --out that would overwrite an input (require_safe_output).
+std::vector<std::string> object_argument_files(const std::string& mesh_or_scene);
+
 ObjectInput load_object_argument(const std::string& mesh_or_scene, bool repair,
                                  bool allow_self_intersections = false);
 
