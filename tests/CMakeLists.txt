@@ -12,6 +12,7 @@ set(test_intake_cli_LIBS cagebench_mesh assimp::assimp)
 set(test_necks_distance_LIBS cagebench_features CGAL::CGAL)
 set(test_sim_world_LIBS cagebench_sim)
 set(test_suite_LIBS cagebench_base)
+set(test_safe_writing_LIBS cagebench_base)
 
 # Tests whose fixtures compute a shared reference once (SetUpTestSuite) run as one process, so
 # that the reference is computed once and not once per test.
