@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 
 namespace {
@@ -16,8 +18,8 @@ using cagebench::SurfaceMesh;
 using cagebench::Vec3;
 
 const GripperModel& pr2() {
-  static const GripperModel model =
-      cagebench::load_gripper(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+  static const GripperModel model = cagebench::load_gripper(
+      std::filesystem::path(CAGEBENCH_SOURCE_DIR) / "robots/pr2_gripper.json");
   return model;
 }
 
