@@ -4,22 +4,25 @@
 #include "cagebench/geometry/cgal_bridge.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
 #include <CGAL/Projection_traits_xy_3.h>
 #include <CGAL/Projection_traits_xz_3.h>
 #include <CGAL/Projection_traits_yz_3.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
-#include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <queue>
 #include <stdexcept>
+#include <tuple>
 
 namespace cagebench {
 
@@ -129,11 +132,35 @@ LoopHull::LoopHull(const Polyline& input) : impl_(std::make_unique<Impl>()) {
     CGAL::convex_hull_3(points.begin(), points.end(), mesh);
     std::map<CGAL::Surface_mesh<Point>::Vertex_index, int> index;
     const SurfaceMesh hull = from_cgal(mesh, "convex hull", &index);
-    for (const Vec3& c : hull.vertices) h.corners.emplace_back(c.x(), c.y(), c.z());
-    h.triangles = hull.faces;
+    std::vector<std::pair<int, int>> edges;
     for (auto e : mesh.edges())
-      h.edges.emplace_back(index[mesh.source(mesh.halfedge(e))],
-                           index[mesh.target(mesh.halfedge(e))]);
+      edges.emplace_back(index[mesh.source(mesh.halfedge(e))],
+                         index[mesh.target(mesh.halfedge(e))]);
+    // CGAL's hull lists its faces in an order that depends on memory addresses (it walks a map
+    // keyed by vertex handles): corners, faces and edges in a canonical order make every later
+    // construction on the hull independent of the run.
+    std::vector<int> by_position(hull.vertices.size());
+    std::iota(by_position.begin(), by_position.end(), 0);
+    std::sort(by_position.begin(), by_position.end(), [&](int a, int b) {
+      const Vec3 &p = hull.vertices[a], &q = hull.vertices[b];
+      return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
+    });
+    std::vector<int> rank(hull.vertices.size());
+    for (std::size_t r = 0; r < by_position.size(); ++r) rank[by_position[r]] = static_cast<int>(r);
+    for (int v : by_position) {
+      const Vec3& c = hull.vertices[v];
+      h.corners.emplace_back(c.x(), c.y(), c.z());
+    }
+    for (const auto& f : hull.faces) {
+      std::array<int, 3> t{rank[f[0]], rank[f[1]], rank[f[2]]};
+      // The smallest corner first, the orientation kept.
+      std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+      h.triangles.push_back(t);
+    }
+    std::sort(h.triangles.begin(), h.triangles.end());
+    for (const auto& [a, b] : edges)
+      h.edges.emplace_back(std::min(rank[a], rank[b]), std::max(rank[a], rank[b]));
+    std::sort(h.edges.begin(), h.edges.end());
     // Outward orientation: every corner lies on the non-positive side of every face.
     const auto& t0 = h.triangles.front();
     for (const Point& c : h.corners)

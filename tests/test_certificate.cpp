@@ -18,11 +18,13 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <tuple>
 
 namespace {
 
@@ -123,6 +125,27 @@ TEST(Certificate, CircleOfRadius002AroundTheBarIsCagedByTheorem2) {
   EXPECT_GE(c.rho, 0.02 * std::cos(M_PI / 64));
   EXPECT_LT(c.rho, c.d);
   EXPECT_LE(c.rho_lower, 0.02 * std::cos(M_PI / 64) + 1e-12);
+}
+
+// The hull's corners, faces and edges come in one canonical order, whatever order its points
+// come in (CGAL's hull lists faces in an order that depends on memory addresses): the same loop
+// gives the same augmentations in every run.
+TEST(Certificate, LoopHullListsItsCornersAndFacesInOneOrder) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  Polyline points;
+  for (int i = 0; i < 60; ++i) points.push_back(Vec3(normal(rng), normal(rng), normal(rng)));
+  Polyline shuffled = points;
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  const cagebench::LoopHull hull(points), again(shuffled);
+  ASSERT_EQ(hull.dimension(), 3);
+  EXPECT_EQ(hull.vertices(), again.vertices());
+  EXPECT_EQ(hull.triangles(), again.triangles());
+  EXPECT_TRUE(std::is_sorted(hull.triangles().begin(), hull.triangles().end()));
+  for (std::size_t i = 1; i < hull.vertices().size(); ++i) {
+    const Vec3 &p = hull.vertices()[i - 1], &q = hull.vertices()[i];
+    EXPECT_LT(std::tie(p.x(), p.y(), p.z()), std::tie(q.x(), q.y(), q.z()));
+  }
 }
 
 TEST(Certificate, ReachBoundOfTheRegular64GonIsTightWithoutADecision) {
