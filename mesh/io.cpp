@@ -9,13 +9,16 @@
 #include <assimp/Importer.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 namespace cagebench {
 namespace {
@@ -57,6 +60,236 @@ void check_stl_size(const std::string& path, std::uintmax_t size) {
   throw InputError(path + ": truncated binary STL (header announces " + std::to_string(count) +
                    " triangles = " + std::to_string(binary_size) + " bytes, file has " +
                    std::to_string(size) + ")");
+}
+
+// Refuses a declared count of items, each needing at least `file_bytes_each` bytes (counting one
+// separator; 0: no bound from the file) of a file of `file_size` bytes, whose last item may lack
+// its separator, and about `memory_bytes_each` bytes once read.
+void check_declared_count(const std::string& path, const std::string& what, std::uint64_t count,
+                          std::uint64_t file_bytes_each, std::uintmax_t file_size,
+                          std::uint64_t memory_bytes_each) {
+  if (file_bytes_each > 0 && count > (file_size + 1) / file_bytes_each)
+    throw InputError(path + ": header declares " + std::to_string(count) + " " + what +
+                     "; the file's " + std::to_string(file_size) + " bytes hold at most " +
+                     std::to_string((file_size + 1) / file_bytes_each));
+  const std::uint64_t limit = max_reader_memory();
+  if (memory_bytes_each > 0 && count > limit / memory_bytes_each)
+    throw InputError(path + ": header declares " + std::to_string(count) + " " + what +
+                     ", more than the " + std::to_string(limit / memory_bytes_each) +
+                     " that fit in CAGEBENCH_MAX_MEMORY=" + std::to_string(limit) + " bytes");
+}
+
+// The bytes one value of a PLY scalar type takes in a binary file; 0 for an unknown type.
+std::uint64_t ply_type_size(const std::string& type) {
+  static const std::map<std::string, std::uint64_t> sizes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+bool ply_type_signed(const std::string& type) {
+  return type == "char" || type == "int8" || type == "short" || type == "int16" || type == "int" ||
+         type == "int32";
+}
+
+struct PlyProperty {
+  bool is_list = false;
+  std::string count_type;  // lists only
+  std::string value_type;
+  std::string name;
+};
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Memory assimp's PLY reader takes per element and per value read, roughly (its per-element
+// and per-property vectors, and one 8-byte union per value).
+constexpr std::uint64_t kPlyMemoryPerElement = 64;
+constexpr std::uint64_t kPlyMemoryPerValue = 32;
+
+// Reads one list count of a binary PLY at the stream's position.
+std::uint64_t read_ply_list_count(std::istream& in, const PlyProperty& property, bool big_endian,
+                                  const std::string& path, const std::string& where) {
+  const std::uint64_t size = ply_type_size(property.count_type);
+  unsigned char bytes[8] = {};
+  if (!in.read(reinterpret_cast<char*>(bytes), static_cast<std::streamsize>(size)))
+    throw InputError(path + ": file ends inside " + where);
+  std::uint64_t value = 0;
+  for (std::uint64_t k = 0; k < size; ++k) {
+    const unsigned char byte = big_endian ? bytes[k] : bytes[size - 1 - k];
+    value = (value << 8) | byte;
+  }
+  const bool negative = ply_type_signed(property.count_type) && (value >> (8 * size - 1)) != 0;
+  if (negative) throw InputError(path + ": " + where + " has a negative list count");
+  return value;
+}
+
+// A PLY header's declared element counts, and every list count in the body, checked against
+// the bytes left in the file and max_reader_memory() before assimp allocates for them.
+void check_ply_counts(const std::string& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.compare(0, 3, "ply") != 0)
+    throw InputError(path + ": not a PLY file (no 'ply' on its first line)");
+  std::string format;
+  std::vector<PlyElement> elements;
+  bool header_ended = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string keyword;
+    ls >> keyword;
+    if (keyword == "end_header") {
+      header_ended = true;
+      break;
+    }
+    if (keyword == "format") {
+      ls >> format;
+    } else if (keyword == "element") {
+      PlyElement element;
+      std::string count;
+      ls >> element.name >> count;
+      char* end = nullptr;
+      errno = 0;
+      element.count = std::strtoull(count.c_str(), &end, 10);
+      if (count.empty() || count[0] == '-' || *end != '\0' || errno == ERANGE)
+        throw InputError(path + ": element '" + element.name + "' has a bad count '" + count + "'");
+      elements.push_back(element);
+    } else if (keyword == "property") {
+      if (elements.empty()) throw InputError(path + ": property before any element");
+      PlyProperty property;
+      ls >> property.value_type;
+      if (property.value_type == "list") {
+        property.is_list = true;
+        ls >> property.count_type >> property.value_type;
+        if (ply_type_size(property.count_type) == 0)
+          throw InputError(path + ": unknown list count type '" + property.count_type + "'");
+      }
+      ls >> property.name;
+      if (ply_type_size(property.value_type) == 0)
+        throw InputError(path + ": unknown property type '" + property.value_type + "'");
+      elements.back().properties.push_back(property);
+    }
+  }
+  if (!header_ended) throw InputError(path + ": PLY header has no end_header");
+  const bool ascii = format == "ascii";
+  const bool big_endian = format == "binary_big_endian";
+  if (!ascii && !big_endian && format != "binary_little_endian")
+    throw InputError(path + ": unknown PLY format '" + format + "'");
+
+  const std::uintmax_t header_size = static_cast<std::uintmax_t>(in.tellg());
+  const std::uintmax_t body_size = size > header_size ? size - header_size : 0;
+  // Each element needs at least its fixed bytes (binary) or a digit and a separator per
+  // property (ASCII) of the body; a list needs at least its count.
+  for (const PlyElement& element : elements) {
+    std::uint64_t bytes_each = 0;
+    for (const PlyProperty& property : element.properties)
+      bytes_each +=
+          ascii ? 2 : ply_type_size(property.is_list ? property.count_type : property.value_type);
+    check_declared_count(path, "'" + element.name + "' elements", element.count, bytes_each,
+                         body_size,
+                         kPlyMemoryPerElement + kPlyMemoryPerValue * element.properties.size());
+  }
+
+  // The list counts are in the body: walk it, checking each count against the bytes left (in
+  // ASCII, every value is a token of at least one character and a separator).
+  std::uint64_t values_read = 0;
+  std::uintmax_t body_used = 0;  // bytes (binary) or tokens (ASCII) consumed so far
+  const std::uintmax_t body_capacity = ascii ? (body_size + 1) / 2 : body_size;
+  const std::uint64_t memory_limit = max_reader_memory();
+  for (const PlyElement& element : elements) {
+    const bool has_list = std::any_of(element.properties.begin(), element.properties.end(),
+                                      [](const PlyProperty& p) { return p.is_list; });
+    if (!ascii && !has_list) {
+      std::uint64_t bytes_each = 0;
+      for (const PlyProperty& property : element.properties)
+        bytes_each += ply_type_size(property.value_type);
+      body_used += bytes_each * element.count;  // bounded by the body size, checked above
+      in.seekg(static_cast<std::streamoff>(bytes_each * element.count), std::ios::cur);
+      continue;
+    }
+    for (std::uint64_t i = 0; i < element.count; ++i) {
+      auto where = [&] { return "'" + element.name + "' " + std::to_string(i); };
+      for (const PlyProperty& property : element.properties) {
+        std::uint64_t values = 1;
+        if (property.is_list) {
+          if (ascii) {
+            std::string token;
+            if (!(in >> token)) throw InputError(path + ": file ends inside " + where());
+            char* end = nullptr;
+            values = std::strtoull(token.c_str(), &end, 10);
+            if (token[0] == '-' || *end != '\0')
+              throw InputError(path + ": " + where() + ": bad list count '" + token + "'");
+            body_used += 1;
+          } else {
+            values = read_ply_list_count(in, property, big_endian, path, where());
+            body_used += ply_type_size(property.count_type);
+          }
+        }
+        const std::uintmax_t left = body_used < body_capacity ? body_capacity - body_used : 0;
+        const std::uint64_t units_each = ascii ? 1 : ply_type_size(property.value_type);
+        if (values > left / units_each)
+          throw InputError(path + ": " + where() + " declares " + std::to_string(values) +
+                           " values in list '" + property.name +
+                           "'; the rest of the file holds at most " +
+                           std::to_string(left / units_each));
+        values_read += values;
+        if (values_read > memory_limit / kPlyMemoryPerValue)
+          throw InputError(
+              path + ": more than " + std::to_string(memory_limit / kPlyMemoryPerValue) +
+              " values, the most that fit in CAGEBENCH_MAX_MEMORY=" + std::to_string(memory_limit) +
+              " bytes");
+        body_used += values * units_each;
+        if (ascii) {
+          std::string token;
+          for (std::uint64_t k = 0; k < values; ++k)
+            if (!(in >> token)) throw InputError(path + ": file ends inside " + where());
+        } else {
+          in.ignore(static_cast<std::streamsize>(values * units_each));
+        }
+      }
+    }
+  }
+}
+
+std::uint32_t little_endian_u32(const unsigned char* bytes) {
+  return static_cast<std::uint32_t>(bytes[0]) | static_cast<std::uint32_t>(bytes[1]) << 8 |
+         static_cast<std::uint32_t>(bytes[2]) << 16 | static_cast<std::uint32_t>(bytes[3]) << 24;
+}
+
+// A GLB is a 12-byte header ("glTF", version, total length) and chunks of an 8-byte header
+// (length, type) and that many bytes: every length must lie inside the file.
+void check_glb_lengths(const std::string& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[12] = {};
+  in.read(reinterpret_cast<char*>(header), 12);
+  if (in.gcount() < 4 || std::memcmp(header, "glTF", 4) != 0) return;  // JSON glTF
+  if (in.gcount() < 12)
+    throw InputError(path + ": truncated GLB (shorter than its 12-byte header)");
+  const std::uint32_t total = little_endian_u32(header + 8);
+  if (total != size)
+    throw InputError(path + ": GLB header declares " + std::to_string(total) +
+                     " bytes; the file has " + std::to_string(size));
+  std::uintmax_t offset = 12;
+  for (int chunk = 0; offset < size; ++chunk) {
+    unsigned char chunk_header[8] = {};
+    in.seekg(static_cast<std::streamoff>(offset));
+    if (!in.read(reinterpret_cast<char*>(chunk_header), 8))
+      throw InputError(path + ": GLB chunk " + std::to_string(chunk) +
+                       " is cut inside its 8-byte header");
+    const std::uint32_t length = little_endian_u32(chunk_header);
+    const std::uintmax_t left = size - offset - 8;
+    if (length > left)
+      throw InputError(path + ": GLB chunk " + std::to_string(chunk) + " declares " +
+                       std::to_string(length) + " bytes; the file has " + std::to_string(left) +
+                       " left");
+    offset += 8 + length;
+  }
 }
 
 // Merges corners with identical positions into one vertex.
@@ -121,7 +354,7 @@ bool parse_number(const std::string& token, double& value) {
 }
 
 // OFF through our own reader: assimp's drops faces with colours and accepts bad indices.
-SurfaceMesh read_off(const std::string& path, MeshReadInfo& info) {
+SurfaceMesh read_off(const std::string& path, std::uintmax_t size, MeshReadInfo& info) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file");
   auto next_line = [&](std::string& line) {
@@ -150,6 +383,15 @@ SurfaceMesh read_off(const std::string& path, MeshReadInfo& info) {
     head >> nf;
   }
   if (nv < 0 || nf < 0) throw InputError(path + ": bad vertex or face count");
+  // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line 2 ("0\n"; the last line may
+  // lack its newline); checked before reserving, so memory stays bounded by the file.
+  check_declared_count(path, "vertices", static_cast<std::uint64_t>(nv), 6, size, sizeof(Vec3));
+  check_declared_count(path, "faces", static_cast<std::uint64_t>(nf), 2, size,
+                       sizeof(std::array<int, 3>));
+  if (static_cast<std::uint64_t>(nv) * 6 + static_cast<std::uint64_t>(nf) * 2 > size + 1)
+    throw InputError(path + ": header declares " + std::to_string(nv) + " vertices and " +
+                     std::to_string(nf) + " faces; the file's " + std::to_string(size) +
+                     " bytes cannot hold them");
   if (static_cast<unsigned long long>(nf) > kMaxMeshFaces)
     throw InputError(path + ": " + std::to_string(nf) + " faces exceed the limit of " +
                      std::to_string(kMaxMeshFaces));
@@ -180,6 +422,11 @@ SurfaceMesh read_off(const std::string& path, MeshReadInfo& info) {
     long long n = 0;
     if (!(ls >> n) || n < 0)
       throw InputError(path + ": face " + std::to_string(f) + " has no corner count");
+    // Each corner takes at least 2 bytes of the line (" 7").
+    if (static_cast<unsigned long long>(n) > line.size() / 2)
+      throw InputError(path + ": face " + std::to_string(f) + " declares " + std::to_string(n) +
+                       " corners; its " + std::to_string(line.size()) +
+                       "-byte line holds at most " + std::to_string(line.size() / 2));
     std::vector<long long> idx(static_cast<std::size_t>(n));
     for (auto& i : idx) {
       if (!(ls >> i))
@@ -299,6 +546,19 @@ SurfaceMesh read_with_assimp(const std::string& path, MeshReadInfo& info) {
 
 }  // namespace
 
+std::uint64_t max_reader_memory() {
+  const char* text = std::getenv("CAGEBENCH_MAX_MEMORY");
+  if (!text || !*text) return kDefaultMaxReaderMemory;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long value = std::strtoull(text, &end, 10);
+  if (text[0] == '-' || *end != '\0' || errno == ERANGE || value == 0)
+    throw InputError(
+        std::string("CAGEBENCH_MAX_MEMORY: expected a positive number of bytes (got '") + text +
+        "')");
+  return value;
+}
+
 void validate_mesh(const SurfaceMesh& mesh, const std::string& what) {
   if (mesh.vertices.empty() || mesh.faces.empty())
     throw InputError(what + ": empty mesh (" + std::to_string(mesh.vertices.size()) +
@@ -332,11 +592,13 @@ SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info_out) {
   info.format = format->second;
   SurfaceMesh mesh;
   if (info.format == "off") {
-    mesh = read_off(path, info);
+    mesh = read_off(path, size, info);
   } else if (info.format == "obj") {
     mesh = read_obj(path, info);
   } else {
     if (info.format == "stl") check_stl_size(path, size);
+    if (info.format == "ply") check_ply_counts(path, size);
+    if (info.format == "gltf") check_glb_lengths(path, size);
     reject_non_finite_tokens(path, info.format);
     mesh = read_with_assimp(path, info);
     // assimp splits vertices per face (and STL stores every triangle apart): re-index them.

@@ -4,12 +4,19 @@
 #include "cagebench/geometry/types.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace cagebench {
 
 // The largest mesh read_mesh accepts; larger files are refused with an InputError.
 constexpr std::size_t kMaxMeshFaces = 20'000'000;
+
+// The memory a reader may commit to a file's declared counts, in bytes: the environment variable
+// CAGEBENCH_MAX_MEMORY when set (a positive integer), otherwise kDefaultMaxReaderMemory. Throws
+// InputError when the variable is set to anything else.
+constexpr std::uint64_t kDefaultMaxReaderMemory = 4ull << 30;  // 4 GiB
+std::uint64_t max_reader_memory();
 
 // What read_mesh saw besides the mesh itself.
 struct MeshReadInfo {
@@ -21,7 +28,9 @@ struct MeshReadInfo {
 // Reads OBJ, STL (ASCII and binary), PLY, OFF, glTF/GLB or COLLADA into one triangle mesh (all
 // meshes of a scene file, node transforms applied). Throws InputError with one line naming the
 // file and what is wrong: missing, unknown format, unreadable, empty, NaN/Inf coordinates,
-// face indices out of range, or more than kMaxMeshFaces faces.
+// face indices out of range, or more than kMaxMeshFaces faces. Before anything is allocated, the
+// counts and lengths an OFF, PLY or GLB file declares are checked against the bytes the file holds
+// and against max_reader_memory(), so that a tiny file cannot claim gigabytes.
 SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info = nullptr);
 
 // Writes the mesh as OFF, OBJ or STL (binary), chosen by the file's extension. The file appears

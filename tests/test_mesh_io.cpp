@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 namespace {
 
@@ -45,6 +47,132 @@ TEST(MeshIo, MissingFileAndUnknownFormatAreInputErrors) {
   const std::string odd = temp_path("cube.xyz");
   std::ofstream(odd) << "1 2 3\n";
   EXPECT_THROW(cagebench::read_mesh(odd), cagebench::InputError);
+}
+
+std::string write_bytes(const std::string& name, const std::string& bytes) {
+  const std::string path = temp_path(name);
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+std::string little_endian(std::uint32_t value) {
+  std::string bytes;
+  for (int k = 0; k < 4; ++k) bytes += static_cast<char>((value >> (8 * k)) & 0xff);
+  return bytes;
+}
+
+std::string floats(std::initializer_list<float> values) {
+  std::string bytes;
+  for (float v : values) bytes.append(reinterpret_cast<const char*>(&v), sizeof(v));
+  return bytes;
+}
+
+// read_mesh refuses the file with one printable line naming `count`. These files declare
+// gigabytes in a few bytes; the checks run before anything is allocated for the declared
+// counts, so the memory used stays bounded by the file's size (no timing or memory assertion).
+void expect_refused_naming(const std::string& path, const std::string& count) {
+  try {
+    cagebench::read_mesh(path);
+    ADD_FAILURE() << path << ": read without error";
+  } catch (const cagebench::InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(count), std::string::npos) << message;
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    for (unsigned char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << message;
+  }
+}
+
+const std::string kPlyVertexHeader =
+    "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+
+TEST(MeshIo, PlyDeclaringHugeFaceCountIsRefused) {
+  expect_refused_naming(
+      write_bytes("huge_faces.ply", "ply\nformat ascii 1.0\n" + kPlyVertexHeader +
+                                        "element face 4000000000\n"
+                                        "property list uchar int vertex_indices\nend_header\n"
+                                        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+      "4000000000");
+}
+
+TEST(MeshIo, PlyFaceDeclaringHugeListCountIsRefused) {
+  const std::string header = "element face 1\nproperty list uint int vertex_indices\nend_header\n";
+  expect_refused_naming(
+      write_bytes("huge_list_ascii.ply", "ply\nformat ascii 1.0\n" + kPlyVertexHeader + header +
+                                             "0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n"),
+      "1000000000");
+  expect_refused_naming(
+      write_bytes("huge_list_binary.ply",
+                  "ply\nformat binary_little_endian 1.0\n" + kPlyVertexHeader + header +
+                      floats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + little_endian(1000000000) +
+                      little_endian(0) + little_endian(1) + little_endian(2)),
+      "1000000000");
+}
+
+TEST(MeshIo, OffFaceWithHugeCornerCountIsRefused) {
+  expect_refused_naming(
+      write_bytes("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n"),
+      "1000000000 corners");
+}
+
+TEST(MeshIo, OffDeclaringHugeVertexCountIsRefused) {
+  expect_refused_naming(
+      write_bytes("huge_vertices.off", "OFF\n1000000000000 1 0\n0 0 0\n3 0 0 0\n"),
+      "1000000000000 vertices");
+}
+
+TEST(MeshIo, OffBeyondTheMemoryLimitIsRefused) {
+  const std::string path = temp_path("limit.off");
+  cagebench::write_mesh(path, unit_cube());
+  setenv("CAGEBENCH_MAX_MEMORY", "100", 1);
+  expect_refused_naming(path, "CAGEBENCH_MAX_MEMORY=100");
+  setenv("CAGEBENCH_MAX_MEMORY", "lots", 1);
+  EXPECT_THROW(cagebench::read_mesh(path), cagebench::InputError);
+  unsetenv("CAGEBENCH_MAX_MEMORY");
+  EXPECT_EQ(cagebench::read_mesh(path).faces.size(), 12u);
+}
+
+// A GLB of one triangle: a JSON chunk and a binary chunk of 3 float positions and 3 indices.
+std::string triangle_glb(std::uint32_t declared_total, std::uint32_t declared_bin_length) {
+  std::string json =
+      R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+      R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)"
+      R"("buffers":[{"byteLength":44}],"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},)"
+      R"({"buffer":0,"byteOffset":36,"byteLength":6}],"accessors":[{"bufferView":0,)"
+      R"("componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)"
+      R"({"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]})";
+  while (json.size() % 4 != 0) json += ' ';
+  std::string bin = floats({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  bin += std::string("\0\0\1\0\2\0\0\0", 8);
+  std::string chunks = little_endian(static_cast<std::uint32_t>(json.size())) + "JSON" + json +
+                       little_endian(declared_bin_length) + std::string("BIN\0", 4) + bin;
+  const std::uint32_t total = static_cast<std::uint32_t>(12 + chunks.size());
+  return "glTF" + little_endian(2) + little_endian(declared_total ? declared_total : total) +
+         chunks;
+}
+
+TEST(MeshIo, GlbDeclaringHugeLengthIsRefused) {
+  expect_refused_naming(write_bytes("huge_total.glb", triangle_glb(4000000000u, 44)), "4000000000");
+  expect_refused_naming(write_bytes("huge_chunk.glb", triangle_glb(0, 4000000000u)), "4000000000");
+}
+
+TEST(MeshIo, SmallValidOffPlyAndGlbStillRead) {
+  const std::string off = temp_path("valid.off");
+  cagebench::write_mesh(off, unit_cube());
+  EXPECT_EQ(cagebench::read_mesh(off).faces.size(), 12u);
+  const std::string header = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  EXPECT_EQ(cagebench::read_mesh(
+                write_bytes("valid_ascii.ply", "ply\nformat ascii 1.0\n" + kPlyVertexHeader +
+                                                   header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"))
+                .faces.size(),
+            1u);
+  EXPECT_EQ(cagebench::read_mesh(
+                write_bytes("valid_binary.ply",
+                            "ply\nformat binary_little_endian 1.0\n" + kPlyVertexHeader + header +
+                                floats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + std::string("\3", 1) +
+                                little_endian(0) + little_endian(1) + little_endian(2)))
+                .faces.size(),
+            1u);
+  EXPECT_EQ(cagebench::read_mesh(write_bytes("valid.glb", triangle_glb(0, 44))).faces.size(), 1u);
 }
 
 }  // namespace
