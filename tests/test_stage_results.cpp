@@ -1,6 +1,7 @@
 // The typed stage results a suite's tables read: each JSON form reads back to the same JSON, a
 // scene file without a field the tables need is an InputError naming the file and the field, and
-// the tables show the cells of a hand-made scene result.
+// the tables show the cells of a hand-made scene result; results and neck files of the wrong
+// shape given to the commands are bad input (exit 2, one line naming the file).
 
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
@@ -423,6 +424,73 @@ TEST_F(SceneFiles, AnIncompleteFileIsSkipped) {
   json scene = to_json(full_scene());
   write_scene(scene);
   EXPECT_EQ(write_suite_tables({dir_}, dir_ + "/out"), 1u);
+}
+
+// One printable line on stderr that starts with "cagebench: FILE: ".
+void expect_one_line_naming(const testing::CliResult& r, const std::string& file) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_EQ(r.err.rfind("cagebench: " + file + ": ", 0), 0u) << r.err;
+  for (unsigned char c : r.err.substr(0, r.err.size() - 1))
+    EXPECT_TRUE(c >= 0x20 && c < 0x7f) << r.err;
+}
+
+// Results files of the wrong shape, given as either side of `table --compare`: exit 2 with one
+// line naming the file, whatever is missing or of the wrong type (no lookup of a missing key).
+TEST(StageResults, CompareRefusesResultsFilesOfTheWrongShape) {
+  const std::string dir = testing::fresh_temp_dir("compare_results");
+  const std::string good = dir + "/good";
+  fs::create_directories(good);
+  write_file_atomic(good + "/results.json",
+                    R"({"scenes": [{"scene": "a", "loops": {"verdict": "caged", "t_ms": 1}}]})");
+  const std::vector<std::string> bad_files = {"{}",
+                                              "[]",
+                                              "",
+                                              R"({"scenes": [{"scene": "a", "loo)",
+                                              R"({"scenes": 5})",
+                                              R"({"scenes": [{"scene": 1}]})",
+                                              R"({"scenes": [{}]})",
+                                              R"({"scenes": [5]})"};
+  for (std::size_t i = 0; i < bad_files.size(); ++i) {
+    const std::string bad = dir + "/bad" + std::to_string(i);
+    fs::create_directories(bad);
+    write_file_atomic(bad + "/results.json", bad_files[i]);
+    SCOPED_TRACE(bad_files[i]);
+    expect_one_line_naming(testing::run_cagebench("table --compare " + bad + " " + good),
+                           bad + "/results.json");
+    expect_one_line_naming(testing::run_cagebench("table --compare " + good + " " + bad),
+                           bad + "/results.json");
+  }
+  const auto same = testing::run_cagebench("table --compare " + good + " " + good);
+  EXPECT_EQ(same.exit_code, 0) << same.err;
+  fs::remove_all(dir);
+}
+
+// Neck files of the wrong shape given to `verify --neck` and `escape --neck`: exit 2, one line.
+TEST(StageResults, VerifyAndEscapeRefuseNeckFilesOfTheWrongShape) {
+  const std::string dir = testing::fresh_temp_dir("neck_files");
+  const std::string cube = dir + "/cube.off", loop = dir + "/loop.json";
+  write_file_atomic(cube,
+                    "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
+                    "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n3 2 6 3\n3 3 6 7\n"
+                    "3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n");
+  write_file_atomic(loop, R"({"tools": [[[0, 0, 0], [1, 0, 0]]]})");
+  write_file_atomic(dir + "/boxes.json", R"([{"center": [3, 3, 3], "half_extents": [1, 1, 1]}])");
+  const std::vector<std::string> bad_necks = {R"({"necks": [{}]})", R"({"necks": [5]})",
+                                              R"({"necks": 5})", "[]", "{}"};
+  for (std::size_t i = 0; i < bad_necks.size(); ++i) {
+    const std::string neck = dir + "/neck" + std::to_string(i) + ".json";
+    write_file_atomic(neck, bad_necks[i]);
+    SCOPED_TRACE(bad_necks[i]);
+    expect_one_line_naming(
+        testing::run_cagebench("verify --mesh " + cube + " --loop " + loop + " --neck " + neck),
+        neck);
+    expect_one_line_naming(testing::run_cagebench("escape " + cube + " --boxes " + dir +
+                                                  "/boxes.json --loop " + loop + " --neck " + neck),
+                           neck);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
