@@ -112,20 +112,22 @@ struct PlyElement {
 constexpr std::uint64_t kPlyMemoryPerElement = 64;
 constexpr std::uint64_t kPlyMemoryPerValue = 32;
 
-// Reads one list count of a binary PLY at the stream's position.
+// Reads one list count of a binary PLY at the stream's position; `where()` names the element in
+// an error (built only then: this runs once per face).
+template <class Where>
 std::uint64_t read_ply_list_count(std::istream& in, const PlyProperty& property, bool big_endian,
-                                  const std::string& path, const std::string& where) {
+                                  const std::string& path, const Where& where) {
   const std::uint64_t size = ply_type_size(property.count_type);
   unsigned char bytes[8] = {};
   if (!in.read(reinterpret_cast<char*>(bytes), static_cast<std::streamsize>(size)))
-    throw InputError(path + ": file ends inside " + where);
+    throw InputError(path + ": file ends inside " + where());
   std::uint64_t value = 0;
   for (std::uint64_t k = 0; k < size; ++k) {
     const unsigned char byte = big_endian ? bytes[k] : bytes[size - 1 - k];
     value = (value << 8) | byte;
   }
   const bool negative = ply_type_signed(property.count_type) && (value >> (8 * size - 1)) != 0;
-  if (negative) throw InputError(path + ": " + where + " has a negative list count");
+  if (negative) throw InputError(path + ": " + where() + " has a negative list count");
   return value;
 }
 
@@ -227,7 +229,7 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
               throw InputError(path + ": " + where() + ": bad list count '" + token + "'");
             body_used += 1;
           } else {
-            values = read_ply_list_count(in, property, big_endian, path, where());
+            values = read_ply_list_count(in, property, big_endian, path, where);
             body_used += ply_type_size(property.count_type);
           }
         }
@@ -272,22 +274,22 @@ void check_glb_lengths(const std::string& path, std::uintmax_t size) {
   if (in.gcount() < 12)
     throw InputError(path + ": truncated GLB (shorter than its 12-byte header)");
   const std::uint32_t total = little_endian_u32(header + 8);
-  if (total != size)
+  if (total > size || total < 12)
     throw InputError(path + ": GLB header declares " + std::to_string(total) +
                      " bytes; the file has " + std::to_string(size));
   std::uintmax_t offset = 12;
-  for (int chunk = 0; offset < size; ++chunk) {
+  for (int chunk = 0; offset < total; ++chunk) {
     unsigned char chunk_header[8] = {};
     in.seekg(static_cast<std::streamoff>(offset));
-    if (!in.read(reinterpret_cast<char*>(chunk_header), 8))
+    if (offset + 8 > total || !in.read(reinterpret_cast<char*>(chunk_header), 8))
       throw InputError(path + ": GLB chunk " + std::to_string(chunk) +
                        " is cut inside its 8-byte header");
     const std::uint32_t length = little_endian_u32(chunk_header);
-    const std::uintmax_t left = size - offset - 8;
+    const std::uintmax_t left = total - offset - 8;
     if (length > left)
       throw InputError(path + ": GLB chunk " + std::to_string(chunk) + " declares " +
                        std::to_string(length) + " bytes; the file has " + std::to_string(left) +
-                       " left");
+                       " left of the " + std::to_string(total) + " its header declares");
     offset += 8 + length;
   }
 }
@@ -383,6 +385,9 @@ SurfaceMesh read_off(const std::string& path, std::uintmax_t size, MeshReadInfo&
     head >> nf;
   }
   if (nv < 0 || nf < 0) throw InputError(path + ": bad vertex or face count");
+  if (static_cast<unsigned long long>(nf) > kMaxMeshFaces)
+    throw InputError(path + ": " + std::to_string(nf) + " faces exceed the limit of " +
+                     std::to_string(kMaxMeshFaces));
   // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line 2 ("0\n"; the last line may
   // lack its newline); checked before reserving, so memory stays bounded by the file.
   check_declared_count(path, "vertices", static_cast<std::uint64_t>(nv), 6, size, sizeof(Vec3));
@@ -392,9 +397,6 @@ SurfaceMesh read_off(const std::string& path, std::uintmax_t size, MeshReadInfo&
     throw InputError(path + ": header declares " + std::to_string(nv) + " vertices and " +
                      std::to_string(nf) + " faces; the file's " + std::to_string(size) +
                      " bytes cannot hold them");
-  if (static_cast<unsigned long long>(nf) > kMaxMeshFaces)
-    throw InputError(path + ": " + std::to_string(nf) + " faces exceed the limit of " +
-                     std::to_string(kMaxMeshFaces));
   SurfaceMesh mesh;
   mesh.vertices.reserve(static_cast<std::size_t>(nv));
   for (long long i = 0; i < nv; ++i) {

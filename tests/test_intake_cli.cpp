@@ -159,7 +159,9 @@ TEST(IntakeCli, TruncatedFiles) {
   stl.append(5 * 50 + 25, '\0');
   expect_bad_input(write_text("truncated.stl", stl), "truncated binary STL");
   expect_bad_input(write_text("short.stl", std::string(40, '\x01')), "truncated binary STL");
-  expect_bad_input(write_text("truncated.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n"), "file ends");
+  expect_bad_input(write_text("truncated.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n"),
+                   "header declares 8 vertices; the file's 23 bytes hold at most 4");
+  expect_bad_input(write_text("cut.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n         \n"), "file ends");
 }
 
 TEST(IntakeCli, GarbageNeverCrashes) {
