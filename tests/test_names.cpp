@@ -2,21 +2,14 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/names.hpp"
+#include "cagebench/tests/theorem_fixture.hpp"
 
 #include <gtest/gtest.h>
 
 namespace cagebench {
 namespace {
 
-Theorem theorem(TheoremKind kind, bool reach = false, bool corollary_1 = false,
-                bool gap_reach = false) {
-  Theorem t;
-  t.kind = kind;
-  t.reach = reach;
-  t.corollary_1 = corollary_1;
-  t.gap_reach = gap_reach;
-  return t;
-}
+using cagebench::testing::theorem;
 
 TEST(Names, EveryTheoremFormACertificateGives) {
   EXPECT_EQ(to_string(theorem(TheoremKind::kNone)), "");

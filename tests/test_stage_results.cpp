@@ -8,6 +8,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/stage_results.hpp"
 #include "cagebench/bench/suite.hpp"
+#include "cagebench/tests/theorem_fixture.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -23,15 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-Theorem theorem(TheoremKind kind, bool reach = false, bool corollary_1 = false,
-                bool gap_reach = false) {
-  Theorem t;
-  t.kind = kind;
-  t.reach = reach;
-  t.corollary_1 = corollary_1;
-  t.gap_reach = gap_reach;
-  return t;
-}
+using cagebench::testing::theorem;
 
 CertificateSummary certificate(Verdict verdict, const Theorem& t) {
   CertificateSummary c;
