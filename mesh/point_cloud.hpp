@@ -1,0 +1,50 @@
+#pragma once
+// Point clouds: reading .xyz/.pts, vertex-only .ply and .pcd files, and reconstructing a closed
+// surface from them (CGAL Point Set Processing and Surface Reconstruction behind a plain
+// interface).
+
+#include "cagebench/geometry/types.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+struct PointCloud {
+  std::vector<Vec3> points;
+  std::vector<Vec3> normals;  // empty, or one per point (as given in the file; not normalised)
+};
+
+// The fewest points reconstruct_surface accepts.
+constexpr std::size_t kMinCloudPoints = 100;
+
+// True when `path` holds a point cloud: a .xyz, .pts or .pcd file, or a .ply file whose header
+// declares vertices and no faces (only the header is read). False for other files and for files
+// that cannot be opened (read_mesh then reports them).
+bool is_point_cloud_file(const std::string& path);
+
+// Reads a point cloud: .xyz/.pts ("x y z" or "x y z nx ny nz" per line; '#' comments and a
+// leading count line as written by some scanners are skipped), .ply (ASCII or binary, vertices
+// with optional nx ny nz), .pcd (ASCII or binary, fields x y z and optional normal_x/y/z).
+// Throws InputError with one line naming the file and what is wrong (missing, malformed line N,
+// non-finite coordinate, declared counts beyond the file's size or max_reader_memory()).
+PointCloud read_point_cloud(const std::string& path);
+
+// A surface reconstructed from a cloud and how well it fits the points.
+struct SurfaceReconstruction {
+  SurfaceMesh mesh;                // closed, manifold, outward, self-intersection-free
+  std::string method;              // the reconstruction used, for reports
+  bool normals_estimated = false;  // the cloud had no normals
+  double mean_distance = 0;        // from the points to the surface
+  double max_distance = 0;         // from the points to the surface
+  double spacing = 0;              // the cloud's average spacing
+};
+
+// Reconstructs a closed surface: normals estimated and oriented where missing, then the surface.
+// Throws InputError with one line naming `what` and the reason for fewer than kMinCloudPoints
+// points, non-finite coordinates, points on one plane or line, and a cloud that does not enclose a
+// volume (a single depth view of an object: the surface would have to invent its far side).
+SurfaceReconstruction reconstruct_surface(const PointCloud& cloud, const std::string& what);
+
+}  // namespace cagebench
