@@ -9,6 +9,7 @@
 #include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
@@ -110,7 +111,8 @@ struct Options {
   std::string object, boxes, open_boxes, loop, neck, fork, grippers, gripper;
   bool open_gripper = false;
   std::size_t loop_index = 0;
-  bool json = false, repair = false, no_control = false, open_in_place = false;
+  RepairRequest repair;
+  bool json = false, no_control = false, open_in_place = false;
   double cell_size = 0;
   std::optional<std::uint64_t> replay, seed;
   // Scene mode: the synthesis.
@@ -356,7 +358,7 @@ const CommandRegistration registration{Command{
           "--cell-size", o->cell_size,
           "Tetrahedral mesh cell size (m; 0 = default: 2/70 of the bounding-box diagonal, "
           "rigid and deformable, as in the suite)");
-      app.add_flag("--repair", o->repair, "Repair the mesh first");
+      add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
         const ObjectInput object = load_object_argument(o->object, o->repair);

@@ -3,6 +3,7 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/features/double_fork.hpp"
@@ -53,7 +54,7 @@ const CommandRegistration registration{Command{
         double d = -1;
         std::size_t max_forks = 10;
         double min_edge_length = 0;
-        bool repair = false;
+        RepairRequest repair;
         bool json = false;
         std::string out;
       };
@@ -69,7 +70,7 @@ const CommandRegistration registration{Command{
                      "Skeleton resolution: shortest skeleton edge while contracting (mesh units; "
                      "default 0.002 of the bounding-box diagonal)")
           ->check(CLI::NonNegativeNumber);
-      app.add_flag("--repair", o->repair, "Repair the mesh first (as `info --repair`)");
+      add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_option("--out", o->out, "Also write the JSON report to this file");
       return [o]() {
@@ -90,7 +91,7 @@ const CommandRegistration registration{Command{
         for (std::size_t i = 0; i < a.forks.size(); ++i)
           forks.push_back(fork_json(a.forks[i], a.skeleton_forks[i]));
         nlohmann::json j = {{"object", input.name},
-                            {"repairs", input.repairs},
+                            {"intake", to_json(input.intake)},
                             {"self_intersecting", input.self_intersecting},
                             {"skeleton", skeleton_json(a.skeleton, a.skeleton_stats)},
                             {"leaves", a.search_stats.leaves},
@@ -108,7 +109,8 @@ const CommandRegistration registration{Command{
         std::cout << input.name << ": skeleton " << a.skeleton.vertices.size() << " vertices, "
                   << a.skeleton.edges.size() << " edges (" << a.skeleton_stats.removed_edges
                   << " cut from cycles), " << a.search_stats.leaves << " leaves\n";
-        for (const auto& r : input.repairs) std::cout << "  repaired: " << r << '\n';
+        std::cout.flush();
+        print_intake(input);
         if (input.self_intersecting)
           std::cout << "  note: the surface intersects itself; sizes near the crossings are "
                        "approximate\n";

@@ -3,7 +3,10 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/intake.hpp"
 #include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/point_cloud.hpp"
+#include "cagebench/mesh/repair.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -57,24 +60,68 @@ void print_report(const std::string& title, const MeshReport& r) {
             << "  usable as a solid: " << (is_solid_surface(r) ? "yes" : "no") << '\n';
 }
 
+struct Options {
+  std::string mesh;
+  bool json = false;
+  bool repair = false;
+  bool keep_largest = false;
+  double merge_tolerance = 0;
+  double tolerance = kDefaultRepairTolerance;
+  std::string out;
+};
+
+// `info CLOUD`: the cloud's size; with --repair, the reconstructed surface.
+int report_cloud(const Options& o) {
+  const PointCloud cloud = read_point_cloud(o.mesh);
+  nlohmann::json j = {{"file", o.mesh},
+                      {"format", "point cloud"},
+                      {"points", cloud.points.size()},
+                      {"normals", !cloud.normals.empty()}};
+  if (o.repair) {
+    const IntakeResult surface = intake_file(o.mesh, IntakeOptions{RepairMode::kAuto, o.tolerance});
+    if (!o.out.empty()) write_mesh(o.out, surface.mesh);
+    const MeshReport after = analyze_mesh(surface.mesh);
+    j["repair"] = {{"changes", surface.report.steps},
+                   {"hausdorff", surface.report.deviation.hausdorff},
+                   {"hausdorff_relative", surface.report.deviation.relative},
+                   {"report", report_json(after)}};
+    if (!o.out.empty()) j["repair"]["written"] = o.out;
+    if (o.json) {
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << o.mesh << " (point cloud): " << cloud.points.size() << " points\n";
+      for (const auto& c : surface.report.steps) std::cout << "  " << c << '\n';
+      print_report("reconstructed surface", after);
+      if (!o.out.empty()) std::cout << "written to " << o.out << '\n';
+    }
+    return kExitOk;
+  }
+  if (o.json)
+    std::cout << j.dump(2) << '\n';
+  else
+    std::cout << o.mesh << " (point cloud): " << cloud.points.size() << " points"
+              << (cloud.normals.empty() ? "" : " with normals")
+              << "; --repair reconstructs its surface\n";
+  return kExitOk;
+}
+
 const CommandRegistration registration{Command{
     "info",
-    "Report what a mesh file holds (OBJ, STL, PLY, OFF, glTF/GLB, COLLADA); --repair fixes it.", 10,
-    [](CLI::App& app) {
-      struct Options {
-        std::string mesh;
-        bool json = false;
-        bool repair = false;
-        bool keep_largest = false;
-        double merge_tolerance = 0;
-        std::string out;
-      };
+    "Report what a mesh file (OBJ, STL, PLY, OFF, glTF/GLB, COLLADA) or point cloud (XYZ, PTS, "
+    "PLY, PCD) holds; --repair makes it solid.",
+    10, [](CLI::App& app) {
       auto o = std::make_shared<Options>();
-      app.add_option("MESH", o->mesh, "Mesh file")->required();
+      app.add_option("MESH", o->mesh, "Mesh file or point cloud")->required();
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_flag("--repair", o->repair,
-                   "Merge duplicate vertices, drop degenerate/duplicate faces and unused vertices, "
-                   "orient outward; report every change");
+                   "Make the mesh solid: merge duplicate vertices, drop degenerate/duplicate faces "
+                   "and unused vertices, orient outward, stitch, fill holes, join overlapping "
+                   "shells, wrap what is still self-intersecting; report every change and how far "
+                   "the surface moved (for a point cloud: reconstruct its surface)");
+      app.add_option("--repair-tolerance", o->tolerance,
+                     "With --repair: the farthest the repair may move the surface, as a fraction "
+                     "of the bounding-box diagonal (default 0.01)")
+          ->check(CLI::Range(1e-9, 0.5));
       app.add_flag("--keep-largest", o->keep_largest,
                    "With --repair: keep only the largest component");
       app.add_option(
@@ -85,6 +132,7 @@ const CommandRegistration registration{Command{
                      "With --repair: write the repaired mesh here (.off, .obj, .stl)");
       return [o]() {
         require_safe_output("--out", o->out, {o->mesh});
+        if (is_point_cloud_file(o->mesh)) return report_cloud(*o);
         MeshReadInfo read_info;
         const SurfaceMesh mesh = read_mesh(o->mesh, &read_info);
         const MeshReport report = analyze_mesh(mesh);
@@ -99,27 +147,46 @@ const CommandRegistration registration{Command{
             print_report(o->mesh + " (" + read_info.format + ")", report);
           return kExitOk;
         }
-        RepairReport changes;
-        const SurfaceMesh repaired =
-            repair_mesh(mesh, RepairOptions{o->merge_tolerance, o->keep_largest}, &changes);
-        const MeshReport after = analyze_mesh(repaired);
-        if (!o->out.empty()) write_mesh(o->out, repaired);
-        j["repair"] = {{"changes", changes.changes},
-                       {"merged_vertices", changes.merged_vertices},
-                       {"removed_degenerate_faces", changes.removed_degenerate_faces},
-                       {"removed_duplicate_faces", changes.removed_duplicate_faces},
-                       {"removed_unused_vertices", changes.removed_isolated_vertices},
-                       {"reoriented_faces", changes.reoriented_faces},
-                       {"removed_components", changes.removed_components},
-                       {"report", report_json(after)}};
+        RepairReport preparation;
+        const SurfaceMesh prepared =
+            o->merge_tolerance > 0 || o->keep_largest
+                ? repair_mesh(mesh, RepairOptions{o->merge_tolerance, o->keep_largest},
+                              &preparation)
+                : mesh;
+        SolidRepairOptions options;
+        options.clean_always = true;
+        options.tolerance = o->tolerance;
+        SolidRepair repair = repair_to_solid(prepared, options, o->mesh);
+        std::vector<std::string> changes = preparation.changes;
+        changes.insert(changes.end(), repair.steps.begin(), repair.steps.end());
+        const MeshReport after = analyze_mesh(repair.mesh);
+        if (!o->out.empty()) write_mesh(o->out, repair.mesh);
+        const RepairReport& cleaning = repair.cleaning;
+        j["repair"] = {
+            {"changes", changes},
+            {"merged_vertices", preparation.merged_vertices + cleaning.merged_vertices},
+            {"removed_degenerate_faces",
+             preparation.removed_degenerate_faces + cleaning.removed_degenerate_faces},
+            {"removed_duplicate_faces",
+             preparation.removed_duplicate_faces + cleaning.removed_duplicate_faces},
+            {"removed_unused_vertices",
+             preparation.removed_isolated_vertices + cleaning.removed_isolated_vertices},
+            {"reoriented_faces", preparation.reoriented_faces + cleaning.reoriented_faces},
+            {"removed_components", preparation.removed_components},
+            {"wrapped", repair.wrapped},
+            {"hausdorff", repair.deviation.hausdorff},
+            {"hausdorff_relative", repair.deviation.relative},
+            {"report", report_json(after)}};
         if (!o->out.empty()) j["repair"]["written"] = o->out;
         if (o->json) {
           std::cout << j.dump(2) << '\n';
         } else {
           print_report(o->mesh + " (" + read_info.format + ")", report);
           std::cout << "repair:\n";
-          if (changes.changes.empty()) std::cout << "  nothing to change\n";
-          for (const auto& c : changes.changes) std::cout << "  " << c << '\n';
+          if (changes.empty()) std::cout << "  nothing to change\n";
+          for (const auto& c : changes) std::cout << "  " << c << '\n';
+          std::cout << "  moved the surface by at most " << repair.deviation.hausdorff << " ("
+                    << 100 * repair.deviation.relative << "% of the diagonal; Hausdorff)\n";
           print_report("after repair", after);
           if (!o->out.empty()) std::cout << "written to " << o->out << '\n';
         }

@@ -4,6 +4,7 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/timer.hpp"
@@ -45,7 +46,7 @@ const CommandRegistration registration{Command{
         std::string features = "auto";
         double d = -1;
         bool no_shorten = false;
-        bool repair = false;
+        RepairRequest repair;
         bool json = false;
         std::string out;
       };
@@ -58,7 +59,7 @@ const CommandRegistration registration{Command{
       app.add_option("--d", o->d, "Smallest neck d (metres); default: the neck detector's")
           ->check(CLI::NonNegativeNumber);
       app.add_flag("--no-shorten", o->no_shorten, "Keep the grown loop as it is");
-      app.add_flag("--repair", o->repair, "Repair the mesh first (as `info --repair`)");
+      add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_option("--out", o->out, "Also write the JSON report to this file");
       return [o]() {
@@ -104,7 +105,7 @@ const CommandRegistration registration{Command{
             loops.push_back(loop_entry(results.back(), i, watch.elapsed_ms()));
           }
         nlohmann::json j = {{"object", input.name},
-                            {"repairs", input.repairs},
+                            {"intake", to_json(input.intake)},
                             {"surface_vertices", input.mesh.vertices.size()},
                             {"necks", necks},
                             {"forks", forks},

@@ -3,6 +3,7 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/features/necks.hpp"
@@ -32,7 +33,7 @@ nlohmann::json report_json(const std::string& name, const ObjectInput& input,
   const double distance_ms = times.ms(Stage::kDistanceField);
   const double search_ms = times.ms(Stage::kNeckSearch);
   return {{"object", name},
-          {"repairs", input.repairs},
+          {"intake", to_json(input.intake)},
           {"necks", necks},
           {"input_vertices", input.mesh.vertices.size()},
           {"tet_vertices", report.tet_vertices},
@@ -56,7 +57,7 @@ void print_point(const Vec3& p) {
 
 void print_report(const std::string& name, const ObjectInput& input, const NeckReport& report,
                   const StageTimes& times) {
-  for (const auto& change : input.repairs) std::printf("repaired: %s\n", change.c_str());
+  print_intake(input);
   std::printf("%s: %zu neck%s with d >= %.4g (largest inscribed radius %.4g)\n", name.c_str(),
               report.necks.size(), report.necks.size() == 1 ? "" : "s", report.min_d,
               report.max_distance);
@@ -89,7 +90,7 @@ const CommandRegistration registration{Command{
         double d = -1;
         double cell_size = 0;
         double min_persistence = 0.2;
-        bool repair = false;
+        RepairRequest repair;
         bool json = false;
         std::string tetgen;
       };
@@ -106,7 +107,7 @@ const CommandRegistration registration{Command{
       app.add_option("--min-persistence", o->min_persistence,
                      "Smallest (birth - merge level) / birth of a reported neck (default 0.2)")
           ->check(CLI::Range(0.0, 1.0));
-      app.add_flag("--repair", o->repair, "Repair the mesh first and say what changed");
+      add_repair_options(app, o->repair);
       app.add_option("--tetgen", o->tetgen,
                      "Also write the tetrahedral mesh as STEM.node and STEM.ele (TetGen format)");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");

@@ -6,6 +6,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/pipeline.hpp"
@@ -58,7 +59,7 @@ const CommandRegistration registration{Command{
         render::RenderOptions render;
         std::string up = "z";
         std::vector<std::string> necks, forks, loops, caption;
-        bool repair = false;
+        RepairRequest repair;
         bool json = false;
         bool grippers = false;
         std::string method = "region";
@@ -96,7 +97,7 @@ const CommandRegistration registration{Command{
           ->default_val("region");
       app.add_option("--seed", o->seed, "With --grippers: synthesis seed (default: the scene's)")
           ->check(CLI::NonNegativeNumber);
-      app.add_flag("--repair", o->repair, "Repair the mesh before use (see info --repair)");
+      add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
         o->render.up = parse_up(o->up);
@@ -182,11 +183,15 @@ const CommandRegistration registration{Command{
         const std::string png = render::encode_png(image);
         write_file_atomic(o->out, png);
         if (o->json) {
-          nlohmann::json j = {{"object", object.name},    {"out", o->out},
-                              {"width", image.width},     {"height", image.height},
-                              {"views", o->render.views}, {"bytes", png.size()},
-                              {"caption", scene.caption}, {"drawn", drawn},
-                              {"repairs", object.repairs}};
+          nlohmann::json j = {{"object", object.name},
+                              {"out", o->out},
+                              {"width", image.width},
+                              {"height", image.height},
+                              {"views", o->render.views},
+                              {"bytes", png.size()},
+                              {"caption", scene.caption},
+                              {"drawn", drawn},
+                              {"intake", to_json(object.intake)}};
           if (o->grippers) j["synthesis"] = synthesis;
           std::cout << j.dump(2) << '\n';
         } else {

@@ -97,7 +97,7 @@ const CommandRegistration registration{Command{
                    "form (every gap point closer than epsilon to the tools; docs/conditions.md)");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
-        const ObjectInput object = load_object_argument(o->scene, false);
+        const ObjectInput object = load_object_argument(o->scene, RepairRequest{});
         Scene scene;
         if (std::filesystem::path(o->scene).extension() == ".json") scene = load_scene(o->scene);
         const GripperModel model = load_gripper(default_gripper_path());

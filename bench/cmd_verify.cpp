@@ -4,6 +4,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/certificate/certificate.hpp"
@@ -72,7 +73,8 @@ const CommandRegistration registration{Command{
         std::string mesh, loop, neck, fork, augmentation = "scaled-hull";
         std::size_t index = 0, loop_index = 0;
         double reach_tolerance = 0;
-        bool json = false, repair = false, paper_gap = false;
+        RepairRequest repair;
+        bool json = false, paper_gap = false;
       };
       auto o = std::make_shared<Options>();
       app.add_option("--mesh", o->mesh, "The object: a mesh file (closed surface, metres)")
@@ -95,7 +97,7 @@ const CommandRegistration registration{Command{
       app.add_flag("--paper-gap", o->paper_gap,
                    "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
                    "form (every gap point closer than epsilon to the tools; docs/conditions.md)");
-      app.add_flag("--repair", o->repair, "Repair the mesh before use");
+      add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
         if (o->neck.empty() == o->fork.empty())
@@ -127,7 +129,7 @@ const CommandRegistration registration{Command{
           j["loop_file"] = o->loop;
           j["feature_file"] = o->neck.empty() ? o->fork : o->neck;
           j["index"] = o->index;
-          j["repairs"] = object.repairs;
+          j["intake"] = to_json(object.intake);
           std::cout << j.dump(2) << '\n';
         } else {
           print_certificate(title, c);

@@ -2,7 +2,12 @@
 // The subcommand registry of the cagebench program. Each cmd_*.cpp registers one subcommand with
 // a static CommandRegistration; main() builds the CLI from the registry.
 
+#include "cagebench/bench/intake_json.hpp"
+#include "cagebench/bench/object_input.hpp"
+
 #include <CLI/CLI.hpp>
+
+#include <cstdio>
 
 #include <functional>
 #include <string>
@@ -35,5 +40,23 @@ std::vector<Command>& registry();
 struct CommandRegistration {
   explicit CommandRegistration(Command command) { registry().push_back(std::move(command)); }
 };
+
+// Adds --repair and --repair-tolerance, which fill `request`.
+inline void add_repair_options(CLI::App& app, RepairRequest& request) {
+  app.add_flag("--repair", request.repair,
+               "Repair the object first when it is not solid (stitch, fill holes, join shells, "
+               "wrap) and say what changed");
+  app.add_option("--repair-tolerance", request.tolerance,
+                 "With --repair: the farthest the repair may move the surface, as a fraction of "
+                 "the bounding-box diagonal (default 0.01)")
+      ->check(CLI::Range(1e-9, 0.5));
+}
+
+// Prints how the object came in, when it was not used as is: a summary line and every step.
+inline void print_intake(const ObjectInput& input) {
+  if (input.intake.kind == IntakeKind::kAsIs) return;
+  std::printf("intake: %s\n", intake_summary(input.intake, input.scene.has_value()).c_str());
+  for (const auto& step : input.intake.steps) std::printf("  %s\n", step.c_str());
+}
 
 }  // namespace cagebench::cli

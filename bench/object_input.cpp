@@ -4,6 +4,7 @@
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/point_cloud.hpp"
 
 #include <filesystem>
 
@@ -18,22 +19,33 @@ std::vector<std::string> object_argument_files(const std::string& path) {
   return files;
 }
 
-ObjectInput load_object_argument(const std::string& path, bool repair,
+ObjectInput load_object_argument(const std::string& path, const RepairRequest& request,
                                  bool allow_self_intersections) {
   ObjectInput input;
+  const IntakeOptions options{request.repair ? RepairMode::kAuto : RepairMode::kNever,
+                              request.tolerance};
   if (std::filesystem::path(path).extension() == ".json") {
     const Scene scene = load_scene(path);
     input.name = scene.name;
-    input.mesh = scene_object_mesh(scene);
     input.scene = scene;
+    if (request.repair) {
+      IntakeResult taken = intake_mesh(scene_object_mesh(scene), options, path);
+      input.mesh = std::move(taken.mesh);
+      input.intake = std::move(taken.report);
+      return input;
+    }
+    input.mesh = scene_object_mesh(scene);
   } else {
     input.name = std::filesystem::path(path).stem().string();
-    input.mesh = read_mesh(path);
-  }
-  if (repair) {
-    RepairReport changes;
-    input.mesh = repair_mesh(input.mesh, RepairOptions{}, &changes);
-    input.repairs = changes.changes;
+    if (request.repair || is_point_cloud_file(path)) {
+      IntakeResult taken = intake_file(path, options);
+      input.mesh = std::move(taken.mesh);
+      input.intake = std::move(taken.report);
+      return input;
+    }
+    MeshReadInfo info;
+    input.mesh = read_mesh(path, &info);
+    input.intake.format = info.format;
   }
   MeshReport report = analyze_mesh(input.mesh);
   if (allow_self_intersections) {

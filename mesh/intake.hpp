@@ -4,6 +4,7 @@
 // what was done and how far it moved the surface.
 
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/mesh/repair.hpp"
 
 #include <cstddef>
 #include <string>
@@ -35,17 +36,11 @@ enum class IntakeKind {
   kReconstructed,  // a point cloud, its surface reconstructed
 };
 
-// The surface deviation of a repair or reconstruction (in the input's units).
-struct SurfaceDeviation {
-  double hausdorff = 0;  // two-sided Hausdorff distance between input and result
-  double relative = 0;   // hausdorff / bounding-box diagonal of the input
-};
-
 struct IntakeReport {
   IntakeKind kind = IntakeKind::kAsIs;
   std::string format;              // "off", "obj", "xyz", "pcd", ...
   std::vector<std::string> steps;  // one sentence per change, in the order done (empty: as is)
-  SurfaceDeviation deviation;      // zero for kAsIs
+  SurfaceDeviation deviation;      // in the input's units; zero for kAsIs
   std::size_t points = 0;          // point-cloud size (kReconstructed)
 };
 

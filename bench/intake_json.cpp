@@ -1,0 +1,53 @@
+#include "cagebench/bench/intake_json.hpp"
+
+#include <cstdio>
+
+namespace cagebench {
+
+nlohmann::json to_json(const IntakeReport& report) {
+  nlohmann::json j = {{"kind", intake_kind_name(report.kind)},
+                      {"format", report.format},
+                      {"steps", report.steps},
+                      {"hausdorff", report.deviation.hausdorff},
+                      {"hausdorff_relative", report.deviation.relative}};
+  if (report.kind == IntakeKind::kReconstructed) j["points"] = report.points;
+  return j;
+}
+
+IntakeReport intake_report_from_json(const JsonField& field) {
+  field.require_object({"kind", "format", "steps", "hausdorff", "hausdorff_relative", "points"});
+  IntakeReport report;
+  const std::string kind = field.member("kind").one_of({"as is", "repaired", "reconstructed"});
+  for (IntakeKind k : {IntakeKind::kAsIs, IntakeKind::kRepaired, IntakeKind::kReconstructed})
+    if (intake_kind_name(k) == kind) report.kind = k;
+  report.format = field.member("format").string();
+  for (const JsonField& step : field.member("steps").elements())
+    report.steps.push_back(step.string());
+  report.deviation.hausdorff = field.member("hausdorff").number();
+  report.deviation.relative = field.member("hausdorff_relative").number();
+  if (field.has("points"))
+    report.points = static_cast<std::size_t>(field.member("points").integer_in(0, INT64_MAX));
+  return report;
+}
+
+std::string intake_summary(const IntakeReport& report, bool metres) {
+  if (report.kind == IntakeKind::kAsIs) return "as is";
+  char deviation[96];
+  if (metres)
+    std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g mm, %.2g%%",
+                  1000 * report.deviation.hausdorff, 100 * report.deviation.relative);
+  else
+    std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g, %.2g%%", report.deviation.hausdorff,
+                  100 * report.deviation.relative);
+  if (report.kind == IntakeKind::kReconstructed) {
+    std::snprintf(deviation, sizeof deviation,
+                  metres ? "farthest point %.3g mm, %.2g%%" : "farthest point %.3g, %.2g%%",
+                  (metres ? 1000 : 1) * report.deviation.hausdorff,
+                  100 * report.deviation.relative);
+    return "reconstructed (" + std::to_string(report.points) + " points, " + deviation + ")";
+  }
+  const std::size_t n = report.steps.size();
+  return "repaired (" + std::to_string(n) + (n == 1 ? " step, " : " steps, ") + deviation + ")";
+}
+
+}  // namespace cagebench

@@ -1,0 +1,368 @@
+#include "cagebench/mesh/repair.hpp"
+
+#include "cagebench/base/error.hpp"
+#include "cagebench/geometry/cgal_bridge.hpp"
+#include "cagebench/geometry/random.hpp"
+#include "cagebench/geometry/surface_queries.hpp"
+#include "cagebench/geometry/triangle_bvh.hpp"
+#include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/wrap.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+namespace cagebench {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using Point = Kernel::Point_3;
+using CgalMesh = CGAL::Surface_mesh<Point>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+constexpr std::size_t kDeviationSamples = 20000;
+constexpr int kWrapAttempts = 3;
+
+std::string plural(std::size_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+std::string percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g%%", 100 * fraction);
+  return text;
+}
+
+std::string length(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+// Every vertex and about `count` points spread by area over the faces, from a fixed seed.
+std::vector<Vec3> surface_samples(const SurfaceMesh& mesh, std::size_t count) {
+  std::vector<Vec3> samples = mesh.vertices;
+  std::vector<double> cumulative;
+  cumulative.reserve(mesh.faces.size());
+  double total = 0;
+  for (const auto& f : mesh.faces) {
+    const Vec3& a = mesh.vertices[f[0]];
+    total += (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm();
+    cumulative.push_back(total);
+  }
+  if (!(total > 0)) return samples;
+  SplitMix64 random(0x5eed);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double pick = uniform01(random) * total;
+    const std::size_t face = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) -
+                                 cumulative.begin()),
+        mesh.faces.size() - 1);
+    double u = uniform01(random), v = uniform01(random);
+    if (u + v > 1) {
+      u = 1 - u;
+      v = 1 - v;
+    }
+    const auto& f = mesh.faces[face];
+    const Vec3& a = mesh.vertices[f[0]];
+    samples.push_back(a + u * (mesh.vertices[f[1]] - a) + v * (mesh.vertices[f[2]] - a));
+  }
+  return samples;
+}
+
+bool is_solid(const SurfaceMesh& mesh) {
+  return !mesh.faces.empty() && is_solid_surface(analyze_mesh(mesh));
+}
+
+// The faces of `mesh` split by edge-connected component, each a mesh of its own.
+std::vector<SurfaceMesh> components_of(const SurfaceMesh& mesh) {
+  std::vector<int> parent(mesh.faces.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::map<std::pair<int, int>, int> edge_face;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
+      auto [it, inserted] = edge_face.emplace(std::minmax(a, b), static_cast<int>(f));
+      if (!inserted) parent[find(static_cast<int>(f))] = find(it->second);
+    }
+  std::map<int, int> component_of_root;
+  std::vector<SurfaceMesh> components;
+  std::vector<std::map<int, int>> vertex_maps;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const int root = find(static_cast<int>(f));
+    auto [it, inserted] = component_of_root.emplace(root, static_cast<int>(components.size()));
+    if (inserted) {
+      components.emplace_back();
+      vertex_maps.emplace_back();
+    }
+    SurfaceMesh& part = components[it->second];
+    std::map<int, int>& index = vertex_maps[it->second];
+    std::array<int, 3> face{};
+    for (int k = 0; k < 3; ++k) {
+      auto [v, added] = index.emplace(mesh.faces[f][k], static_cast<int>(part.vertices.size()));
+      if (added) part.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
+      face[k] = v->second;
+    }
+    part.faces.push_back(face);
+  }
+  return components;
+}
+
+struct HoleFilling {
+  SurfaceMesh mesh;          // stitched, holes filled
+  std::size_t stitched = 0;  // border edge pairs stitched
+  std::size_t filled = 0;
+  double largest_filled = 0;  // across: the longest side of its boundary's bounding box
+  std::size_t too_large = 0;  // holes left open
+  double largest_left = 0;
+};
+
+// Builds a halfedge mesh from the soup (non-manifold vertices duplicated), stitches matching
+// borders and fills each hole no wider than `max_across` with a refined triangulation.
+HoleFilling stitch_and_fill(const SurfaceMesh& mesh, double max_across) {
+  std::vector<Point> points;
+  points.reserve(mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) points.emplace_back(p.x(), p.y(), p.z());
+  std::vector<std::vector<std::size_t>> polygons;
+  polygons.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces)
+    polygons.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]),
+                        static_cast<std::size_t>(f[2])});
+  PMP::orient_polygon_soup(points, polygons);
+  CgalMesh cgal;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, cgal);
+
+  HoleFilling out;
+  out.stitched = PMP::stitch_borders(cgal);
+  std::vector<CgalMesh::Halfedge_index> borders;
+  PMP::extract_boundary_cycles(cgal, std::back_inserter(borders));
+  for (auto h : borders) {
+    CGAL::Bbox_3 box;
+    for (auto e : CGAL::halfedges_around_face(h, cgal)) box += cgal.point(cgal.target(e)).bbox();
+    const double across =
+        std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin()});
+    if (across > max_across) {
+      ++out.too_large;
+      out.largest_left = std::max(out.largest_left, across);
+      continue;
+    }
+    std::vector<CgalMesh::Face_index> patch;
+    std::vector<CgalMesh::Vertex_index> added;
+    PMP::triangulate_and_refine_hole(cgal, h, std::back_inserter(patch), std::back_inserter(added));
+    if (patch.empty()) {
+      ++out.too_large;
+      out.largest_left = std::max(out.largest_left, across);
+      continue;
+    }
+    ++out.filled;
+    out.largest_filled = std::max(out.largest_filled, across);
+  }
+  cgal.collect_garbage();
+  out.mesh = from_cgal(cgal, "hole filling");
+  return out;
+}
+
+// The union of closed shells by corefinement, in exact arithmetic (inexact constructions leave
+// degenerate and crossing faces where the shells meet), rounded to doubles; nothing when CGAL
+// cannot give it.
+std::optional<SurfaceMesh> union_of_shells(const std::vector<SurfaceMesh>& shells) {
+  using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
+  try {
+    auto exact = [](const SurfaceMesh& shell) {
+      ExactMesh out;
+      std::vector<ExactMesh::Vertex_index> index;
+      for (const Vec3& p : shell.vertices) index.push_back(out.add_vertex({p.x(), p.y(), p.z()}));
+      for (const auto& f : shell.faces) out.add_face(index[f[0]], index[f[1]], index[f[2]]);
+      return out;
+    };
+    ExactMesh result = exact(shells.front());
+    for (std::size_t i = 1; i < shells.size(); ++i) {
+      ExactMesh next = exact(shells[i]);
+      ExactMesh joined;
+      if (!PMP::corefine_and_compute_union(result, next, joined)) return std::nullopt;
+      result = std::move(joined);
+    }
+    CgalMesh rounded;
+    std::map<ExactMesh::Vertex_index, CgalMesh::Vertex_index> index;
+    for (auto v : result.vertices()) {
+      const auto& p = result.point(v);
+      index[v] = rounded.add_vertex(
+          Point(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
+    }
+    for (auto f : result.faces()) {
+      std::vector<CgalMesh::Vertex_index> corners;
+      for (auto v : CGAL::vertices_around_face(result.halfedge(f), result))
+        corners.push_back(index[v]);
+      rounded.add_face(corners);
+    }
+    PMP::remove_degenerate_faces(rounded);
+    rounded.collect_garbage();
+    return from_cgal(rounded, "union of shells");
+  } catch (const std::exception&) {
+    return std::nullopt;  // CGAL refuses inputs it cannot corefine
+  }
+}
+
+// The thickness of the object's thinnest parts: the 5th percentile, over points spread by area,
+// of the distance along the inward normal to the next surface crossing.
+double thin_part_thickness(const SurfaceMesh& mesh, double diagonal) {
+  std::size_t rejected = 0;
+  const CgalMesh cgal = to_cgal<CgalMesh>(mesh, &rejected);
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<CgalMesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  const Tree tree(faces(cgal).first, faces(cgal).second, cgal);
+  std::vector<double> depths;
+  const std::size_t stride = std::max<std::size_t>(1, mesh.faces.size() / 4000);
+  for (std::size_t f = 0; f < mesh.faces.size(); f += stride) {
+    const Vec3& a = mesh.vertices[mesh.faces[f][0]];
+    const Vec3& b = mesh.vertices[mesh.faces[f][1]];
+    const Vec3& c = mesh.vertices[mesh.faces[f][2]];
+    const Vec3 normal = (b - a).cross(c - a);
+    if (!(normal.norm() > 0)) continue;
+    const Vec3 inward = -normal.normalized();
+    const Vec3 start = (a + b + c) / 3 + 1e-7 * diagonal * inward;
+    const Kernel::Ray_3 ray(Point(start.x(), start.y(), start.z()),
+                            Kernel::Vector_3(inward.x(), inward.y(), inward.z()));
+    const auto hit = tree.first_intersection(ray);
+    if (!hit) continue;
+    if (const Point* p = boost::get<Point>(&hit->first))
+      depths.push_back(std::sqrt(CGAL::squared_distance(*p, ray.source())));
+  }
+  if (depths.empty()) return diagonal;
+  const std::size_t k = depths.size() / 20;
+  std::nth_element(depths.begin(), depths.begin() + static_cast<long>(k), depths.end());
+  return depths[k];
+}
+
+}  // namespace
+
+SurfaceDeviation surface_deviation(const SurfaceMesh& reference, const SurfaceMesh& solid) {
+  SurfaceDeviation deviation;
+  if (reference.faces.empty() || solid.faces.empty()) return deviation;
+  const TriangleBvh reference_tree(reference);
+  double farthest = 0;
+  for (const Vec3& p : surface_samples(solid, kDeviationSamples))
+    farthest = std::max(farthest, reference_tree.nearest(p).squared_distance);
+  const SurfaceQueries solid_queries(solid);
+  const std::vector<Vec3> samples = surface_samples(reference, kDeviationSamples);
+  const std::vector<double> distances = solid_queries.distances(samples);
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (distances[i] * distances[i] > farthest && !solid_queries.contains(samples[i]))
+      farthest = distances[i] * distances[i];
+  deviation.hausdorff = std::sqrt(farthest);
+  const double diagonal = bounding_box(reference).diagonal();
+  deviation.relative = diagonal > 0 ? deviation.hausdorff / diagonal : 0;
+  return deviation;
+}
+
+SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& options,
+                            const std::string& what) {
+  if (input.faces.empty()) throw InputError(what + ": the mesh has no faces");
+  SolidRepair repair;
+  const double diagonal = bounding_box(input).diagonal();
+  if (!(diagonal > 0)) throw InputError(what + ": the mesh has no extent");
+  if (!options.clean_always && is_solid(input)) {
+    repair.mesh = input;
+    return repair;
+  }
+
+  SurfaceMesh mesh = repair_mesh(input, RepairOptions{}, &repair.cleaning);
+  repair.steps = repair.cleaning.changes;
+  if (mesh.faces.empty()) throw InputError(what + ": every face is degenerate");
+  SurfaceMesh reference = mesh;  // the input, cleaned, and later with its holes filled
+  MeshReport report = analyze_mesh(mesh);
+
+  if (!report.closed || !report.manifold) {
+    const HoleFilling filling = stitch_and_fill(mesh, options.max_hole * diagonal);
+    if (filling.stitched)
+      repair.steps.push_back("stitched " + plural(filling.stitched, "pair") + " of border edges");
+    if (filling.filled)
+      repair.steps.push_back("filled " + plural(filling.filled, "hole") + " (the widest " +
+                             length(filling.largest_filled) + " across, " +
+                             percent(filling.largest_filled / diagonal) + " of the diagonal)");
+    if (filling.too_large)
+      throw InputError(what + ": open, with " + plural(filling.too_large, "hole") +
+                       " too wide to fill (the widest " + length(filling.largest_left) +
+                       " across, " + percent(filling.largest_left / diagonal) +
+                       " of the diagonal; holes up to " + percent(options.max_hole) +
+                       " are filled): the mesh is not the surface of a solid");
+    RepairReport orientation;
+    mesh = repair_mesh(filling.mesh, RepairOptions{}, &orientation);
+    reference = mesh;
+    report = analyze_mesh(mesh);
+  }
+
+  if (!is_solid_surface(report) && report.closed && report.manifold) {
+    std::vector<SurfaceMesh> shells = components_of(mesh);
+    const bool shells_solid =
+        shells.size() > 1 &&
+        std::all_of(shells.begin(), shells.end(), [](const SurfaceMesh& s) { return is_solid(s); });
+    if (shells_solid) {
+      auto joined = union_of_shells(shells);
+      if (joined && is_solid(*joined)) {
+        repair.steps.push_back("joined " + plural(shells.size(), "overlapping shell") +
+                               " into one (union)");
+        mesh = std::move(*joined);
+        report = analyze_mesh(mesh);
+      }
+    }
+  }
+
+  if (is_solid_surface(report)) {
+    repair.mesh = std::move(mesh);
+    repair.deviation = surface_deviation(reference, repair.mesh);
+  } else {
+    const double thickness = thin_part_thickness(mesh, diagonal);
+    double alpha = std::clamp(thickness / 2, diagonal / 300, diagonal / 40);
+    for (int attempt = 0;; ++attempt) {
+      SurfaceMesh wrapped = alpha_wrap(mesh, alpha, alpha / 30);
+      if (!is_solid(wrapped))
+        throw std::logic_error(what + ": the alpha wrap did not give a solid surface");
+      const SurfaceDeviation deviation = surface_deviation(reference, wrapped);
+      // Halving alpha about halves the deviation: stop when the attempts left cannot reach it.
+      const int attempts_left = kWrapAttempts - 1 - attempt;
+      if (deviation.relative <= options.tolerance ||
+          deviation.relative > options.tolerance * std::ldexp(1.0, attempts_left + 1)) {
+        repair.steps.push_back("wrapped the surface (alpha wrap, alpha " + length(alpha) +
+                               ", offset " + length(alpha / 30) +
+                               ") to resolve its self-intersections and overlaps");
+        repair.mesh = std::move(wrapped);
+        repair.deviation = deviation;
+        repair.wrapped = true;
+        break;
+      }
+      alpha /= 2;
+    }
+  }
+  if (repair.deviation.relative > options.tolerance)
+    throw InputError(
+        what + ": the repair moves the surface by " + length(repair.deviation.hausdorff) + " (" +
+        percent(repair.deviation.relative) + " of the diagonal), more than the repair tolerance " +
+        percent(options.tolerance) + " (--repair-tolerance, scene key " + "repair_tolerance)");
+  return repair;
+}
+
+}  // namespace cagebench
