@@ -1,6 +1,7 @@
 // cagebench: finds, proves and tests caging grasps of 3D objects.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/printable.hpp"
 #include "cagebench/bench/command.hpp"
 
 #include <algorithm>
@@ -44,10 +45,10 @@ int main(int argc, char** argv) {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
   } catch (const cagebench::InputError& e) {
-    std::cerr << "cagebench: " << e.what() << '\n';
+    std::cerr << "cagebench: " << cagebench::printable_text(e.what()) << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "cagebench: internal error: " << e.what() << '\n';
+    std::cerr << "cagebench: internal error: " << cagebench::printable_text(e.what()) << '\n';
     return kExitInternal;
   }
   return kExitInternal;

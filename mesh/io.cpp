@@ -2,6 +2,7 @@
 
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/printable.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -160,7 +161,8 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
       errno = 0;
       element.count = std::strtoull(count.c_str(), &end, 10);
       if (count.empty() || count[0] == '-' || *end != '\0' || errno == ERANGE)
-        throw InputError(path + ": element '" + element.name + "' has a bad count '" + count + "'");
+        throw InputError(path + ": element '" + printable_text(element.name, 40) +
+                         "' has a bad count '" + printable_text(count, 40) + "'");
       elements.push_back(element);
     } else if (keyword == "property") {
       if (elements.empty()) throw InputError(path + ": property before any element");
@@ -170,11 +172,13 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
         property.is_list = true;
         ls >> property.count_type >> property.value_type;
         if (ply_type_size(property.count_type) == 0)
-          throw InputError(path + ": unknown list count type '" + property.count_type + "'");
+          throw InputError(path + ": unknown list count type '" +
+                           printable_text(property.count_type, 40) + "'");
       }
       ls >> property.name;
       if (ply_type_size(property.value_type) == 0)
-        throw InputError(path + ": unknown property type '" + property.value_type + "'");
+        throw InputError(path + ": unknown property type '" +
+                         printable_text(property.value_type, 40) + "'");
       elements.back().properties.push_back(property);
     }
   }
@@ -182,7 +186,7 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
   const bool ascii = format == "ascii";
   const bool big_endian = format == "binary_big_endian";
   if (!ascii && !big_endian && format != "binary_little_endian")
-    throw InputError(path + ": unknown PLY format '" + format + "'");
+    throw InputError(path + ": unknown PLY format '" + printable_text(format, 40) + "'");
 
   const std::uintmax_t header_size = static_cast<std::uintmax_t>(in.tellg());
   const std::uintmax_t body_size = size > header_size ? size - header_size : 0;
@@ -193,8 +197,8 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
     for (const PlyProperty& property : element.properties)
       bytes_each +=
           ascii ? 2 : ply_type_size(property.is_list ? property.count_type : property.value_type);
-    check_declared_count(path, "'" + element.name + "' elements", element.count, bytes_each,
-                         body_size,
+    check_declared_count(path, "'" + printable_text(element.name, 40) + "' elements", element.count,
+                         bytes_each, body_size,
                          kPlyMemoryPerElement + kPlyMemoryPerValue * element.properties.size());
   }
 
@@ -216,7 +220,9 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
       continue;
     }
     for (std::uint64_t i = 0; i < element.count; ++i) {
-      auto where = [&] { return "'" + element.name + "' " + std::to_string(i); };
+      auto where = [&] {
+        return "'" + printable_text(element.name, 40) + "' " + std::to_string(i);
+      };
       for (const PlyProperty& property : element.properties) {
         std::uint64_t values = 1;
         if (property.is_list) {
@@ -226,7 +232,8 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
             char* end = nullptr;
             values = std::strtoull(token.c_str(), &end, 10);
             if (token[0] == '-' || *end != '\0')
-              throw InputError(path + ": " + where() + ": bad list count '" + token + "'");
+              throw InputError(path + ": " + where() + ": bad list count '" +
+                               printable_text(token, 40) + "'");
             body_used += 1;
           } else {
             values = read_ply_list_count(in, property, big_endian, path, where);
@@ -373,9 +380,10 @@ SurfaceMesh read_off(const std::string& path, std::uintmax_t size, MeshReadInfo&
   std::string magic;
   head >> magic;
   if (magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0)
-    throw InputError(path + ": not an OFF file (first word '" + magic + "')");
+    throw InputError(path + ": not an OFF file (first word '" + printable_text(magic, 40) + "')");
   if (magic.find('4') != std::string::npos || magic.find('n') != std::string::npos)
-    throw InputError(path + ": OFF variant '" + magic + "' is not three-dimensional");
+    throw InputError(path + ": OFF variant '" + printable_text(magic, 40) +
+                     "' is not three-dimensional");
   long long nv = -1, nf = -1;
   if (!(head >> nv)) {
     if (!next_line(line)) throw InputError(path + ": missing vertex and face counts");
@@ -467,7 +475,7 @@ SurfaceMesh read_obj(const std::string& path, MeshReadInfo& info) {
       double c[3];
       for (int k = 0; k < 3; ++k)
         if (!parse_number(tok[k], c[k]))
-          throw InputError(where + ": '" + tok[k] + "' is not a number");
+          throw InputError(where + ": '" + printable_text(tok[k], 40) + "' is not a number");
       mesh.vertices.emplace_back(c[0], c[1], c[2]);
     } else if (kind == "f") {
       std::vector<long long> idx;

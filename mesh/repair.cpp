@@ -18,6 +18,7 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
@@ -226,6 +227,21 @@ std::optional<SurfaceMesh> union_of_shells(const std::vector<SurfaceMesh>& shell
   }
 }
 
+// The mesh with its self-intersecting faces remeshed locally (smoothing or refilling the patches
+// around them, CGAL's experimental remove_self_intersections), or nothing when that fails.
+std::optional<SurfaceMesh> without_self_intersections(const SurfaceMesh& mesh) {
+  try {
+    std::size_t rejected = 0;
+    CgalMesh cgal = to_cgal<CgalMesh>(mesh, &rejected);
+    if (rejected) return std::nullopt;
+    if (!PMP::experimental::remove_self_intersections(cgal)) return std::nullopt;
+    cgal.collect_garbage();
+    return from_cgal(cgal, "self-intersection removal");
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 // The thickness of the object's thinnest parts: the 5th percentile, over points spread by area,
 // of the distance along the inward normal to the next surface crossing.
 double thin_part_thickness(const SurfaceMesh& mesh, double diagonal) {
@@ -326,6 +342,17 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
         repair.steps.push_back("joined " + plural(shells.size(), "overlapping shell") +
                                " into one (union)");
         mesh = std::move(*joined);
+        report = analyze_mesh(mesh);
+      }
+    }
+  }
+
+  if (!is_solid_surface(report) && report.closed && report.manifold && report.self_intersecting) {
+    if (auto local = without_self_intersections(mesh); local && is_solid(*local)) {
+      const SurfaceDeviation deviation = surface_deviation(reference, *local);
+      if (deviation.relative <= options.tolerance) {
+        repair.steps.push_back("remeshed the faces around the self-intersections");
+        mesh = std::move(*local);
         report = analyze_mesh(mesh);
       }
     }

@@ -254,3 +254,25 @@ TEST(IntakeCli, HelpAndUsageErrors) {
 }
 
 }  // namespace
+
+TEST(IntakeCli, MessagesNeverPrintRawBytes) {
+  // A binary STL whose header starts with "solid" (so that it passes for ASCII STL) and holds
+  // terminal escape sequences and invalid UTF-8, cut short; and an OFF file whose first word is
+  // binary.
+  std::string stl = "solid \x1b[31mred\x1b[0m \xff\xfe\x01\x02";
+  stl.resize(80, '\x07');
+  stl.append("\x02\x00\x00\x00", 4);
+  stl.append(30, '\x9b');
+  const std::string off = "\x1b]0;title\x07OFF\n3 1 0\n";
+  for (const auto& [name, bytes] :
+       std::vector<std::pair<std::string, std::string>>{{"escapes.stl", stl}, {"escapes.off", off}}) {
+    const auto r = run_cagebench("info " + shell_quote(write_text(name, bytes)));
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    ASSERT_FALSE(r.err.empty());
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << name << ": " << r.err;
+    for (std::size_t i = 0; i + 1 < r.err.size(); ++i) {
+      const auto c = static_cast<unsigned char>(r.err[i]);
+      EXPECT_TRUE(c >= 0x20 && c < 0x7f) << name << ": byte " << int(c) << " at " << i;
+    }
+  }
+}
