@@ -24,11 +24,15 @@ constexpr std::size_t kMinCloudPoints = 100;
 // that cannot be opened (read_mesh then reports them).
 bool is_point_cloud_file(const std::string& path);
 
-// Reads a point cloud: .xyz/.pts ("x y z" or "x y z nx ny nz" per line; '#' comments and a
-// leading count line as written by some scanners are skipped), .ply (ASCII or binary, vertices
-// with optional nx ny nz), .pcd (ASCII or binary, fields x y z and optional normal_x/y/z).
-// Throws InputError with one line naming the file and what is wrong (missing, malformed line N,
-// non-finite coordinate, declared counts beyond the file's size or max_reader_memory()).
+// Reads a point cloud: .xyz/.pts ("x y z" or "x y z nx ny nz" per line, separated by blanks or
+// commas; a .pts line may instead carry "x y z intensity [r g b]"; '#' comments and a leading
+// count line as written by some scanners are skipped), .ply (ASCII or binary of either byte
+// order, vertices with optional nx ny nz of any scalar type, other properties skipped; a file
+// with faces is refused), .pcd (DATA ascii or binary, fields x y z and optional
+// normal_x/y/z; binary_compressed is refused). Throws InputError with one line naming the file
+// and what is wrong (missing, malformed line N, non-finite coordinate, declared counts beyond the
+// file's size or max_reader_memory()); bytes of the file appear only as a short excerpt, every
+// byte outside printable ASCII written \xNN.
 PointCloud read_point_cloud(const std::string& path);
 
 // A surface reconstructed from a cloud and how well it fits the points.
@@ -41,10 +45,13 @@ struct SurfaceReconstruction {
   double spacing = 0;              // the cloud's average spacing
 };
 
-// Reconstructs a closed surface: normals estimated and oriented where missing, then the surface.
+// Reconstructs a closed surface: a dense cloud averaged per grid cell, a noisy one smoothed,
+// normals estimated and oriented where missing, then Poisson reconstruction (alpha wrapped in
+// the rare case its surface is not solid). Deterministic: the same cloud gives the same mesh.
 // Throws InputError with one line naming `what` and the reason for fewer than kMinCloudPoints
 // points, non-finite coordinates, points on one plane or line, and a cloud that does not enclose a
-// volume (a single depth view of an object: the surface would have to invent its far side).
+// volume (a single depth view of an object: the surface would have to invent its far side, so
+// more than a fifth of its area lies farther than 3 spacings from every point).
 SurfaceReconstruction reconstruct_surface(const PointCloud& cloud, const std::string& what);
 
 }  // namespace cagebench
