@@ -1104,14 +1104,15 @@ SurfaceReconstruction reconstruct_surface(const PointCloud& cloud, const std::st
                      " point spacings from every point (a single view of the object? the "
                      "cloud needs points on all sides)");
 
+  // One query after another: the parallel batch query may differ in the last bits.
   const SurfaceQueries queries(mesh);
-  const std::vector<double> distance = queries.distances(cloud.points);
   double sum = 0;
-  for (const double d : distance) {
+  for (const Vec3& p : cloud.points) {
+    const double d = queries.distance(p);
     sum += d;
     result.max_distance = std::max(result.max_distance, d);
   }
-  result.mean_distance = sum / static_cast<double>(distance.size());
+  result.mean_distance = sum / static_cast<double>(n);
   result.mesh = std::move(mesh);
   return result;
 }

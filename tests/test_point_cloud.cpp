@@ -411,6 +411,7 @@ TEST(Reconstruction, SphereIsSolidDeterministicAndClose) {
   EXPECT_LT(first.mean_distance, first.max_distance);
   EXPECT_GT(first.spacing, 0);
   const auto second = cagebench::reconstruct_surface(cloud, "sphere");
+  EXPECT_EQ(second.max_distance, first.max_distance);
   EXPECT_EQ(second.mesh.vertices, first.mesh.vertices);
   EXPECT_EQ(second.mesh.faces, first.mesh.faces);
 }
@@ -420,6 +421,7 @@ TEST(Reconstruction, ASingleSideOfASphereIsRefused) {
   for (const Vec3& p : sphere_points(5000, 0.05, 4))
     if (p.z() > 0.3) cloud.points.push_back(p);  // the half facing a camera above
   const std::string message = reconstruct_error(cloud);
+  RecordProperty("reason", message);
   EXPECT_NE(message.find("do not enclose a volume"), std::string::npos) << message;
   EXPECT_EQ(message.rfind("the cloud: ", 0), 0u) << message;
 }
@@ -445,6 +447,9 @@ TEST(Reconstruction, NoisyDumbbellKeepsItsNeckAndIsCaged) {
   ASSERT_GE(necks.necks.size(), 1u);
   const cagebench::Neck& neck = necks.necks[0];
   // The analytic epsilon is the bar radius (as for the exact mesh in test_necks).
+  RecordProperty("neck_epsilon_mm", std::to_string(1000 * neck.epsilon));
+  RecordProperty("max_distance_mm", std::to_string(1000 * result.max_distance));
+  RecordProperty("mean_distance_mm", std::to_string(1000 * result.mean_distance));
   EXPECT_NEAR(neck.epsilon, r, 0.1 * r);
   const cagebench::SurfaceGraph graph(result.mesh);
   const cagebench::SurfaceQueries surface(result.mesh);
