@@ -6,6 +6,7 @@
 #include "cagebench/bench/names.hpp"
 #include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/intake.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/procedural.hpp"
@@ -59,8 +60,82 @@ Eigen::Quaterniond parse_rotation(const Field& f) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis.normalized()));
 }
 
+// The object keys beside the source (recipe or mesh): a scene's "object" has them, and so does a
+// suite's "objects" entry.
+const std::vector<std::string> kObjectOptionKeys{"scale", "units", "fit",    "align",
+                                                 "pose",  "wrap",  "repair", "repair_tolerance"};
+
+// Metres per unit of each "units" name.
+const std::vector<std::pair<std::string, double>> kUnits{
+    {"m", 1}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}};
+
+SceneFit parse_fit(const Field& f) {
+  f.require_object({"height", "diagonal"});
+  if (f.has("height") == f.has("diagonal"))
+    f.fail("give exactly one of \"height\" and \"diagonal\"");
+  SceneFit fit;
+  fit.measure = f.has("height") ? FitMeasure::kHeight : FitMeasure::kDiagonal;
+  fit.size = f.member(f.has("height") ? "height" : "diagonal").positive();
+  return fit;
+}
+
+// Reads the keys of kObjectOptionKeys that `f` has into `object`.
+void parse_object_options(const Field& f, SceneObject& object) {
+  if (f.has("fit"))
+    for (const char* key : {"scale", "units"})
+      if (f.has(key))
+        f.member("fit").fail(std::string("\"fit\" and \"") + key +
+                             "\" exclude each other (fit sets the size)");
+  if (f.has("scale")) object.scale = f.member("scale").positive();
+  if (f.has("units")) {
+    std::vector<std::string> names;
+    for (const auto& [name, _] : kUnits) names.push_back(name);
+    const std::string units = f.member("units").one_of(names);
+    for (const auto& [name, metres] : kUnits)
+      if (name == units) object.units = metres;
+  }
+  if (f.has("fit")) object.fit = parse_fit(f.member("fit"));
+  if (f.has("wrap")) {
+    const Field wrap = f.member("wrap");
+    wrap.require_object({"alpha", "offset"});
+    object.wrap_alpha = wrap.member("alpha").positive();
+    object.wrap_offset =
+        wrap.has("offset") ? wrap.member("offset").positive() : object.wrap_alpha / 30;
+    for (const char* key : {"repair", "repair_tolerance"})
+      if (f.has(key)) f.member(key).fail("not with \"wrap\" (the wrap makes the surface solid)");
+  }
+  if (f.has("repair")) {
+    const Field repair = f.member("repair");
+    if (repair.value().is_boolean())
+      object.intake.repair = repair.boolean() ? RepairMode::kAlways : RepairMode::kNever;
+    else if (repair.is_string() && repair.string() == "auto")
+      object.intake.repair = RepairMode::kAuto;
+    else
+      repair.fail("expected \"auto\", true or false");
+  }
+  if (f.has("repair_tolerance")) {
+    const Field tolerance = f.member("repair_tolerance");
+    const double t = tolerance.number();
+    if (!(t > 0 && t < 1)) tolerance.fail("expected a number between 0 and 1 (exclusive)");
+    object.intake.repair_tolerance = t;
+  }
+  if (f.has("align")) object.align = f.member("align").one_of({"none", "base", "center"});
+  if (f.has("pose")) {
+    const Field pose = f.member("pose");
+    pose.require_object({"translation", "rotation"});
+    if (pose.has("translation")) object.translation = read_vec3(pose.member("translation"));
+    if (pose.has("rotation")) object.rotation = parse_rotation(pose.member("rotation"));
+  }
+}
+
+std::vector<std::string> with_keys(std::vector<std::string> keys,
+                                   const std::vector<std::string>& more) {
+  keys.insert(keys.end(), more.begin(), more.end());
+  return keys;
+}
+
 SceneObject parse_object(const Field& f, const fs::path& base_dir) {
-  f.require_object({"recipe", "params", "resolution", "mesh", "scale", "align", "pose", "wrap"});
+  f.require_object(with_keys({"recipe", "params", "resolution", "mesh"}, kObjectOptionKeys));
   SceneObject object;
   if (f.has("recipe") == f.has("mesh")) f.fail("give exactly one of \"recipe\" and \"mesh\"");
   if (f.has("recipe")) {
@@ -86,6 +161,8 @@ SceneObject parse_object(const Field& f, const fs::path& base_dir) {
         res.fail("expected 0 (default) or an integer from 8 to 1024");
       object.resolution = static_cast<int>(n);
     }
+    for (const char* key : {"repair", "repair_tolerance"})
+      if (f.has(key)) f.member(key).fail("only for a \"mesh\" object");
   } else {
     for (const char* key : {"params", "resolution"})
       if (f.has(key)) f.member(key).fail("only for a \"recipe\" object");
@@ -93,21 +170,7 @@ SceneObject parse_object(const Field& f, const fs::path& base_dir) {
     object.mesh = m.non_empty_string();
     object.mesh_path = resolve_mesh(m, object.mesh, base_dir);
   }
-  if (f.has("scale")) object.scale = f.member("scale").positive();
-  if (f.has("wrap")) {
-    const Field wrap = f.member("wrap");
-    wrap.require_object({"alpha", "offset"});
-    object.wrap_alpha = wrap.member("alpha").positive();
-    object.wrap_offset =
-        wrap.has("offset") ? wrap.member("offset").positive() : object.wrap_alpha / 30;
-  }
-  if (f.has("align")) object.align = f.member("align").one_of({"none", "base", "center"});
-  if (f.has("pose")) {
-    const Field pose = f.member("pose");
-    pose.require_object({"translation", "rotation"});
-    if (pose.has("translation")) object.translation = read_vec3(pose.member("translation"));
-    if (pose.has("rotation")) object.rotation = parse_rotation(pose.member("rotation"));
-  }
+  parse_object_options(f, object);
   return object;
 }
 
@@ -162,6 +225,18 @@ std::string scene_name_problem(const std::string& name) {
   return "";
 }
 
+// Reads a scene's "grippers", "features" and "seed" (each that `f` has) into `scene`.
+void parse_scene_settings(const Field& f, Scene& scene) {
+  if (f.has("grippers")) scene.grippers = parse_grippers(f.member("grippers"));
+  if (f.has("features")) scene.features = parse_features(f.member("features"));
+  if (f.has("seed")) {
+    const Field seed = f.member("seed");
+    const std::int64_t s = seed.integer();
+    if (s < 0) seed.fail("expected a non-negative integer");
+    scene.seed = static_cast<std::uint64_t>(s);
+  }
+}
+
 Scene parse_scene(const Field& f, const fs::path& base_dir, const std::string& default_name) {
   f.require_object({"name", "description", "object", "grippers", "features", "seed"});
   Scene scene;
@@ -178,14 +253,7 @@ Scene parse_scene(const Field& f, const fs::path& base_dir, const std::string& d
   }
   if (f.has("description")) f.member("description").string();
   scene.object = parse_object(f.member("object"), base_dir);
-  if (f.has("grippers")) scene.grippers = parse_grippers(f.member("grippers"));
-  if (f.has("features")) scene.features = parse_features(f.member("features"));
-  if (f.has("seed")) {
-    const Field seed = f.member("seed");
-    const std::int64_t s = seed.integer();
-    if (s < 0) seed.fail("expected a non-negative integer");
-    scene.seed = static_cast<std::uint64_t>(s);
-  }
+  parse_scene_settings(f, scene);
   return scene;
 }
 
@@ -296,18 +364,50 @@ bool stage_runs_on(const std::vector<std::string>& scenes, const std::string& na
   return scenes.empty() || std::find(scenes.begin(), scenes.end(), name) != scenes.end();
 }
 
-SurfaceMesh scene_object_mesh(const Scene& scene) {
+SceneObjectMesh scene_object(const Scene& scene) {
   const SceneObject& o = scene.object;
-  const std::string where = (scene.file.empty() ? scene.name : scene.file) + ": object: ";
-  SurfaceMesh mesh;
-  try {
-    mesh = o.recipe.empty() ? read_mesh(o.mesh_path)
-                            : make_procedural(o.recipe, o.params, o.resolution).mesh;
-  } catch (const InputError& e) {
-    throw InputError(where + e.what());
+  const std::string file = scene.file.empty() ? scene.name : scene.file;
+  const std::string where = file + ": object: ";
+  SceneObjectMesh result;
+  SurfaceMesh& mesh = result.mesh;
+  if (!o.recipe.empty()) {
+    try {
+      mesh = make_procedural(o.recipe, o.params, o.resolution).mesh;
+    } catch (const InputError& e) {
+      throw InputError(where + e.what());
+    }
+  } else if (o.wrap_alpha > 0) {  // read as it is: the wrap makes it solid
+    MeshReadInfo info;
+    try {
+      mesh = read_mesh(o.mesh_path, &info);
+    } catch (const InputError& e) {
+      throw IntakeRefused(where + e.what());
+    }
+    result.intake.format = info.format;
+  } else {
+    try {
+      IntakeResult intake = intake_file(o.mesh_path, o.intake);
+      mesh = std::move(intake.mesh);
+      result.intake = std::move(intake.report);
+    } catch (const InputError& e) {
+      throw IntakeRefused(where + e.what());
+    }
   }
+  double factor = o.units * o.scale;  // metres per unit of the input
   const Eigen::Matrix3d rotation = o.rotation.normalized().toRotationMatrix();
-  for (auto& v : mesh.vertices) v = rotation * (o.scale * v);
+  for (auto& v : mesh.vertices) v = rotation * (factor * v);
+  if (o.fit) {
+    const Box box = bounding_box(mesh);
+    const bool height = o.fit->measure == FitMeasure::kHeight;
+    const double measure = height ? box.size().z() : box.diagonal();
+    if (!(measure > 0) || !std::isfinite(o.fit->size / measure))
+      throw InputError(file + ": object.fit: the object has no " +
+                       (height ? "height (its extent along z is 0)" : "extent") + " to scale");
+    const double fit = o.fit->size / measure;
+    for (auto& v : mesh.vertices) v *= fit;
+    factor *= fit;
+  }
+  result.intake.deviation.hausdorff *= factor;
   if (o.wrap_alpha > 0) {
     try {
       mesh = alpha_wrap(mesh, o.wrap_alpha, o.wrap_offset);
@@ -322,7 +422,11 @@ SurfaceMesh scene_object_mesh(const Scene& scene) {
     for (auto& v : mesh.vertices) v += shift;
   }
   for (auto& v : mesh.vertices) v += o.translation;
-  return mesh;
+  return result;
+}
+
+SurfaceMesh scene_object_mesh(const Scene& scene) {
+  return scene_object(scene).mesh;
 }
 
 }  // namespace cagebench

@@ -3,7 +3,9 @@
 // pose, handled by which grippers, searched for which features, with which seed; a suite lists
 // scenes and the stages to run on them.
 
+#include "cagebench/base/error.hpp"
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/mesh/intake.hpp"
 #include "cagebench/sim/certified_synthesis.hpp"
 
 #include <cstdint>
@@ -14,6 +16,16 @@
 
 namespace cagebench {
 
+// What "fit" sets the size of (after the rotation): the bounding box's extent along z, or its
+// diagonal.
+enum class FitMeasure { kHeight, kDiagonal };
+
+// Scaling the object uniformly so that one measure of its bounding box has a given size.
+struct SceneFit {
+  FitMeasure measure = FitMeasure::kHeight;
+  double size = 1;  // metres
+};
+
 // The object of a scene: a procedural recipe with parameters, or a mesh file.
 struct SceneObject {
   std::string recipe;                    // procedural recipe name; empty for a mesh file
@@ -22,6 +34,12 @@ struct SceneObject {
   std::string mesh;       // the "mesh" value as written ("packaged:bear.off", a path)
   std::string mesh_path;  // the mesh file it names, resolved (absolute or cwd-relative)
   double scale = 1;       // multiplies the object's coordinates to give metres
+  double units = 1;       // metres per unit of the file ("units": m, cm, mm, in); multiplies too
+  // Instead of scale and units: the size the rotated object is scaled to.
+  std::optional<SceneFit> fit;
+  // How a mesh file is taken in ("repair", "repair_tolerance"); not used for a recipe or a
+  // wrapped mesh (the wrap makes the surface solid).
+  IntakeOptions intake;
   // Placement after scaling: "none" keeps the coordinates; "base" moves the rotated object so its
   // bounding box is centred on the z axis with its lowest point at z = 0; "center" moves the
   // bounding-box centre to the origin. Applied after the rotation, before the translation.
@@ -105,9 +123,30 @@ Scene load_scene(const std::string& path);
 // load_scene, with paths like "scenes[2].object.scale" for inline scenes.
 Suite load_suite(const std::string& path);
 
-// The scene's object as a triangle mesh in metres: the recipe built (or the mesh file read),
-// scaled, rotated, wrapped (when asked), aligned and translated. Throws InputError naming the scene
-// file for invalid recipe parameters or an unreadable mesh.
+// Thrown by scene_object when the intake refuses the object's mesh file (unreadable, not solid
+// with "repair": false, beyond repair within the tolerance): the message names the scene file and
+// the reason. The suite records such a scene as refused and runs no stage on it.
+class IntakeRefused : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// A scene's object and how its file came in.
+struct SceneObjectMesh {
+  SurfaceMesh mesh;  // in metres
+  // The intake's report (kind kAsIs for a recipe and for a wrapped mesh, which skip the intake),
+  // its Hausdorff distance converted to metres with the object's scale.
+  IntakeReport intake;
+};
+
+// The scene's object as a triangle mesh in metres: the recipe built (or the mesh file taken in
+// through intake_file with the scene's repair options), scaled by units and scale (or fitted),
+// rotated, wrapped (when asked), aligned and translated. Throws IntakeRefused when the intake
+// refuses the file, InputError naming the scene file for invalid recipe parameters, an object of
+// zero size to fit or a failed wrap.
+SceneObjectMesh scene_object(const Scene& scene);
+
+// The mesh of scene_object(scene).
 SurfaceMesh scene_object_mesh(const Scene& scene);
 
 }  // namespace cagebench

@@ -250,6 +250,100 @@ struct BadScene {
   std::string message;  // expected after "<file>: "
 };
 
+// A box from (0, 0, 0) to `size`, closed and outward.
+SurfaceMesh box_mesh(const Vec3& size) {
+  SurfaceMesh box;
+  for (int i = 0; i < 8; ++i)
+    box.vertices.push_back(Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1).cwiseProduct(size));
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    box.faces.push_back({q[0], q[1], q[2]});
+    box.faces.push_back({q[0], q[2], q[3]});
+  }
+  return box;
+}
+
+void expect_relative(double value, double expected) {
+  EXPECT_NEAR(value, expected, 1e-9 * std::abs(expected)) << "expected " << expected;
+}
+
+TEST(SceneFiles, UnitsAndFitGiveTheSizes) {
+  TempDir dir;
+  const Vec3 raw(20, 30, 40);  // a box in centimetres, say
+  write_mesh((dir.path() / "box.off").string(), box_mesh(raw));
+  auto size = [&](const std::string& object) {
+    const std::string path =
+        dir.write("s.json", R"({"object": {"mesh": "box.off", )" + object + "}}");
+    return bounding_box(scene_object_mesh(load_scene(path))).size();
+  };
+  for (const auto& [units, metres] : std::vector<std::pair<std::string, double>>{
+           {"m", 1}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}}) {
+    SCOPED_TRACE(units);
+    const Vec3 s = size(R"("units": ")" + units + "\"");
+    for (int k = 0; k < 3; ++k) expect_relative(s[k], metres * raw[k]);
+  }
+  // Units and scale multiply.
+  const Vec3 inches = size(R"("units": "in", "scale": 2)");
+  for (int k = 0; k < 3; ++k) expect_relative(inches[k], 2 * 0.0254 * raw[k]);
+  // Height is the extent along z after the rotation; the proportions stay.
+  const Vec3 tall = size(R"("fit": {"height": 0.3})");
+  expect_relative(tall.z(), 0.3);
+  expect_relative(tall.x(), 0.3 * raw.x() / raw.z());
+  const Vec3 lying = size(R"("fit": {"height": 0.3},
+      "pose": {"rotation": {"axis": [0, 1, 0], "degrees": 90}})");  // z becomes x
+  expect_relative(lying.z(), 0.3);
+  expect_relative(lying.x(), 0.3 * raw.z() / raw.x());
+  const Vec3 diagonal = size(R"("fit": {"diagonal": 0.5})");
+  expect_relative(diagonal.norm(), 0.5);
+  expect_relative(diagonal.y(), 0.5 * raw.y() / raw.norm());
+  // Fitting a recipe works the same way.
+  const std::string recipe = dir.write("r.json", R"({"object": {"recipe": "dumbbell",
+      "fit": {"height": 1.5}, "align": "base"}})");
+  expect_relative(bounding_box(scene_object_mesh(load_scene(recipe))).size().z(), 1.5);
+  // A flat object has no height to fit (read as it is, since it is wrapped after the fit).
+  write_mesh((dir.path() / "flat.off").string(), box_mesh(Vec3(1, 1, 0)));
+  const std::string flat_scene = dir.write("flat.json", R"({"object": {"mesh": "flat.off",
+      "wrap": {"alpha": 0.1}, "fit": {"height": 1}}})");
+  const std::string message = input_error([&] { scene_object_mesh(load_scene(flat_scene)); });
+  EXPECT_EQ(message.rfind(flat_scene + ": object.fit: the object has no height", 0), 0u) << message;
+}
+
+TEST(SceneFiles, RepairKeysGiveTheIntakeOptions) {
+  TempDir dir;
+  write_mesh((dir.path() / "box.off").string(), box_mesh(Vec3(1, 2, 3)));
+  auto intake = [&](const std::string& keys) {
+    const std::string path = dir.write("s.json", R"({"object": {"mesh": "box.off")" + keys + "}}");
+    return load_scene(path).object.intake;
+  };
+  EXPECT_EQ(intake("").repair, RepairMode::kAuto);
+  EXPECT_EQ(intake("").repair_tolerance, kDefaultRepairTolerance);
+  EXPECT_EQ(intake(R"(, "repair": "auto")").repair, RepairMode::kAuto);
+  EXPECT_EQ(intake(R"(, "repair": true)").repair, RepairMode::kAlways);
+  EXPECT_EQ(intake(R"(, "repair": false)").repair, RepairMode::kNever);
+  EXPECT_EQ(intake(R"(, "repair_tolerance": 0.05)").repair_tolerance, 0.05);
+  // A solid box comes in as it is, its format recorded.
+  const SceneObjectMesh object =
+      scene_object(load_scene(dir.write("k.json", R"({"object": {"mesh": "box.off"}})")));
+  EXPECT_EQ(object.intake.kind, IntakeKind::kAsIs);
+  EXPECT_EQ(object.intake.format, "off");
+  EXPECT_EQ(object.mesh.faces.size(), 12u);
+  // An open box with "repair": false is refused, naming the scene file and the mesh.
+  SurfaceMesh open = box_mesh(Vec3(1, 1, 1));
+  open.faces.resize(10);
+  write_mesh((dir.path() / "open.off").string(), open);
+  const std::string refused =
+      dir.write("open.json", R"({"object": {"mesh": "open.off", "repair": false}})");
+  try {
+    scene_object(load_scene(refused));
+    ADD_FAILURE() << "not refused";
+  } catch (const IntakeRefused& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(refused + ": object: ", 0), 0u) << message;
+    EXPECT_NE(message.find("open.off"), std::string::npos) << message;
+  }
+}
+
 TEST(SceneFiles, MistakesNameTheExactField) {
   const std::vector<BadScene> cases{
       {R"({"object": {"recipe": "dumbbell", "scale": -1}})",
@@ -315,10 +409,37 @@ TEST(SceneFiles, MistakesNameTheExactField) {
        "object.wrap.alpha: missing"},
       {R"({"object": {"recipe": "dumbbell", "wrap": {"alpha": -1}}})",
        "object.wrap.alpha: expected a positive number"},
+      {R"({"object": {"recipe": "dumbbell", "fit": {"height": 0.3}, "scale": 2}})",
+       "object.fit: \"fit\" and \"scale\" exclude each other (fit sets the size)"},
+      {R"({"object": {"recipe": "dumbbell", "units": "cm", "fit": {"height": 0.3}}})",
+       "object.fit: \"fit\" and \"units\" exclude each other (fit sets the size)"},
+      {R"({"object": {"recipe": "dumbbell", "fit": {"height": 0.3, "diagonal": 1}}})",
+       "object.fit: give exactly one of \"height\" and \"diagonal\""},
+      {R"({"object": {"recipe": "dumbbell", "fit": {}}})",
+       "object.fit: give exactly one of \"height\" and \"diagonal\""},
+      {R"({"object": {"recipe": "dumbbell", "fit": {"width": 1}}})",
+       "object.fit.width: unknown key"},
+      {R"({"object": {"recipe": "dumbbell", "fit": {"height": 0}}})",
+       "object.fit.height: expected a positive number"},
+      {R"({"object": {"recipe": "dumbbell", "units": "ft"}})",
+       "object.units: expected one of \"m\", \"cm\", \"mm\", \"in\""},
+      {R"({"object": {"recipe": "dumbbell", "repair": false}})",
+       "object.repair: only for a \"mesh\" object"},
+      {R"({"object": {"mesh": "m.off", "repair": "sometimes"}})",
+       "object.repair: expected \"auto\", true or false"},
+      {R"({"object": {"mesh": "m.off", "repair": 1}})",
+       "object.repair: expected \"auto\", true or false"},
+      {R"({"object": {"mesh": "m.off", "repair_tolerance": 1}})",
+       "object.repair_tolerance: expected a number between 0 and 1 (exclusive)"},
+      {R"({"object": {"mesh": "m.off", "repair_tolerance": 0}})",
+       "object.repair_tolerance: expected a number between 0 and 1 (exclusive)"},
+      {R"({"object": {"mesh": "m.off", "wrap": {"alpha": 0.01}, "repair": true}})",
+       "object.repair: not with \"wrap\" (the wrap makes the surface solid)"},
       {R"([1, 2])", "expected an object"},
       {R"({"object": )", "not valid JSON"},
   };
   TempDir dir;
+  write_mesh((dir.path() / "m.off").string(), make_procedural("torus", {}, 16).mesh);
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string path = dir.write("bad" + std::to_string(i) + ".json", cases[i].json);
     const std::string message = input_error([&] { load_scene(path); });
