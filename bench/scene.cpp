@@ -257,6 +257,79 @@ Scene parse_scene(const Field& f, const fs::path& base_dir, const std::string& d
   return scene;
 }
 
+// One '/'-separated name of a glob: '*' any bytes, '?' one byte; a wildcard never matches a
+// leading '.'.
+bool name_matches(const std::string& pattern, const std::string& name) {
+  if (!name.empty() && name.front() == '.' && (pattern.empty() || pattern.front() != '.'))
+    return false;
+  std::size_t p = 0, n = 0, star = std::string::npos, mark = 0;
+  while (n < name.size()) {
+    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
+      ++p;
+      ++n;
+    } else if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = n;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      n = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+// Whether the names parts[j..] match the pattern's components pattern[i..]; "**" matches zero or
+// more names, none of them hidden.
+bool components_match(const std::vector<std::string>& pattern, std::size_t i,
+                      const std::vector<std::string>& parts, std::size_t j) {
+  if (i == pattern.size()) return j == parts.size();
+  if (pattern[i] == "**") {
+    for (std::size_t k = j; k <= parts.size(); ++k) {
+      if (components_match(pattern, i + 1, parts, k)) return true;
+      if (k < parts.size() && parts[k].front() == '.') return false;
+    }
+    return false;
+  }
+  return j < parts.size() && name_matches(pattern[i], parts[j]) &&
+         components_match(pattern, i + 1, parts, j + 1);
+}
+
+bool has_wildcard(const std::string& component) {
+  return component.find_first_of("*?") != std::string::npos;
+}
+
+// The scenes a suite's "objects" entry gives: one per file its glob matches.
+std::vector<Scene> parse_objects_entry(const Field& f, const fs::path& base_dir) {
+  f.require_object(with_keys({"glob", "grippers", "features", "seed"}, kObjectOptionKeys));
+  const Field glob = f.member("glob");
+  const std::string pattern = glob.non_empty_string();
+  Scene common;
+  common.file = f.file();
+  parse_object_options(f, common.object);
+  parse_scene_settings(f, common);
+  std::vector<GlobMatch> matches;
+  try {
+    matches = glob_files(pattern, base_dir.string());
+  } catch (const InputError& e) {
+    glob.fail(e.what());
+  }
+  if (matches.empty()) glob.fail("no file matches \"" + pattern + "\"");
+  std::vector<Scene> scenes;
+  for (const GlobMatch& match : matches) {
+    Scene scene = common;
+    scene.name = globbed_scene_name(match.relative);
+    if (const std::string problem = scene_name_problem(scene.name); !problem.empty())
+      glob.fail("the scene name \"" + scene.name + "\" of " + match.path + ": " + problem);
+    scene.object.mesh = match.relative;
+    scene.object.mesh_path = match.path;
+    scenes.push_back(std::move(scene));
+  }
+  return scenes;
+}
+
 fs::path folder_of(const std::string& path) {
   const fs::path folder = fs::path(path).parent_path();
   return folder.empty() ? fs::path(".") : folder;
@@ -278,31 +351,50 @@ Scene load_scene(const std::string& path) {
 Suite load_suite(const std::string& path) {
   const json document = read_json_file(path);
   const Field f(document, path, "");
-  f.require_object({"name", "description", "scenes", "stages", "synthesis", "escape"});
+  f.require_object({"name", "description", "scenes", "objects", "stages", "synthesis", "escape"});
   Suite suite;
   suite.file = path;
   std::string stem = fs::path(path).stem().string();  // "x.suite.json" is suite "x"
   if (stem.ends_with(".suite")) stem.resize(stem.size() - 6);
   suite.name = f.has("name") ? f.member("name").non_empty_string() : stem;
   if (f.has("description")) f.member("description").string();
-  const Field scenes = f.member("scenes");
-  for (std::size_t i = 0; i < scenes.require_array(true); ++i) {
-    const Field item = scenes.element(i);
-    if (item.is_string()) {
-      fs::path scene_path(item.non_empty_string());
-      if (scene_path.is_relative()) scene_path = folder_of(path) / scene_path;
-      if (!fs::exists(scene_path)) item.fail("file not found: " + scene_path.string());
-      suite.scenes.push_back(load_scene(scene_path.lexically_normal().string()));
-    } else if (item.is_object()) {
-      suite.scenes.push_back(
-          parse_scene(item, folder_of(path), suite.name + "-" + std::to_string(i)));
-    } else {
-      item.fail("expected a scene file name or an inline scene object");
+  if (!f.has("scenes") && !f.has("objects"))
+    f.fail_at("scenes", "missing (give \"scenes\", \"objects\" or both)");
+  // Where each scene came from, for the message about a name used twice.
+  std::vector<std::string> origins;
+  auto add = [&](const Field& item, Scene scene, const std::string& origin) {
+    for (std::size_t j = 0; j < suite.scenes.size(); ++j)
+      if (suite.scenes[j].name == scene.name)
+        item.fail("scene name \"" + scene.name + "\"" +
+                  (origin.empty() ? "" : " (" + origin + ")") + " already used by " + origins[j]);
+    suite.scenes.push_back(std::move(scene));
+    origins.push_back(item.path() + (origin.empty() ? "" : " (" + origin + ")"));
+  };
+  if (f.has("scenes")) {
+    const Field scenes = f.member("scenes");
+    for (std::size_t i = 0; i < scenes.require_array(true); ++i) {
+      const Field item = scenes.element(i);
+      if (item.is_string()) {
+        fs::path scene_path(item.non_empty_string());
+        if (scene_path.is_relative()) scene_path = folder_of(path) / scene_path;
+        if (!fs::exists(scene_path)) item.fail("file not found: " + scene_path.string());
+        add(item, load_scene(scene_path.lexically_normal().string()), "");
+      } else if (item.is_object()) {
+        add(item, parse_scene(item, folder_of(path), suite.name + "-" + std::to_string(i)), "");
+      } else {
+        item.fail("expected a scene file name or an inline scene object");
+      }
     }
-    for (std::size_t j = 0; j + 1 < suite.scenes.size(); ++j)
-      if (suite.scenes[j].name == suite.scenes.back().name)
-        item.fail("scene name \"" + suite.scenes.back().name + "\" already used by scenes[" +
-                  std::to_string(j) + "]");
+  }
+  if (f.has("objects")) {
+    const Field objects = f.member("objects");
+    for (std::size_t i = 0; i < objects.require_array(true); ++i) {
+      const Field item = objects.element(i);
+      for (Scene& scene : parse_objects_entry(item, folder_of(path))) {
+        const std::string origin = scene.object.mesh;
+        add(item, std::move(scene), origin);
+      }
+    }
   }
   if (f.has("stages")) {
     for (const Field& item : f.member("stages").elements(true)) {
@@ -362,6 +454,67 @@ Suite load_suite(const std::string& path) {
 
 bool stage_runs_on(const std::vector<std::string>& scenes, const std::string& name) {
   return scenes.empty() || std::find(scenes.begin(), scenes.end(), name) != scenes.end();
+}
+
+std::string globbed_scene_name(const std::string& relative) {
+  std::string path = relative;
+  const std::size_t slash = path.rfind('/');
+  const std::size_t dot = path.rfind('.');
+  const std::size_t name_start = slash == std::string::npos ? 0 : slash + 1;
+  if (dot != std::string::npos && dot > name_start) path.resize(dot);
+  std::string name;
+  for (char c : path) name += c == '/' ? std::string("__") : std::string(1, c);
+  return name;
+}
+
+std::vector<GlobMatch> glob_files(const std::string& pattern, const std::string& base_dir) {
+  std::vector<std::string> components;
+  for (std::size_t start = 0; start <= pattern.size();) {
+    std::size_t end = pattern.find('/', start);
+    if (end == std::string::npos) end = pattern.size();
+    const std::string component = pattern.substr(start, end - start);
+    if (component.find("**") != std::string::npos && component != "**")
+      throw InputError("\"**\" must be a whole path component (got \"" + component + "\")");
+    if (!component.empty() && component != ".") components.push_back(component);
+    start = end + 1;
+  }
+  if (components.empty()) return {};
+  // The leading folders without wildcards (never the last component, the file's name) give the
+  // folder to search; the rest is matched against the paths below it.
+  fs::path folder = !pattern.empty() && pattern.front() == '/' ? fs::path("/") : fs::path(base_dir);
+  std::size_t first = 0;
+  while (first + 1 < components.size() && !has_wildcard(components[first]))
+    folder /= components[first++];
+  const std::vector<std::string> rest(components.begin() + static_cast<std::ptrdiff_t>(first),
+                                      components.end());
+  const bool any_depth = std::find(rest.begin(), rest.end(), "**") != rest.end();
+  const bool hidden_named =
+      std::any_of(rest.begin(), rest.end(), [](const std::string& c) { return c.front() == '.'; });
+  std::vector<GlobMatch> matches;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return matches;
+  fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec);
+  for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    const fs::path& entry = it->path();
+    const std::string name = entry.filename().string();
+    std::error_code type_ec;
+    if (it->is_directory(type_ec)) {
+      // Below this folder, paths have more components than a pattern without "**" has.
+      const bool too_deep = !any_depth && it.depth() + 2 > static_cast<int>(rest.size());
+      if (too_deep || (!hidden_named && name.front() == '.')) it.disable_recursion_pending();
+      continue;
+    }
+    if (!fs::is_regular_file(entry, type_ec)) continue;
+    const std::string relative = entry.lexically_relative(folder).generic_string();
+    std::vector<std::string> parts;
+    for (const auto& part : fs::path(relative)) parts.push_back(part.string());
+    if (components_match(rest, 0, parts, 0))
+      matches.push_back({entry.lexically_normal().string(), relative});
+  }
+  if (ec) throw InputError("cannot list the folder " + folder.string() + ": " + ec.message());
+  std::sort(matches.begin(), matches.end(),
+            [](const GlobMatch& a, const GlobMatch& b) { return a.relative < b.relative; });
+  return matches;
 }
 
 SceneObjectMesh scene_object(const Scene& scene) {

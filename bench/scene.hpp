@@ -31,7 +31,9 @@ struct SceneObject {
   std::string recipe;                    // procedural recipe name; empty for a mesh file
   std::map<std::string, double> params;  // recipe parameters given in the file (others default)
   int resolution = 0;                    // recipe resolution; 0 = the recipe's default
-  std::string mesh;       // the "mesh" value as written ("packaged:bear.off", a path)
+  // The "mesh" value as written ("packaged:bear.off", a path); for a file a suite's "objects"
+  // glob matched, its path relative to the glob's folder.
+  std::string mesh;
   std::string mesh_path;  // the mesh file it names, resolved (absolute or cwd-relative)
   double scale = 1;       // multiplies the object's coordinates to give metres
   double units = 1;       // metres per unit of the file ("units": m, cm, mm, in); multiplies too
@@ -105,7 +107,9 @@ struct SuiteEscapeOptions {
 struct Suite {
   std::string name;  // "name" in the file, else the file name without ".suite.json"
   std::string file;
-  std::vector<Scene> scenes;        // scene files and inline scenes, in the file's order
+  // Scene files and inline scenes in the file's order ("scenes"), then the files each "objects"
+  // entry matches (in the entries' order, each entry's files sorted by path).
+  std::vector<Scene> scenes;
   std::vector<std::string> stages;  // a subset of suite_stages(), in the file's order
   SuiteSynthesisOptions synthesis;
   SuiteEscapeOptions escape;
@@ -122,6 +126,24 @@ Scene load_scene(const std::string& path);
 // Reads and validates a suite file; scene paths are relative to the suite file. Errors as for
 // load_scene, with paths like "scenes[2].object.scale" for inline scenes.
 Suite load_suite(const std::string& path);
+
+// The name a suite's "objects" entry gives the file at `relative` (its path relative to the glob's
+// folder, '/'-separated): the path without the file's extension, each '/' written as "__", e.g.
+// "chairs/wood/c1.obj" is "chairs__wood__c1".
+std::string globbed_scene_name(const std::string& relative);
+
+// A file a suite's "objects" glob matched.
+struct GlobMatch {
+  std::string path;      // the file (the base folder joined with the match, normalised)
+  std::string relative;  // '/'-separated, relative to the pattern's leading literal folders
+};
+
+// The files a suite's "objects" glob matches: `pattern` is '/'-separated, relative to `base_dir`
+// (or absolute); `*` matches any bytes within a name, `?` one byte, a whole component `**` any
+// number of folders (zero included); a wildcard never matches a leading '.' (hidden files and
+// folders are left out). Regular files only (links followed), sorted by `relative` (byte order).
+// Throws InputError for a `**` that is not a whole component.
+std::vector<GlobMatch> glob_files(const std::string& pattern, const std::string& base_dir);
 
 // Thrown by scene_object when the intake refuses the object's mesh file (unreadable, not solid
 // with "repair": false, beyond repair within the tolerance): the message names the scene file and

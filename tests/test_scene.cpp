@@ -344,6 +344,127 @@ TEST(SceneFiles, RepairKeysGiveTheIntakeOptions) {
   }
 }
 
+// a/b.off, a/c/d.off, e.obj, Z.off, notes.txt and a hidden folder, under `root`.
+void write_object_tree(const TempDir& dir) {
+  const SurfaceMesh box = box_mesh(Vec3(1, 1, 1));
+  for (const char* file : {"a/b.off", "a/c/d.off", "e.obj", "Z.off", ".hidden/h.off"}) {
+    fs::create_directories((dir.path() / "models" / file).parent_path());
+    write_mesh((dir.path() / "models" / file).string(), box);
+  }
+  dir.write("models/notes.txt", "not a mesh\n");
+}
+
+std::vector<std::string> relative_paths(const std::vector<GlobMatch>& matches) {
+  std::vector<std::string> paths;
+  for (const GlobMatch& m : matches) paths.push_back(m.relative);
+  return paths;
+}
+
+std::vector<std::string> scene_names(const Suite& suite) {
+  std::vector<std::string> names;
+  for (const Scene& s : suite.scenes) names.push_back(s.name);
+  return names;
+}
+
+TEST(SceneFiles, GlobsMatchFilesSortedByPath) {
+  TempDir dir;
+  write_object_tree(dir);
+  const std::string base = dir.path().string();
+  using Paths = std::vector<std::string>;
+  EXPECT_EQ(relative_paths(glob_files("models/**/*.off", base)),
+            (Paths{"Z.off", "a/b.off", "a/c/d.off"}));  // byte order: 'Z' before 'a'
+  EXPECT_EQ(relative_paths(glob_files("models/**", base)),
+            (Paths{"Z.off", "a/b.off", "a/c/d.off", "e.obj", "notes.txt"}));
+  // "**" matches zero folders as well as several.
+  EXPECT_EQ(relative_paths(glob_files("models/a/**/*.off", base)), (Paths{"b.off", "c/d.off"}));
+  EXPECT_EQ(relative_paths(glob_files("models/**/e.obj", base)), (Paths{"e.obj"}));
+  EXPECT_EQ(relative_paths(glob_files("models/*/*.off", base)), (Paths{"a/b.off"}));
+  EXPECT_EQ(relative_paths(glob_files("models/?.o*", base)), (Paths{"Z.off", "e.obj"}));
+  EXPECT_EQ(relative_paths(glob_files("models/a/c/d.off", base)), (Paths{"d.off"}));
+  EXPECT_EQ(relative_paths(glob_files("models/.hidden/*.off", base)), (Paths{"h.off"}));
+  EXPECT_EQ(relative_paths(glob_files("m*/a/*.off", base)), (Paths{"models/a/b.off"}));
+  EXPECT_EQ(relative_paths(glob_files(base + "/models/*.obj", "/elsewhere")), (Paths{"e.obj"}));
+  EXPECT_TRUE(glob_files("models/**/*.stl", base).empty());
+  EXPECT_TRUE(glob_files("nothing/*.off", base).empty());
+  EXPECT_TRUE(glob_files("models/a", base).empty());  // a folder, not a file
+  EXPECT_EQ(glob_files("models/*.obj", base).at(0).path, (dir.path() / "models/e.obj").string());
+  EXPECT_NE(input_error([&] { glob_files("models/a**/*.off", base); }).find("whole path component"),
+            std::string::npos);
+  EXPECT_EQ(globbed_scene_name("a/c/d.off"), "a__c__d");
+  EXPECT_EQ(globbed_scene_name("e.obj"), "e");
+  EXPECT_EQ(globbed_scene_name("v1.2/noext"), "v1.2__noext");
+  EXPECT_EQ(globbed_scene_name("x.tar.gz"), "x.tar");
+}
+
+TEST(SceneFiles, SuiteObjectsBecomeScenesNamedAfterTheirPaths) {
+  TempDir dir;
+  write_object_tree(dir);
+  const std::string path = dir.write("folder.suite.json", R"({
+    "scenes": [{"name": "dumbbell", "object": {"recipe": "dumbbell"}}],
+    "objects": [{"glob": "models/**/*.off", "units": "cm", "repair": false, "seed": 4,
+                 "grippers": [{"kind": "pr2", "hands": 2}], "features": {"find": ["necks"]}},
+                {"glob": "models/*.obj", "fit": {"height": 0.2}, "align": "base"}],
+    "synthesis": {"scenes": ["a__c__d"]}})");
+  const Suite suite = load_suite(path);
+  EXPECT_EQ(scene_names(suite),
+            (std::vector<std::string>{"dumbbell", "Z", "a__b", "a__c__d", "e"}));
+  const Scene& d = suite.scenes[3];
+  EXPECT_EQ(d.file, path);
+  EXPECT_EQ(d.object.mesh, "a/c/d.off");
+  EXPECT_TRUE(fs::equivalent(d.object.mesh_path, dir.path() / "models/a/c/d.off"));
+  EXPECT_EQ(d.object.units, 0.01);
+  EXPECT_EQ(d.object.intake.repair, RepairMode::kNever);
+  EXPECT_EQ(d.seed, 4u);
+  EXPECT_EQ(d.grippers.at(0).hands, 2);
+  EXPECT_FALSE(d.features.forks);
+  const Scene& e = suite.scenes[4];
+  ASSERT_TRUE(e.object.fit.has_value());
+  EXPECT_EQ(e.object.align, "base");
+  EXPECT_EQ(e.seed, 0u);
+  expect_relative(bounding_box(scene_object_mesh(e)).size().z(), 0.2);
+  EXPECT_EQ(suite.synthesis.scenes, (std::vector<std::string>{"a__c__d"}));
+  // "objects" alone is a suite.
+  const Suite only =
+      load_suite(dir.write("only.suite.json", R"({"objects": [{"glob": "models/a/**/*.off"}]})"));
+  EXPECT_EQ(scene_names(only), (std::vector<std::string>{"b", "c__d"}));
+}
+
+TEST(SceneFiles, SuiteObjectMistakesNameTheExactField) {
+  TempDir dir;
+  write_object_tree(dir);
+  const SurfaceMesh box = box_mesh(Vec3(1, 1, 1));
+  write_mesh((dir.path() / "models/a/b.obj").string(), box);
+  write_mesh((dir.path() / "models/a__b.off").string(), box);
+  const std::vector<BadScene> cases{
+      {R"({"objects": [{"glob": "models/**/*.stl"}]})",
+       "objects[0].glob: no file matches \"models/**/*.stl\""},
+      {R"({"objects": [{"glob": "models/x**/*.off"}]})",
+       "objects[0].glob: \"**\" must be a whole path component (got \"x**\")"},
+      {R"({"objects": []})", "objects: expected a non-empty array"},
+      {R"({"objects": [{"units": "cm"}]})", "objects[0].glob: missing"},
+      {R"({"objects": [{"glob": "models/*.obj", "name": "x"}]})", "objects[0].name: unknown key"},
+      {R"({"objects": [{"glob": "models/*.obj", "mesh": "e.obj"}]})",
+       "objects[0].mesh: unknown key"},
+      {R"({"objects": [{"glob": "models/*.obj", "fit": {"height": 1}, "scale": 2}]})",
+       "objects[0].fit: \"fit\" and \"scale\" exclude each other"},
+      {R"({"objects": [{"glob": "models/*.obj", "seed": -1}]})",
+       "objects[0].seed: expected a non-negative integer"},
+      {R"({"objects": [{"glob": "models/a/*"}]})",
+       "objects[0]: scene name \"b\" (b.off) already used by objects[0] (b.obj)"},
+      {R"({"objects": [{"glob": "models/**/*.off"}]})",
+       "objects[0]: scene name \"a__b\" (a__b.off) already used by objects[0] (a/b.off)"},
+      {R"({"scenes": [{"name": "e", "object": {"recipe": "mug"}}], "objects": [{"glob": "models/*.obj"}]})",
+       "objects[0]: scene name \"e\" (e.obj) already used by scenes[0]"},
+      {R"({"name": "x"})", "scenes: missing (give \"scenes\", \"objects\" or both)"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string path = dir.write("bad" + std::to_string(i) + ".suite.json", cases[i].json);
+    const std::string message = input_error([&] { load_suite(path); });
+    EXPECT_EQ(message.rfind(path + ": " + cases[i].message, 0), 0u)
+        << "got: " << message << "\nwanted: " << path << ": " << cases[i].message;
+  }
+}
+
 TEST(SceneFiles, MistakesNameTheExactField) {
   const std::vector<BadScene> cases{
       {R"({"object": {"recipe": "dumbbell", "scale": -1}})",
@@ -497,7 +618,7 @@ TEST(SceneFiles, DocumentedExamplesLoad) {
     blocks.push_back(doc.substr(at + 8, end - at - 8));
     at = end + 3;
   }
-  ASSERT_EQ(blocks.size(), 2u);
+  ASSERT_EQ(blocks.size(), 3u);
   TempDir dir;
   const std::string scene_path = dir.write("example.json", blocks[0]);
   const Scene scene = load_scene(scene_path);
@@ -507,6 +628,19 @@ TEST(SceneFiles, DocumentedExamplesLoad) {
   const Suite suite = load_suite(dir.write("example.suite.json", blocks[1]));
   EXPECT_EQ(suite.scenes.size(), 2u);
   EXPECT_EQ(suite.stages, suite_stages());
+  // The folder suite, over a folder of two models.
+  const SurfaceMesh box = box_mesh(Vec3(10, 10, 20));
+  for (const char* file : {"models/wood/c1.obj", "models/c2.obj"}) {
+    fs::create_directories((dir.path() / file).parent_path());
+    write_mesh((dir.path() / file).string(), box);
+  }
+  const Suite chairs = load_suite(dir.write("chairs.suite.json", blocks[2]));
+  ASSERT_EQ(chairs.scenes.size(), 2u);
+  EXPECT_EQ(chairs.scenes[0].name, "c2");
+  EXPECT_EQ(chairs.scenes[1].name, "wood__c1");
+  const Box c1 = bounding_box(scene_object_mesh(chairs.scenes[1]));
+  expect_relative(c1.size().z(), 0.2);
+  EXPECT_NEAR(c1.min.z(), 0, 1e-12);
 }
 
 TEST(SceneFiles, InvalidRecipeValuesNameTheSceneFile) {
