@@ -56,12 +56,15 @@ const CommandRegistration registration{Command{
         options.repeat = o->repeat;
         options.quiet = o->quiet;
         const Suite suite = load_suite(o->suite);
-        const int errors = run_suite(suite, pipeline_stages(), options);
+        const SuiteRunCounts counts = run_suite(suite, pipeline_stages(), options);
         std::cout << suite.name << ": results in " << o->out
                   << " (tables.md, results.json, images/)";
-        if (errors) std::cout << "; " << errors << " scenes failed (see tables.md)";
+        if (counts.refused)
+          std::cout << "; " << counts.refused << " refused by the intake (see tables.md)";
+        if (counts.failed) std::cout << "; " << counts.failed << " scenes failed (see tables.md)";
         std::cout << '\n';
-        return errors ? kExitInternal : kExitOk;
+        // A refused object is a result (its row says why), not a failure of the run.
+        return counts.failed ? kExitInternal : kExitOk;
       };
     }}};
 

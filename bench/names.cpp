@@ -161,4 +161,26 @@ std::string to_string(AttemptOutcome outcome) {
   return "unknown";
 }
 
+namespace {
+
+constexpr IntakeKind kIntakeKinds[] = {IntakeKind::kAsIs, IntakeKind::kRepaired,
+                                       IntakeKind::kReconstructed};
+
+}  // namespace
+
+const std::vector<std::string>& intake_kind_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (IntakeKind kind : kIntakeKinds) n.push_back(intake_kind_name(kind));
+    return n;
+  }();
+  return names;
+}
+
+IntakeKind intake_kind_from_string(const std::string& name) {
+  for (IntakeKind kind : kIntakeKinds)
+    if (name == intake_kind_name(kind)) return kind;
+  throw InputError("intake kind must be as is, repaired or reconstructed, not " + name);
+}
+
 }  // namespace cagebench

@@ -4,6 +4,7 @@
 
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/mesh/intake.hpp"
 #include "cagebench/sim/certified_synthesis.hpp"
 
 #include <string>
@@ -63,5 +64,12 @@ const std::vector<std::string>& synthesis_method_names();
 
 // The method named `name` (as to_string prints it); InputError for any other name.
 SynthesisMethod synthesis_method_from_string(const std::string& name);
+
+// The names intake_kind_from_string accepts: intake_kind_name of each kind ("as is", "repaired",
+// "reconstructed").
+const std::vector<std::string>& intake_kind_names();
+
+// The kind named `name` (as intake_kind_name prints it); InputError for any other name.
+IntakeKind intake_kind_from_string(const std::string& name);
 
 }  // namespace cagebench

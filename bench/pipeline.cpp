@@ -378,7 +378,9 @@ PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir
   PipelineState state;
   state.suite = suite;
   state.scene = scene;
-  state.mesh = scene_object_mesh(scene);
+  SceneObjectMesh object = scene_object(scene);
+  state.mesh = std::move(object.mesh);
+  state.intake = std::move(object.intake);
   require_solid_surface(analyze_mesh(state.mesh), scene.file.empty() ? scene.name : scene.file);
   state.out_dir = out_dir;
   return state;

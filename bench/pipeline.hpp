@@ -25,6 +25,7 @@ struct FeatureIndex {
 struct PipelineState {
   Scene scene;
   SurfaceMesh mesh;                           // the scene's object in metres
+  IntakeReport intake;                        // how its file came in (scene_object)
   std::string out_dir;                        // the suite's result folder
   std::optional<FeatureAnalysis> features;    // "features"
   std::vector<FeatureLoop> loops;             // "loops": necks first, then forks
@@ -36,7 +37,9 @@ struct PipelineState {
   std::optional<SceneSynthesis> synthesis;
 };
 
-// Reads the scene's object (scene_object_mesh). `suite` (may be null) gives the stage options.
+// Reads the scene's object (scene_object: throws IntakeRefused when the intake refuses its file,
+// InputError when the object is not a solid surface). `suite` (may be null) gives the stage
+// options.
 PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir,
                                   const Suite* suite = nullptr);
 

@@ -47,6 +47,9 @@ Theorem read_theorem(const JsonField& field) {
   }
 }
 
+// The intake's "kind" of an object it refused (beside intake_kind_names()).
+constexpr const char* kIntakeRefused = "refused";
+
 // "none" stands for no feature.
 constexpr const char* kNoFeature = "none";
 
@@ -98,6 +101,37 @@ CertificateSummary certificate_summary_from_json(const JsonField& f) {
   c.gap_reach = f.member("gap_reach").number();
   c.epsilon = f.member("epsilon").number();
   return c;
+}
+
+json to_json(const IntakeStageResult& r) {
+  if (r.refused) return {{"kind", kIntakeRefused}, {"reason", *r.refused}};
+  const IntakeReport& i = r.report;
+  json j = {{"kind", intake_kind_name(i.kind)},
+            {"format", i.format},
+            {"steps", i.steps},
+            {"hausdorff", i.deviation.hausdorff},
+            {"relative", i.deviation.relative}};
+  if (i.kind == IntakeKind::kReconstructed) j["points"] = i.points;
+  return j;
+}
+
+IntakeStageResult intake_stage_from_json(const JsonField& f) {
+  IntakeStageResult r;
+  std::vector<std::string> kinds = intake_kind_names();
+  kinds.push_back(kIntakeRefused);
+  const std::string kind = f.member("kind").one_of(kinds);
+  if (kind == kIntakeRefused) {
+    r.refused = f.member("reason").string();
+    return r;
+  }
+  IntakeReport& i = r.report;
+  i.kind = intake_kind_from_string(kind);
+  i.format = f.member("format").string();
+  i.steps = read_array(f.member("steps"), [](const JsonField& e) { return e.string(); });
+  i.deviation.hausdorff = f.member("hausdorff").number();
+  i.deviation.relative = f.member("relative").number();
+  if (i.kind == IntakeKind::kReconstructed) i.points = read_count(f.member("points"));
+  return r;
 }
 
 json to_json(const FeaturesStageResult& f) {
@@ -318,6 +352,7 @@ json to_json(const SceneResult& s) {
   json j = {{"scene", s.scene}, {"index", s.index}, {"file", s.file},
             {"suite", s.suite}, {"seed", s.seed},   {"complete", s.complete}};
   if (s.error) j["error"] = *s.error;
+  if (s.intake) j["intake"] = to_json(*s.intake);
   if (s.features) j["features"] = to_json(*s.features);
   if (s.loops) j["loops"] = to_json(*s.loops);
   if (s.synthesis) j["synthesis"] = to_json(*s.synthesis);
@@ -335,6 +370,7 @@ SceneResult scene_result_from_json(const JsonField& f) {
   s.seed = read_seed(f.member("seed"));
   s.complete = f.member("complete").boolean();
   if (const auto error = f.optional_member("error")) s.error = error->string();
+  if (const auto intake = f.optional_member("intake")) s.intake = intake_stage_from_json(*intake);
   if (const auto features = f.optional_member("features"))
     s.features = features_stage_from_json(*features);
   if (const auto loops = f.optional_member("loops")) s.loops = loops_stage_from_json(*loops);

@@ -8,6 +8,7 @@
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/geometry/types.hpp"
+#include "cagebench/mesh/intake.hpp"
 #include "cagebench/sim/certified_synthesis.hpp"
 
 #include <nlohmann/json_fwd.hpp>
@@ -143,6 +144,15 @@ struct ImagesStageResult {
   bool grippers = false;
 };
 
+// The "intake" object of a scene result: how the scene's object came in (bench/scene.hpp,
+// scene_object), or why the intake refused it (then no stage ran).
+struct IntakeStageResult {
+  std::optional<std::string> refused;  // the intake's message, when it refused the object
+  // How it came in, when not refused: the kind, format, steps, the deviation in metres (and
+  // relative to the input's bounding-box diagonal), the cloud's points when reconstructed.
+  IntakeReport report;
+};
+
 // One scene's result file: who it is, whether the run finished, its error, and what each stage
 // that ran handed on.
 struct SceneResult {
@@ -151,8 +161,9 @@ struct SceneResult {
   std::string file;       // the scene file (empty for an inline scene)
   std::string suite;
   std::uint64_t seed = 0;
-  bool complete = false;             // every stage ran (or one failed): the file is final
-  std::optional<std::string> error;  // the message of the stage that failed
+  bool complete = false;                    // every stage ran (or one failed): the file is final
+  std::optional<std::string> error;         // the message of the stage that failed
+  std::optional<IntakeStageResult> intake;  // none in files written before the intake was recorded
   std::optional<FeaturesStageResult> features;
   std::optional<LoopsStageResult> loops;
   std::optional<SynthesisStageResult> synthesis;
@@ -165,6 +176,9 @@ struct SceneResult {
 // not know.
 nlohmann::json to_json(const CertificateSummary& certificate);
 CertificateSummary certificate_summary_from_json(const JsonField& field);
+
+nlohmann::json to_json(const IntakeStageResult& intake);
+IntakeStageResult intake_stage_from_json(const JsonField& field);
 
 nlohmann::json to_json(const FeaturesStageResult& features);
 FeaturesStageResult features_stage_from_json(const JsonField& field);

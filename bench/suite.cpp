@@ -138,6 +138,35 @@ std::string escapes_cell(const std::optional<EscapeTrialsResult>& trials) {
   return trials ? value_cell(trials->escapes) + "/" + value_cell(trials->trials) : kNoValue;
 }
 
+// "1 step", "3 points": a count and its noun, plural when not 1.
+std::string counted(std::size_t n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+// The intake column: "as is", "repaired (N steps, Hausdorff X mm, Y%)", "reconstructed (N points,
+// Hausdorff X mm, Y%)", "refused (reason)"; "-" for a result file without the intake.
+std::string intake_cell(const std::optional<IntakeStageResult>& intake) {
+  if (!intake) return kNoValue;
+  if (intake->refused) return "refused (" + *intake->refused + ")";
+  const IntakeReport& r = intake->report;
+  const std::string deviation = "Hausdorff " + value_cell(1000 * r.deviation.hausdorff) + " mm, " +
+                                value_cell(100 * r.deviation.relative) + "%";
+  switch (r.kind) {
+    case IntakeKind::kAsIs:
+      break;
+    case IntakeKind::kRepaired:
+      return intake_kind_name(r.kind) + " (" + counted(r.steps.size(), "step") + ", " + deviation +
+             ")";
+    case IntakeKind::kReconstructed:
+      return intake_kind_name(r.kind) + " (" + counted(r.points, "point") + ", " + deviation + ")";
+  }
+  return intake_kind_name(r.kind);
+}
+
+bool refused(const SceneResult& scene) {
+  return scene.intake && scene.intake->refused;
+}
+
 std::string table_file_name(const std::string& title) {
   std::string name;
   for (char c : title) {
@@ -156,11 +185,11 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
   Table necks{
       "Necks",
       {"model", "tet vertices", "surface vertices", "necks", "d", "epsilon", "necks detection ms",
-       "tetrahedralisation ms", "loop construction ms", "loop length", "loop verdict"},
+       "tetrahedralisation ms", "loop construction ms", "loop length", "loop verdict", "intake"},
       {}};
   Table forks{"Double forks",
               {"model", "skeleton vertices", "mesh vertices", "forks", "d", "double forks ms",
-               "skeleton ms", "loop construction ms", "loop verdict"},
+               "skeleton ms", "loop construction ms", "loop verdict", "intake"},
               {}};
   Table synthesis{
       "Cage synthesis (PR2)",
@@ -174,6 +203,12 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                {}};
   for (const SceneResult& s : scenes) {
     const std::string& model = s.scene;
+    if (refused(s)) {  // a row in the necks table, the one table that lists every scene
+      std::vector<std::string> row(necks.columns.size(), kNoValue);
+      row.front() = model;
+      row.back() = intake_cell(s.intake);
+      necks.rows.push_back(row);
+    }
     if (s.features && s.features->necks) {
       const NeckStageResult& n = *s.features->necks;
       const Neck* first = n.necks.empty() ? nullptr : &n.necks.front();
@@ -184,18 +219,18 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
            first ? value_cell(first->epsilon) : kNoValue, value_cell(n.necks_ms),
            value_cell(n.tetrahedralisation_ms), loop ? value_cell(loop->timing_ms) : kNoValue,
            loop ? value_cell(loop->length) : kNoValue,
-           loop ? to_string(loop->certificate.verdict) : kNoValue});
+           loop ? to_string(loop->certificate.verdict) : kNoValue, intake_cell(s.intake)});
     }
     if (s.features && s.features->forks) {
       const ForkStageResult& d = *s.features->forks;
       const DoubleFork* first = d.forks.empty() ? nullptr : &d.forks.front();
       const LoopStageEntry* loop = shown_loop(s, FeatureKind::kDoubleFork);
-      forks.rows.push_back({model, value_cell(d.skeleton_vertices),
-                            value_cell(s.features->surface_vertices), value_cell(d.forks.size()),
-                            first ? value_cell(first->d) : kNoValue, value_cell(d.forks_ms),
-                            value_cell(d.skeleton_ms),
-                            loop ? value_cell(loop->timing_ms) : kNoValue,
-                            loop ? to_string(loop->certificate.verdict) : kNoValue});
+      forks.rows.push_back(
+          {model, value_cell(d.skeleton_vertices), value_cell(s.features->surface_vertices),
+           value_cell(d.forks.size()), first ? value_cell(first->d) : kNoValue,
+           value_cell(d.forks_ms), value_cell(d.skeleton_ms),
+           loop ? value_cell(loop->timing_ms) : kNoValue,
+           loop ? to_string(loop->certificate.verdict) : kNoValue, intake_cell(s.intake)});
     }
     if (s.synthesis)
       for (const SynthesisMethodResult& m : s.synthesis->methods) {
@@ -228,8 +263,8 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
   return tables;
 }
 
-int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
-              const SuiteRunOptions& options) {
+SuiteRunCounts run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
+                         const SuiteRunOptions& options) {
   for (const auto& stage : suite.stages)
     if (!stages.count(stage)) throw InputError(suite.name + ": unknown stage '" + stage + "'");
   if (options.shard_count < 1 || options.shard_index < 0 ||
@@ -248,7 +283,7 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
     paths.push_back(result_path(options.out_dir, suite, suite.scenes[index]));
 
   Progress progress(todo.size(), suite.name, options.quiet);
-  std::vector<int> failed(todo.size(), 0);
+  std::vector<int> failed(todo.size(), 0), refused(todo.size(), 0);
   const int jobs = options.jobs > 0
                        ? options.jobs
                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -272,7 +307,11 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
       result["run_key"] = key;
       try {
         PipelineState state = make_pipeline_state(scene, options.out_dir, &suite);
+        record.intake = IntakeStageResult{std::nullopt, state.intake};
         for (const auto& stage : suite.stages) stages.at(stage)(state, options.repeat, result);
+      } catch (const IntakeRefused& e) {
+        record.intake = IntakeStageResult{e.what(), {}};
+        refused[i] = 1;
       } catch (const std::exception& e) {
         record.error = e.what();
         failed[i] = 1;
@@ -280,11 +319,12 @@ int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& st
       record.complete = true;
       result = merge_details(to_json(record), result);
       write_file_atomic(path, result.dump(2) + "\n");
-      progress.step(scene.name + (failed[i] ? " (error)" : ""));
+      progress.step(scene.name + (failed[i] ? " (error)" : refused[i] ? " (refused)" : ""));
     });
   });
   write_suite_tables({options.out_dir}, options.out_dir);
-  return static_cast<int>(std::count(failed.begin(), failed.end(), 1));
+  return {static_cast<int>(std::count(failed.begin(), failed.end(), 1)),
+          static_cast<int>(std::count(refused.begin(), refused.end(), 1))};
 }
 
 std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::string& out_dir) {
@@ -335,6 +375,13 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
   if (!errors.empty()) {
     all += "### Errors\n\n";
     for (const auto& e : errors) all += "- " + e + "\n";
+  }
+  std::vector<std::string> refusals;
+  for (const SceneResult& s : scenes)
+    if (refused(s)) refusals.push_back(s.scene + ": " + *s.intake->refused);
+  if (!refusals.empty()) {
+    all += (errors.empty() ? "" : "\n") + std::string("### Refused objects\n\n");
+    for (const auto& r : refusals) all += "- " + r + "\n";
   }
   write_file_atomic(out_dir + "/tables.md", all);
 

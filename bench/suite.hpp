@@ -34,13 +34,22 @@ struct SuiteRunOptions {
   bool quiet = false;  // no progress output
 };
 
+// What run_suite did with the scenes of its shard.
+struct SuiteRunCounts {
+  int failed = 0;   // scenes with an error (a stage threw)
+  int refused = 0;  // scenes whose object the intake refused (no stage ran)
+};
+
 // Runs the suite's scenes (scene i belongs to shard i % N) through its stages, looked up in
 // `stages`, and writes out_dir/scenes/NAME.json per scene, then the tables (write_suite_tables). A
-// scene whose stage throws gets its error in its result ("error": message) and the run goes on.
-// Before any scene runs, throws InputError when a result file would lie outside out_dir or be one
-// of the scene's input files. Returns the number of scenes with errors.
-int run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
-              const SuiteRunOptions& options);
+// scene whose stage throws gets its error in its result ("error": message) and the run goes on; a
+// scene whose object the intake refuses (IntakeRefused) is recorded as refused ("intake":
+// {"kind": "refused", "reason": message}) with no stage run, and the run goes on. Before any
+// scene runs, throws InputError when a result file would lie outside out_dir or be one of the
+// scene's input files. Returns how many scenes failed and how many were refused (reused results
+// of --resume not counted).
+SuiteRunCounts run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
+                         const SuiteRunOptions& options);
 
 // Merges the scene result files under each of `dirs` (shards of one suite; a later directory's
 // file for the same scene wins) and writes, into `out_dir`: per table NAME.csv and NAME.md,

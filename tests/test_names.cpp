@@ -77,6 +77,13 @@ TEST(Names, KindsVerdictsAndTheoremsReadBackFromTheirNames) {
     }
 }
 
+TEST(Names, IntakeKindsReadBackFromTheirNames) {
+  EXPECT_EQ(intake_kind_names(), (std::vector<std::string>{"as is", "repaired", "reconstructed"}));
+  for (IntakeKind kind : {IntakeKind::kAsIs, IntakeKind::kRepaired, IntakeKind::kReconstructed})
+    EXPECT_EQ(intake_kind_from_string(intake_kind_name(kind)), kind);
+  EXPECT_THROW(intake_kind_from_string("refused"), InputError);
+}
+
 TEST(Names, ABadKindVerdictOrTheoremNameIsAnInputError) {
   EXPECT_THROW(feature_kind_from_string("fork"), InputError);
   EXPECT_THROW(feature_kind_from_short_name("double fork"), InputError);

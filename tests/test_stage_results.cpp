@@ -193,6 +193,24 @@ SceneResult full_scene() {
   return s;
 }
 
+// One intake result of each kind: as is, repaired, reconstructed, refused.
+std::vector<IntakeStageResult> intakes() {
+  IntakeStageResult as_is;
+  as_is.report.format = "off";
+  IntakeStageResult repaired;
+  repaired.report = {IntakeKind::kRepaired,
+                     "obj",
+                     {"merged 12 duplicate vertices", "closed 1 hole"},
+                     {0.00042, 0.0021},
+                     0};
+  IntakeStageResult reconstructed;
+  reconstructed.report = {
+      IntakeKind::kReconstructed, "xyz", {"reconstructed the surface"}, {0.0015, 0.0075}, 25000};
+  IntakeStageResult refused;
+  refused.refused = "s.json: object: m.off: not solid: 4 boundary edges, use --repair";
+  return {as_is, repaired, reconstructed, refused};
+}
+
 // to_json, written out and parsed as a result file is, read back and written again: the same
 // text (dump() tells integers from floating-point numbers, which == on JSON values does not).
 template <class T, class Read>
@@ -232,6 +250,12 @@ TEST(StageResults, EveryResultReadsBackToTheSameJson) {
   expect_round_trip(no_trials, escape_stage_from_json);
   expect_round_trip(ImagesStageResult{"images/toy.png", false}, images_stage_from_json);
   expect_round_trip(full_scene(), scene_result_from_json);
+  for (const IntakeStageResult& intake : intakes()) {
+    expect_round_trip(intake, intake_stage_from_json);
+    SceneResult with_intake = full_scene();
+    with_intake.intake = intake;
+    expect_round_trip(with_intake, scene_result_from_json);
+  }
   SceneResult failed;
   failed.scene = "broken";
   failed.complete = true;
@@ -285,10 +309,11 @@ TEST(StageResults, TablesShowTheCellsOfAHandMadeScene) {
   ASSERT_EQ(tables[0].rows.size(), 1u);
   EXPECT_EQ(tables[0].rows[0],
             (std::vector<std::string>{"toy", "1234", "500", "2", "0.012", "0.005", "12.5", "300.3",
-                                      "5.25", "0.1", "caged"}));
+                                      "5.25", "0.1", "caged", "-"}));
   EXPECT_EQ(tables[1].title, "Double forks");
-  EXPECT_EQ(tables[1].rows.at(0), (std::vector<std::string>{"toy", "77", "500", "1", "0.03",
-                                                            "0.375", "410", "4.25", "undecided"}));
+  EXPECT_EQ(tables[1].rows.at(0),
+            (std::vector<std::string>{"toy", "77", "500", "1", "0.03", "0.375", "410", "4.25",
+                                      "undecided", "-"}));
   EXPECT_EQ(tables[2].title, "Cage synthesis (PR2)");
   ASSERT_EQ(tables[2].rows.size(), 2u);
   EXPECT_EQ(tables[2].rows[0],
@@ -316,9 +341,61 @@ TEST(StageResults, TablesLeaveOutWhatAStageDidNotGive) {
   const std::vector<Table> tables = suite_tables({s});
   ASSERT_EQ(tables.size(), 2u);  // no double fork, no synthesis rows
   EXPECT_EQ(tables[0].rows.at(0), (std::vector<std::string>{"toy", "1234", "500", "0", "-", "-",
-                                                            "12.5", "300.3", "-", "-", "-"}));
+                                                            "12.5", "300.3", "-", "-", "-", "-"}));
   EXPECT_EQ(tables[1].rows.at(0),
             (std::vector<std::string>{"toy", "none", "-", "-", "-", "-", "-", "-", "-", "-"}));
+}
+
+TEST(StageResults, TheIntakeColumnSaysHowEachObjectCameIn) {
+  const std::vector<IntakeStageResult> kinds = intakes();
+  std::vector<SceneResult> scenes;
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    SceneResult s = full_scene();
+    s.scene = "toy" + std::to_string(i);
+    s.intake = kinds[i];
+    if (kinds[i].refused) {  // no stage ran
+      SceneResult bare;
+      bare.scene = s.scene;
+      bare.complete = true;
+      bare.intake = kinds[i];
+      s = bare;
+    }
+    scenes.push_back(s);
+  }
+  const std::vector<Table> tables = suite_tables(scenes);
+  ASSERT_EQ(tables[0].title, "Necks");
+  ASSERT_EQ(tables[0].rows.size(), 4u);
+  EXPECT_EQ(tables[0].columns.back(), "intake");
+  EXPECT_EQ(tables[0].rows[0].back(), "as is");
+  EXPECT_EQ(tables[0].rows[1].back(), "repaired (2 steps, Hausdorff 0.42 mm, 0.21%)");
+  EXPECT_EQ(tables[0].rows[2].back(), "reconstructed (25000 points, Hausdorff 1.5 mm, 0.75%)");
+  // The refused object has a row of its own in the necks table: its name and the reason.
+  std::vector<std::string> refused_row(tables[0].columns.size(), "-");
+  refused_row.front() = "toy3";
+  refused_row.back() = "refused (" + *kinds[3].refused + ")";
+  EXPECT_EQ(tables[0].rows[3], refused_row);
+  // The other columns are those of a scene without the intake.
+  std::vector<std::string> row = tables[0].rows[0];
+  row.back() = "-";
+  row.front() = "toy";
+  EXPECT_EQ(row, suite_tables({full_scene()})[0].rows[0]);
+  ASSERT_EQ(tables[1].title, "Double forks");
+  EXPECT_EQ(tables[1].rows.size(), 3u);  // no row for the refused object
+  EXPECT_EQ(tables[1].rows[1].back(), "repaired (2 steps, Hausdorff 0.42 mm, 0.21%)");
+  // One step is a step.
+  SceneResult one = scenes[1];
+  one.intake->report.steps.resize(1);
+  EXPECT_EQ(suite_tables({one})[0].rows[0].back(), "repaired (1 step, Hausdorff 0.42 mm, 0.21%)");
+  // The JSON keys.
+  const json refused = to_json(kinds[3]);
+  EXPECT_EQ(refused, json({{"kind", "refused"}, {"reason", *kinds[3].refused}}));
+  const json repaired = to_json(kinds[1]);
+  EXPECT_EQ(repaired["kind"], "repaired");
+  EXPECT_EQ(repaired["hausdorff"], 0.00042);
+  EXPECT_EQ(repaired["relative"], 0.0021);
+  EXPECT_EQ(repaired["steps"].size(), 2u);
+  EXPECT_FALSE(repaired.contains("points"));
+  EXPECT_EQ(to_json(kinds[2])["points"], 25000);
 }
 
 class SceneFiles : public ::testing::Test {
@@ -410,6 +487,31 @@ TEST_F(SceneFiles, AWrongNameOrTypeNamesTheFileAndTheField) {
   scene["escape"]["rigid"]["escapes"] = "none";
   write_scene(scene);
   EXPECT_EQ(table_error().rfind(path + ": escape.rigid.escapes: expected an integer", 0), 0u);
+}
+
+TEST_F(SceneFiles, ARefusedObjectIsListedInTablesMd) {
+  SceneResult refused;
+  refused.scene = "lid";
+  refused.suite = "demo";
+  refused.complete = true;
+  refused.intake = intakes()[3];
+  write_scene(to_json(refused));
+  write_scene(to_json(full_scene()));
+  EXPECT_EQ(write_suite_tables({dir_}, dir_ + "/out"), 2u);
+  const std::string tables = read_file(dir_ + "/out/tables.md");
+  EXPECT_NE(tables.find("### Refused objects\n\n- lid: " + *refused.intake->refused + "\n"),
+            std::string::npos)
+      << tables;
+  const std::string necks = read_file(dir_ + "/out/necks.csv");
+  EXPECT_NE(
+      necks.find("\nlid,-,-,-,-,-,-,-,-,-,-,\"refused (" + *refused.intake->refused + ")\"\n"),
+      std::string::npos)
+      << necks;
+  // A wrong intake kind names the file and the field.
+  json bad = to_json(refused);
+  bad["intake"]["kind"] = "guessed";
+  const std::string path = write_scene(bad);
+  EXPECT_EQ(table_error().rfind(path + ": intake.kind: expected one of \"as is\"", 0), 0u);
 }
 
 TEST_F(SceneFiles, AnIncompleteFileIsSkipped) {

@@ -166,4 +166,132 @@ TEST_F(Suite, CompareAndBadInput) {
   EXPECT_EQ(run_cagebench("suite " + bad + " --out " + *root_ + "/x").exit_code, 2);
 }
 
+// A unit cube as OFF text; `faces` of its 12 triangles (fewer: an open box).
+std::string cube_off(int faces = 12) {
+  std::string off = "OFF\n8 " + std::to_string(faces) + " 0\n";
+  for (int i = 0; i < 8; ++i)
+    off += std::to_string(i & 1) + " " + std::to_string((i >> 1) & 1) + " " +
+           std::to_string((i >> 2) & 1) + "\n";
+  const char* triangles[12] = {"0 2 1", "1 2 3", "4 5 6", "5 7 6", "0 1 4", "1 5 4",
+                               "2 6 3", "3 6 7", "0 4 2", "2 4 6", "1 3 5", "3 7 5"};
+  for (int f = 0; f < faces; ++f) off += std::string("3 ") + triangles[f] + "\n";
+  return off;
+}
+
+// A folder of objects: two solid cubes (one a folder deeper), an open box refused with
+// "repair": false, and a file the glob leaves out.
+class FolderSuite : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = cagebench::testing::fresh_temp_dir("folder_suite");
+    cagebench::write_file_atomic(root_ + "/models/solid/cube.off", cube_off());
+    fs::create_directories(root_ + "/models/solid/sub");
+    cagebench::write_file_atomic(root_ + "/models/solid/sub/block.off", cube_off());
+    fs::create_directories(root_ + "/models/open");
+    cagebench::write_file_atomic(root_ + "/models/open/lid.off", cube_off(10));
+    cagebench::write_file_atomic(root_ + "/models/solid/notes.txt", "not a mesh\n");
+    suite_ = write_suite("folder", "");
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // A suite of the folder's objects, with `scenes` (a JSON array's elements) beside them.
+  std::string write_suite(const std::string& name, const std::string& scenes) {
+    const std::string path = root_ + "/" + name + ".suite.json";
+    cagebench::write_file_atomic(
+        path, std::string("{") + (scenes.empty() ? "" : "\"scenes\": [" + scenes + "], ") +
+                  R"("objects": [
+        {"glob": "models/solid/**/*.off", "fit": {"height": 0.1},
+         "features": {"find": ["necks"], "cell_size": 0.01}},
+        {"glob": "models/open/*.off", "repair": false,
+         "features": {"find": ["necks"], "cell_size": 0.1}}],
+      "stages": ["features"]})");
+    return path;
+  }
+
+  cagebench::testing::CliResult suite(const std::string& file, const std::string& args) {
+    return run_cagebench("suite " + file + " --quiet " + args);
+  }
+
+  std::string root_;
+  std::string suite_;
+};
+
+TEST_F(FolderSuite, EveryMatchingFileIsAScene) {
+  const std::string out = root_ + "/out";
+  const auto r = suite(suite_, "--out " + out);
+  // A refused object is a result, not a failure: the run exits 0.
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 refused by the intake"), std::string::npos) << r.out;
+  const auto results = nlohmann::json::parse(cagebench::read_file(out + "/results.json"));
+  ASSERT_EQ(results["scenes"].size(), 3u);
+  const auto& cube = results["scenes"][0];
+  EXPECT_EQ(cube["scene"], "cube");
+  EXPECT_EQ(cube["intake"]["kind"], "as is");
+  EXPECT_EQ(cube["intake"]["format"], "off");
+  EXPECT_EQ(cube["intake"]["hausdorff"], 0.0);
+  EXPECT_TRUE(cube.contains("features"));
+  EXPECT_EQ(results["scenes"][1]["scene"], "sub__block");
+  const auto& lid = results["scenes"][2];
+  EXPECT_EQ(lid["scene"], "lid");
+  EXPECT_TRUE(lid["complete"].get<bool>());
+  EXPECT_EQ(lid["intake"]["kind"], "refused");
+  const std::string reason = lid["intake"]["reason"];
+  EXPECT_NE(reason.find("lid.off"), std::string::npos) << reason;
+  EXPECT_FALSE(lid.contains("features"));  // no stage ran
+  EXPECT_FALSE(lid.contains("error"));
+  const std::string necks = cagebench::read_file(out + "/necks.csv");
+  EXPECT_NE(necks.find("\ncube,"), std::string::npos) << necks;
+  EXPECT_NE(necks.find(",as is\n"), std::string::npos) << necks;
+  EXPECT_NE(necks.find("\nlid,-,-,-,-,-,-,-,-,-,-,\"refused ("), std::string::npos) << necks;
+  const std::string tables = cagebench::read_file(out + "/tables.md");
+  EXPECT_NE(tables.find("### Refused objects\n\n- lid: "), std::string::npos) << tables;
+  EXPECT_EQ(tables.find("### Errors"), std::string::npos) << tables;
+}
+
+TEST_F(FolderSuite, ShardsMergeAndAResumedRunKeepsWhatItHas) {
+  ASSERT_EQ(suite(suite_, "--out " + root_ + "/all").exit_code, 0);
+  const std::string reference = tables_without_timings(root_ + "/all");
+  ASSERT_EQ(suite(suite_, "--out " + root_ + "/s0 --shard 0/2").exit_code, 0);
+  ASSERT_EQ(suite(suite_, "--out " + root_ + "/s1 --shard 1/2").exit_code, 0);
+  EXPECT_FALSE(fs::exists(root_ + "/s0/scenes/sub__block.json"));  // scene 1: shard 1
+  const auto merged =
+      run_cagebench("table " + root_ + "/s0 " + root_ + "/s1 --out " + root_ + "/merged");
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(tables_without_timings(root_ + "/merged"), reference);
+  // Resuming shard 0's folder runs only scene 1; the refused object's result is kept too.
+  const auto cube_time = fs::last_write_time(root_ + "/s0/scenes/cube.json");
+  const auto lid_time = fs::last_write_time(root_ + "/s0/scenes/lid.json");
+  ASSERT_EQ(suite(suite_, "--out " + root_ + "/s0 --resume").exit_code, 0);
+  EXPECT_EQ(tables_without_timings(root_ + "/s0"), reference);
+  EXPECT_EQ(fs::last_write_time(root_ + "/s0/scenes/cube.json"), cube_time);
+  EXPECT_EQ(fs::last_write_time(root_ + "/s0/scenes/lid.json"), lid_time);
+  // A changed object file is run again.
+  cagebench::write_file_atomic(root_ + "/models/open/lid.off", cube_off());
+  ASSERT_EQ(suite(suite_, "--out " + root_ + "/s0 --resume").exit_code, 0);
+  const auto lid = nlohmann::json::parse(cagebench::read_file(root_ + "/s0/scenes/lid.json"));
+  EXPECT_EQ(lid["intake"]["kind"], "as is");
+}
+
+TEST_F(FolderSuite, AFailedSceneStillGivesExitCodeOne) {
+  const std::string with_failure = write_suite(
+      "failing", R"({"name": "thick", "object": {"recipe": "dumbbell", "params": {"r": 0.2}}})");
+  const auto r = suite(with_failure, "--out " + root_ + "/failing");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("1 refused by the intake"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 scenes failed"), std::string::npos) << r.out;
+  const std::string tables = cagebench::read_file(root_ + "/failing/tables.md");
+  EXPECT_NE(tables.find("### Errors\n\n- thick: "), std::string::npos) << tables;
+  EXPECT_NE(tables.find("### Refused objects\n\n- lid: "), std::string::npos) << tables;
+}
+
+TEST_F(FolderSuite, AGlobWithoutMatchesIsBadInput) {
+  const std::string path = root_ + "/none.suite.json";
+  cagebench::write_file_atomic(path, R"({"objects": [{"glob": "models/**/*.stl"}]})");
+  const auto r = suite(path, "--out " + root_ + "/none");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(path + ": objects[0].glob: no file matches \"models/**/*.stl\""),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
