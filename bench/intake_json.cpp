@@ -1,5 +1,8 @@
 #include "cagebench/bench/intake_json.hpp"
 
+#include "cagebench/bench/names.hpp"
+
+#include <algorithm>
 #include <cstdio>
 
 namespace cagebench {
@@ -32,22 +35,21 @@ IntakeReport intake_report_from_json(const JsonField& field) {
 
 std::string intake_summary(const IntakeReport& report, bool metres) {
   if (report.kind == IntakeKind::kAsIs) return "as is";
+  const double scale = metres ? 1000 : 1;
+  const char* unit = metres ? " mm" : "";
   char deviation[96];
-  if (metres)
-    std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g mm, %.2g%%",
-                  1000 * report.deviation.hausdorff, 100 * report.deviation.relative);
-  else
-    std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g, %.2g%%", report.deviation.hausdorff,
-                  100 * report.deviation.relative);
   if (report.kind == IntakeKind::kReconstructed) {
-    std::snprintf(deviation, sizeof deviation,
-                  metres ? "farthest point %.3g mm, %.2g%%" : "farthest point %.3g, %.2g%%",
-                  (metres ? 1000 : 1) * report.deviation.hausdorff,
-                  100 * report.deviation.relative);
-    return "reconstructed (" + std::to_string(report.points) + " points, " + deviation + ")";
+    std::snprintf(deviation, sizeof deviation, "farthest point %.3g%s, %.2g%%",
+                  scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
+    return "reconstructed (" + std::to_string(report.points) + " points; " + deviation + ")";
   }
-  const std::size_t n = report.steps.size();
-  return "repaired (" + std::to_string(n) + (n == 1 ? " step, " : " steps, ") + deviation + ")";
+  std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g%s, %.2g%%",
+                scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
+  // Each step by its first words (up to its first parenthesis).
+  std::string steps;
+  for (const std::string& step : report.steps)
+    steps += step.substr(0, std::min(step.find(" ("), step.size())) + "; ";
+  return "repaired (" + steps + deviation + ")";
 }
 
 }  // namespace cagebench

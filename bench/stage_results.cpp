@@ -2,6 +2,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 
 #include <nlohmann/json.hpp>
@@ -105,32 +106,19 @@ CertificateSummary certificate_summary_from_json(const JsonField& f) {
 
 json to_json(const IntakeStageResult& r) {
   if (r.refused) return {{"kind", kIntakeRefused}, {"reason", *r.refused}};
-  const IntakeReport& i = r.report;
-  json j = {{"kind", intake_kind_name(i.kind)},
-            {"format", i.format},
-            {"steps", i.steps},
-            {"hausdorff", i.deviation.hausdorff},
-            {"relative", i.deviation.relative}};
-  if (i.kind == IntakeKind::kReconstructed) j["points"] = i.points;
-  return j;
+  return to_json(r.report);
 }
 
 IntakeStageResult intake_stage_from_json(const JsonField& f) {
   IntakeStageResult r;
   std::vector<std::string> kinds = intake_kind_names();
   kinds.push_back(kIntakeRefused);
-  const std::string kind = f.member("kind").one_of(kinds);
-  if (kind == kIntakeRefused) {
+  if (f.member("kind").one_of(kinds) == kIntakeRefused) {
+    f.require_object({"kind", "reason"});
     r.refused = f.member("reason").string();
     return r;
   }
-  IntakeReport& i = r.report;
-  i.kind = intake_kind_from_string(kind);
-  i.format = f.member("format").string();
-  i.steps = read_array(f.member("steps"), [](const JsonField& e) { return e.string(); });
-  i.deviation.hausdorff = f.member("hausdorff").number();
-  i.deviation.relative = f.member("relative").number();
-  if (i.kind == IntakeKind::kReconstructed) i.points = read_count(f.member("points"));
+  r.report = intake_report_from_json(f);
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/pipeline.hpp"
 #include "cagebench/bench/progress.hpp"
@@ -138,29 +139,12 @@ std::string escapes_cell(const std::optional<EscapeTrialsResult>& trials) {
   return trials ? value_cell(trials->escapes) + "/" + value_cell(trials->trials) : kNoValue;
 }
 
-// "1 step", "3 points": a count and its noun, plural when not 1.
-std::string counted(std::size_t n, const std::string& noun) {
-  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
-}
-
-// The intake column: "as is", "repaired (N steps, Hausdorff X mm, Y%)", "reconstructed (N points,
-// Hausdorff X mm, Y%)", "refused (reason)"; "-" for a result file without the intake.
+// The intake column: intake_summary (bench/intake_json.hpp), "refused (reason)", or "-" for a
+// result file without the intake.
 std::string intake_cell(const std::optional<IntakeStageResult>& intake) {
   if (!intake) return kNoValue;
   if (intake->refused) return "refused (" + *intake->refused + ")";
-  const IntakeReport& r = intake->report;
-  const std::string deviation = "Hausdorff " + value_cell(1000 * r.deviation.hausdorff) + " mm, " +
-                                value_cell(100 * r.deviation.relative) + "%";
-  switch (r.kind) {
-    case IntakeKind::kAsIs:
-      break;
-    case IntakeKind::kRepaired:
-      return intake_kind_name(r.kind) + " (" + counted(r.steps.size(), "step") + ", " + deviation +
-             ")";
-    case IntakeKind::kReconstructed:
-      return intake_kind_name(r.kind) + " (" + counted(r.points, "point") + ", " + deviation + ")";
-  }
-  return intake_kind_name(r.kind);
+  return intake_summary(intake->report, true);
 }
 
 bool refused(const SceneResult& scene) {

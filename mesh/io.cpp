@@ -24,6 +24,14 @@
 namespace cagebench {
 namespace {
 
+// A word from a file, quoted and made printable for a message.
+std::string quoted(const std::string& word) {
+  std::string out(1, '\'');
+  out += printable_text(word, 40);
+  out.push_back('\'');
+  return out;
+}
+
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -197,8 +205,8 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
     for (const PlyProperty& property : element.properties)
       bytes_each +=
           ascii ? 2 : ply_type_size(property.is_list ? property.count_type : property.value_type);
-    check_declared_count(path, "'" + printable_text(element.name, 40) + "' elements", element.count,
-                         bytes_each, body_size,
+    check_declared_count(path, quoted(element.name) + " elements", element.count, bytes_each,
+                         body_size,
                          kPlyMemoryPerElement + kPlyMemoryPerValue * element.properties.size());
   }
 
@@ -220,9 +228,7 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
       continue;
     }
     for (std::uint64_t i = 0; i < element.count; ++i) {
-      auto where = [&] {
-        return "'" + printable_text(element.name, 40) + "' " + std::to_string(i);
-      };
+      auto where = [&] { return quoted(element.name) + " " + std::to_string(i); };
       for (const PlyProperty& property : element.properties) {
         std::uint64_t values = 1;
         if (property.is_list) {
@@ -593,8 +599,9 @@ SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info_out) {
   const std::string ext = lower_extension(path);
   const auto format = known_formats().find(ext);
   if (format == known_formats().end())
-    throw InputError(path + ": unknown mesh format '." + ext +
-                     "' (known: .off .obj .stl .ply .gltf .glb .dae)");
+    throw InputError(path + ": unknown mesh format '." + printable_text(ext, 40) +
+                     "' (known: .off .obj .stl .ply .gltf .glb .dae; point clouds .xyz .pts .ply "
+                     ".pcd)");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (size == 0) throw InputError(path + ": empty file");
 

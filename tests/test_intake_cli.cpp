@@ -107,7 +107,7 @@ TEST(IntakeCli, MissingFile) {
 }
 
 TEST(IntakeCli, UnknownFormat) {
-  expect_bad_input(write_text("points.xyz", "0 0 0\n"), "unknown mesh format");
+  expect_bad_input(write_text("points.abc", "0 0 0\n"), "unknown mesh format");
 }
 
 TEST(IntakeCli, EmptyFileAndEmptyMesh) {

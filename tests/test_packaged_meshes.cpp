@@ -29,7 +29,10 @@ TEST(PackagedMeshes, EveryFileGetsAReportOrAClearError) {
                                                       << r.err;
     if (r.exit_code == 0) {
       const auto j = nlohmann::json::parse(r.out);
-      EXPECT_EQ(j["report"]["faces"].get<std::size_t>() > 0, true) << file;
+      if (j.contains("points"))  // a point cloud
+        EXPECT_GT(j["points"].get<std::size_t>(), 0u) << file;
+      else
+        EXPECT_GT(j["report"]["faces"].get<std::size_t>(), 0u) << file;
       ++reported;
     } else {
       EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << file << ": " << r.err;

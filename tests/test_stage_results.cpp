@@ -367,8 +367,9 @@ TEST(StageResults, TheIntakeColumnSaysHowEachObjectCameIn) {
   ASSERT_EQ(tables[0].rows.size(), 4u);
   EXPECT_EQ(tables[0].columns.back(), "intake");
   EXPECT_EQ(tables[0].rows[0].back(), "as is");
-  EXPECT_EQ(tables[0].rows[1].back(), "repaired (2 steps, Hausdorff 0.42 mm, 0.21%)");
-  EXPECT_EQ(tables[0].rows[2].back(), "reconstructed (25000 points, Hausdorff 1.5 mm, 0.75%)");
+  EXPECT_EQ(tables[0].rows[1].back(),
+            "repaired (merged 12 duplicate vertices; closed 1 hole; Hausdorff 0.42 mm, 0.21%)");
+  EXPECT_EQ(tables[0].rows[2].back(), "reconstructed (25000 points; farthest point 1.5 mm, 0.75%)");
   // The refused object has a row of its own in the necks table: its name and the reason.
   std::vector<std::string> refused_row(tables[0].columns.size(), "-");
   refused_row.front() = "toy3";
@@ -381,18 +382,20 @@ TEST(StageResults, TheIntakeColumnSaysHowEachObjectCameIn) {
   EXPECT_EQ(row, suite_tables({full_scene()})[0].rows[0]);
   ASSERT_EQ(tables[1].title, "Double forks");
   EXPECT_EQ(tables[1].rows.size(), 3u);  // no row for the refused object
-  EXPECT_EQ(tables[1].rows[1].back(), "repaired (2 steps, Hausdorff 0.42 mm, 0.21%)");
-  // One step is a step.
+  EXPECT_EQ(tables[1].rows[1].back(),
+            "repaired (merged 12 duplicate vertices; closed 1 hole; Hausdorff 0.42 mm, 0.21%)");
+  // A step is named by its words before its first parenthesis.
   SceneResult one = scenes[1];
-  one.intake->report.steps.resize(1);
-  EXPECT_EQ(suite_tables({one})[0].rows[0].back(), "repaired (1 step, Hausdorff 0.42 mm, 0.21%)");
+  one.intake->report.steps = {"filled 1 hole (the widest 3 mm across)"};
+  EXPECT_EQ(suite_tables({one})[0].rows[0].back(),
+            "repaired (filled 1 hole; Hausdorff 0.42 mm, 0.21%)");
   // The JSON keys.
   const json refused = to_json(kinds[3]);
   EXPECT_EQ(refused, json({{"kind", "refused"}, {"reason", *kinds[3].refused}}));
   const json repaired = to_json(kinds[1]);
   EXPECT_EQ(repaired["kind"], "repaired");
   EXPECT_EQ(repaired["hausdorff"], 0.00042);
-  EXPECT_EQ(repaired["relative"], 0.0021);
+  EXPECT_EQ(repaired["hausdorff_relative"], 0.0021);
   EXPECT_EQ(repaired["steps"].size(), 2u);
   EXPECT_FALSE(repaired.contains("points"));
   EXPECT_EQ(to_json(kinds[2])["points"], 25000);
