@@ -387,7 +387,9 @@ std::vector<std::vector<std::uint32_t>> edge_components(const SurfaceMesh& m) {
 }
 
 std::string plural(std::size_t n, const std::string& what) {
-  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+  if (n == 1) return "1 " + what;
+  const bool vertex = what.size() >= 6 && what.compare(what.size() - 6, 6, "vertex") == 0;
+  return std::to_string(n) + " " + (vertex ? what.substr(0, what.size() - 2) + "ices" : what + "s");
 }
 
 }  // namespace
@@ -395,7 +397,13 @@ std::string plural(std::size_t n, const std::string& what) {
 SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, RepairReport* out) {
   RepairReport report;
   SurfaceMesh m;
-  const std::vector<int> remap = merge_vertices(input, options.merge_tolerance, m.vertices);
+  std::vector<int> remap(input.vertices.size());
+  if (options.merge) {
+    remap = merge_vertices(input, options.merge_tolerance, m.vertices);
+  } else {
+    m.vertices = input.vertices;
+    std::iota(remap.begin(), remap.end(), 0);
+  }
   report.merged_vertices = input.vertices.size() - m.vertices.size();
   if (report.merged_vertices)
     report.changes.push_back("merged " + plural(report.merged_vertices, "duplicate vertex") +

@@ -45,6 +45,7 @@ void require_solid_surface(const MeshReport& report, const std::string& what);
 struct RepairOptions {
   double merge_tolerance = 0;  // vertices closer than this are merged (0: identical only)
   bool keep_largest_component = false;
+  bool merge = true;  // false: no vertices are merged (merge_tolerance is ignored)
 };
 
 // What repair_mesh changed, counted, with one sentence per kind of change.

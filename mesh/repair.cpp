@@ -15,6 +15,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
@@ -137,13 +138,14 @@ struct HoleFilling {
   std::size_t stitched = 0;  // border edge pairs stitched
   std::size_t filled = 0;
   double largest_filled = 0;  // across: the longest side of its boundary's bounding box
-  std::size_t too_large = 0;  // holes left open
-  double largest_left = 0;
+  double filled_area = 0;     // of the patches
+  double area = 0;            // of the whole surface, patches included
+  std::size_t unfilled = 0;   // holes CGAL could not triangulate
 };
 
 // Builds a halfedge mesh from the soup (non-manifold vertices duplicated), stitches matching
-// borders and fills each hole no wider than `max_across` with a refined triangulation.
-HoleFilling stitch_and_fill(const SurfaceMesh& mesh, double max_across) {
+// borders and fills each hole with a refined triangulation.
+HoleFilling stitch_and_fill(const SurfaceMesh& mesh) {
   std::vector<Point> points;
   points.reserve(mesh.vertices.size());
   for (const Vec3& p : mesh.vertices) points.emplace_back(p.x(), p.y(), p.z());
@@ -165,65 +167,81 @@ HoleFilling stitch_and_fill(const SurfaceMesh& mesh, double max_across) {
     for (auto e : CGAL::halfedges_around_face(h, cgal)) box += cgal.point(cgal.target(e)).bbox();
     const double across =
         std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin()});
-    if (across > max_across) {
-      ++out.too_large;
-      out.largest_left = std::max(out.largest_left, across);
-      continue;
-    }
     std::vector<CgalMesh::Face_index> patch;
     std::vector<CgalMesh::Vertex_index> added;
     PMP::triangulate_and_refine_hole(cgal, h, std::back_inserter(patch), std::back_inserter(added));
     if (patch.empty()) {
-      ++out.too_large;
-      out.largest_left = std::max(out.largest_left, across);
+      ++out.unfilled;
       continue;
     }
     ++out.filled;
     out.largest_filled = std::max(out.largest_filled, across);
+    for (auto f : patch) out.filled_area += PMP::face_area(f, cgal);
   }
   cgal.collect_garbage();
+  out.area = PMP::area(cgal);
   out.mesh = from_cgal(cgal, "hole filling");
   return out;
+}
+
+using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
+
+ExactMesh to_exact(const SurfaceMesh& mesh) {
+  ExactMesh out;
+  std::vector<ExactMesh::Vertex_index> index;
+  index.reserve(mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) index.push_back(out.add_vertex({p.x(), p.y(), p.z()}));
+  for (const auto& f : mesh.faces) out.add_face(index[f[0]], index[f[1]], index[f[2]]);
+  return out;
+}
+
+// The exact mesh rounded to doubles, faces made degenerate by the rounding collapsed.
+SurfaceMesh rounded(const ExactMesh& exact, const std::string& what) {
+  CgalMesh out;
+  std::map<ExactMesh::Vertex_index, CgalMesh::Vertex_index> index;
+  for (auto v : exact.vertices()) {
+    const auto& p = exact.point(v);
+    index[v] = out.add_vertex(
+        Point(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
+  }
+  for (auto f : exact.faces()) {
+    std::vector<CgalMesh::Vertex_index> corners;
+    for (auto v : CGAL::vertices_around_face(exact.halfedge(f), exact)) corners.push_back(index[v]);
+    out.add_face(corners);
+  }
+  PMP::remove_degenerate_faces(out);
+  out.collect_garbage();
+  return from_cgal(out, what);
 }
 
 // The union of closed shells by corefinement, in exact arithmetic (inexact constructions leave
 // degenerate and crossing faces where the shells meet), rounded to doubles; nothing when CGAL
 // cannot give it.
 std::optional<SurfaceMesh> union_of_shells(const std::vector<SurfaceMesh>& shells) {
-  using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
   try {
-    auto exact = [](const SurfaceMesh& shell) {
-      ExactMesh out;
-      std::vector<ExactMesh::Vertex_index> index;
-      for (const Vec3& p : shell.vertices) index.push_back(out.add_vertex({p.x(), p.y(), p.z()}));
-      for (const auto& f : shell.faces) out.add_face(index[f[0]], index[f[1]], index[f[2]]);
-      return out;
-    };
-    ExactMesh result = exact(shells.front());
+    ExactMesh result = to_exact(shells.front());
     for (std::size_t i = 1; i < shells.size(); ++i) {
-      ExactMesh next = exact(shells[i]);
+      ExactMesh next = to_exact(shells[i]);
       ExactMesh joined;
       if (!PMP::corefine_and_compute_union(result, next, joined)) return std::nullopt;
       result = std::move(joined);
     }
-    CgalMesh rounded;
-    std::map<ExactMesh::Vertex_index, CgalMesh::Vertex_index> index;
-    for (auto v : result.vertices()) {
-      const auto& p = result.point(v);
-      index[v] = rounded.add_vertex(
-          Point(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
-    }
-    for (auto f : result.faces()) {
-      std::vector<CgalMesh::Vertex_index> corners;
-      for (auto v : CGAL::vertices_around_face(result.halfedge(f), result))
-        corners.push_back(index[v]);
-      rounded.add_face(corners);
-    }
-    PMP::remove_degenerate_faces(rounded);
-    rounded.collect_garbage();
-    return from_cgal(rounded, "union of shells");
+    return rounded(result, "union of shells");
   } catch (const std::exception&) {
     return std::nullopt;  // CGAL refuses inputs it cannot corefine
+  }
+}
+
+// The outer surface of a self-intersecting closed mesh: its faces cut along the intersections
+// and the inner parts dropped (CGAL's experimental autorefinement, exact), or nothing when CGAL
+// cannot give it.
+std::optional<SurfaceMesh> outer_surface(const SurfaceMesh& mesh) {
+  try {
+    ExactMesh exact = to_exact(mesh);
+    if (!PMP::experimental::autorefine_and_remove_self_intersections(exact)) return std::nullopt;
+    return rounded(exact, "autorefinement");
+  } catch (const std::exception&) {
+    return std::nullopt;
   }
 }
 
@@ -312,21 +330,28 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
   MeshReport report = analyze_mesh(mesh);
 
   if (!report.closed || !report.manifold) {
-    const HoleFilling filling = stitch_and_fill(mesh, options.max_hole * diagonal);
+    const HoleFilling filling = stitch_and_fill(mesh);
     if (filling.stitched)
       repair.steps.push_back("stitched " + plural(filling.stitched, "pair") + " of border edges");
+    if (filling.unfilled)
+      throw InputError(what + ": open, with " + plural(filling.unfilled, "hole") +
+                       " that cannot be filled (their borders cross or fold over)");
+    const double filled_fraction = filling.area > 0 ? filling.filled_area / filling.area : 0;
+    if (filled_fraction > options.max_filled_area)
+      throw InputError(what + ": open: filling its " + plural(filling.filled, "hole") +
+                       " would make " + percent(filled_fraction) + " of the surface (more than " +
+                       percent(options.max_filled_area) +
+                       "), so the mesh is one side of an object, not the surface of a solid");
     if (filling.filled)
       repair.steps.push_back("filled " + plural(filling.filled, "hole") + " (the widest " +
                              length(filling.largest_filled) + " across, " +
-                             percent(filling.largest_filled / diagonal) + " of the diagonal)");
-    if (filling.too_large)
-      throw InputError(what + ": open, with " + plural(filling.too_large, "hole") +
-                       " too wide to fill (the widest " + length(filling.largest_left) +
-                       " across, " + percent(filling.largest_left / diagonal) +
-                       " of the diagonal; holes up to " + percent(options.max_hole) +
-                       " are filled): the mesh is not the surface of a solid");
-    RepairReport orientation;
-    mesh = repair_mesh(filling.mesh, RepairOptions{}, &orientation);
+                             percent(filling.largest_filled / diagonal) +
+                             " of the diagonal; the patches make " + percent(filled_fraction) +
+                             " of the surface)");
+    // Orienting only: merging identical positions again would pinch what the soup split apart.
+    RepairOptions orient_only;
+    orient_only.merge = false;
+    mesh = repair_mesh(filling.mesh, orient_only);
     reference = mesh;
     report = analyze_mesh(mesh);
   }
@@ -348,9 +373,14 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
   }
 
   if (!is_solid_surface(report) && report.closed && report.manifold && report.self_intersecting) {
-    if (auto local = without_self_intersections(mesh); local && is_solid(*local)) {
-      const SurfaceDeviation deviation = surface_deviation(reference, *local);
-      if (deviation.relative <= options.tolerance) {
+    auto outer = outer_surface(mesh);
+    if (outer && is_solid(*outer)) {
+      repair.steps.push_back(
+          "cut the faces along their self-intersections and kept the outer surface");
+      mesh = std::move(*outer);
+      report = analyze_mesh(mesh);
+    } else if (auto local = without_self_intersections(mesh); local && is_solid(*local)) {
+      if (surface_deviation(reference, *local).relative <= options.tolerance) {
         repair.steps.push_back("remeshed the faces around the self-intersections");
         mesh = std::move(*local);
         report = analyze_mesh(mesh);
@@ -363,7 +393,7 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
     repair.deviation = surface_deviation(reference, repair.mesh);
   } else {
     const double thickness = thin_part_thickness(mesh, diagonal);
-    double alpha = std::clamp(thickness / 2, diagonal / 300, diagonal / 40);
+    double alpha = std::clamp(thickness / 2, diagonal / 200, diagonal / 40);
     for (int attempt = 0;; ++attempt) {
       SurfaceMesh wrapped = alpha_wrap(mesh, alpha, alpha / 30);
       if (!is_solid(wrapped))

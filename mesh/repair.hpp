@@ -29,9 +29,9 @@ SurfaceDeviation surface_deviation(const SurfaceMesh& reference, const SurfaceMe
 struct SolidRepairOptions {
   bool clean_always = false;  // clean (merge, drop degenerate faces) even a solid mesh
   double tolerance = 0.01;    // largest deviation allowed, as a fraction of the diagonal
-  // Widest hole filled (the longest side of its boundary's bounding box), as a fraction of the
-  // object's diagonal; a wider hole means the mesh is one side of an object, not a solid.
-  double max_hole = 0.5;
+  // The largest share of the surface that hole filling may add (area of the patches over the area
+  // of the filled surface): a mesh with more missing is one side of an object, not a solid.
+  double max_filled_area = 0.25;
 };
 
 struct SolidRepair {
@@ -46,11 +46,14 @@ struct SolidRepair {
 
 // Makes `mesh` solid, doing only what is needed, in this order: cleaning (merge identical
 // vertices, drop degenerate and duplicate faces and unused vertices, orient each closed part
-// outward); stitching borders and filling holes up to options.max_hole; the union of overlapping
-// closed shells (corefinement); an alpha wrap whose alpha comes from the object's diagonal and
-// its thinnest part (the offset a thirtieth of alpha), halved while the deviation exceeds the
-// tolerance. Throws InputError "<what>: <reason>" when no step gives a solid within the
-// tolerance: holes too large, the deviation reached (naming --repair-tolerance), an empty mesh.
+// outward); stitching borders and filling holes (up to options.max_filled_area of the surface);
+// the union of overlapping closed shells (exact corefinement); for a surface crossing itself,
+// cutting it along the crossings and keeping the outer surface (exact autorefinement), else
+// remeshing around the crossings; last, an alpha wrap whose alpha comes from the object's
+// diagonal and its thinnest part (the offset a thirtieth of alpha), halved while the deviation
+// exceeds the tolerance. Throws InputError "<what>: <reason>" when no step gives a solid within the
+// tolerance: too much of the surface missing, unfillable holes, the deviation reached (naming
+// --repair-tolerance), an empty mesh.
 SolidRepair repair_to_solid(const SurfaceMesh& mesh, const SolidRepairOptions& options,
                             const std::string& what);
 

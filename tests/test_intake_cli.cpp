@@ -2,6 +2,7 @@
 // one clear line on stderr and exit code 2, never a crash, a hang or a partial output file.
 
 #include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/procedural.hpp"
 #include "cli_runner.hpp"
 
 #include <assimp/scene.h>
@@ -12,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 namespace {
 
@@ -264,8 +266,8 @@ TEST(IntakeCli, MessagesNeverPrintRawBytes) {
   stl.append("\x02\x00\x00\x00", 4);
   stl.append(30, '\x9b');
   const std::string off = "\x1b]0;title\x07OFF\n3 1 0\n";
-  for (const auto& [name, bytes] :
-       std::vector<std::pair<std::string, std::string>>{{"escapes.stl", stl}, {"escapes.off", off}}) {
+  for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::string>>{
+           {"escapes.stl", stl}, {"escapes.off", off}}) {
     const auto r = run_cagebench("info " + shell_quote(write_text(name, bytes)));
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     ASSERT_FALSE(r.err.empty());
@@ -274,5 +276,57 @@ TEST(IntakeCli, MessagesNeverPrintRawBytes) {
       const auto c = static_cast<unsigned char>(r.err[i]);
       EXPECT_TRUE(c >= 0x20 && c < 0x7f) << name << ": byte " << int(c) << " at " << i;
     }
+  }
+}
+
+// Two interpenetrating procedural tori written as one mesh: closed, but self-intersecting.
+std::string write_two_tori(const std::string& name) {
+  cagebench::SurfaceMesh a = cagebench::make_procedural("torus", {}, 32).mesh;
+  const cagebench::SurfaceMesh b = a;
+  const int offset = static_cast<int>(a.vertices.size());
+  for (const auto& p : b.vertices) a.vertices.emplace_back(p.x() + 0.05, p.z() + 0.02, p.y());
+  for (const auto& f : b.faces) a.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  const std::string path = dir() + "/" + name;
+  cagebench::write_mesh(path, a);
+  return path;
+}
+
+TEST(IntakeCli, TheRepairSuggestionWorksWhenFollowed) {
+  const std::string tori = write_two_tori("two_tori.off");
+  const auto refused = run_cagebench("necks " + shell_quote(tori));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("self-intersecting"), std::string::npos) << refused.err;
+  ASSERT_NE(refused.err.find("try --repair"), std::string::npos) << refused.err;
+
+  const auto repaired = run_cagebench("necks --repair --json " + shell_quote(tori));
+  ASSERT_EQ(repaired.exit_code, 0) << repaired.err;
+  const auto j = nlohmann::json::parse(repaired.out);
+  EXPECT_EQ(j["intake"]["kind"], "repaired");
+  EXPECT_LT(j["intake"]["hausdorff_relative"].get<double>(), 1e-6);  // an exact union
+  EXPECT_FALSE(j["necks"].empty());
+}
+
+TEST(IntakeCli, BadPointCloudsAreRefusedInOneLineAndNothingIsWritten) {
+  std::string few, flat, nan;
+  for (int i = 0; i < 99; ++i)
+    few += std::to_string(i % 7) + " " + std::to_string(i % 5) + " " + std::to_string(i % 3) + "\n";
+  for (int i = 0; i < 400; ++i)
+    flat += std::to_string(0.01 * (i % 20)) + " " + std::to_string(0.01 * (i / 20)) + " 0.5\n";
+  nan = flat + "0.1 nan 0.2\n";
+  const std::string out = dir() + "/cloud_surface.off";
+  for (const auto& [name, text, words] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"few.xyz", few, "99 points"},
+           {"flat.xyz", flat, "plane"},
+           {"nan.xyz", nan, ":401: 'nan'"}}) {
+    const std::string cloud = write_text(name, text);
+    const auto r =
+        run_cagebench("info --repair --out " + shell_quote(out) + " " + shell_quote(cloud));
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << name;
+    const auto necks = run_cagebench("necks " + shell_quote(cloud));
+    EXPECT_EQ(necks.exit_code, 2) << name << ": " << necks.err;
   }
 }

@@ -7,11 +7,14 @@
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/intake.hpp"
 #include "cagebench/mesh/io.hpp"
+#include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <string>
 
@@ -236,7 +239,8 @@ TEST(Repair, RefusesASingleSideAndNamesTheHole) {
     repaired(half);
     FAIL() << "a hemisphere was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("too wide to fill"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is one side of an object"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -251,6 +255,33 @@ TEST(Repair, RefusesWhenTheDeviationExceedsTheTolerance) {
     EXPECT_NE(message.find("--repair-tolerance"), std::string::npos) << message;
     EXPECT_NE(message.find("torus: the repair moves the surface by"), std::string::npos) << message;
   }
+}
+
+TEST(RepairCli, TheToleranceSuggestionWorksWhenFollowed) {
+  using cagebench::testing::run_cagebench;
+  using cagebench::testing::shell_quote;
+  SurfaceMesh folded = torus(0.06, 0.02);
+  folded.vertices[10 * 24 + 6] = folded.vertices[12 * 24 + 6] + Vec3(0, 0, 1e-4);
+  const std::string dir = cagebench::testing::fresh_temp_dir("repair_cli");
+  const std::string in = dir + "/folded.off", out = dir + "/repaired.off";
+  write_mesh(in, folded);
+
+  const auto strict = run_cagebench("info --repair --repair-tolerance 1e-6 --out " +
+                                    shell_quote(out) + " " + shell_quote(in));
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_EQ(std::count(strict.err.begin(), strict.err.end(), '\n'), 1) << strict.err;
+  ASSERT_NE(strict.err.find("--repair-tolerance"), std::string::npos) << strict.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  const auto loose = run_cagebench("info --json --repair --repair-tolerance 0.05 --out " +
+                                   shell_quote(out) + " " + shell_quote(in));
+  ASSERT_EQ(loose.exit_code, 0) << loose.err;
+  const auto j = nlohmann::json::parse(loose.out);
+  EXPECT_TRUE(j["repair"]["report"]["solid"]);
+  EXPECT_GT(j["repair"]["hausdorff"].get<double>(), 0);
+  EXPECT_LE(j["repair"]["hausdorff_relative"].get<double>(), 0.05);
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SurfaceDeviation, IsTheOffsetOfAnInflatedSphere) {
