@@ -43,8 +43,11 @@ std::string intake_summary(const IntakeReport& report, bool metres) {
                   scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
     return "reconstructed (" + std::to_string(report.points) + " points; " + deviation + ")";
   }
-  std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g%s, %.2g%%",
-                scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
+  if (report.deviation.relative < 1e-9)  // rounding only: the surface kept its place
+    std::snprintf(deviation, sizeof deviation, "Hausdorff 0");
+  else
+    std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g%s, %.2g%%",
+                  scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
   // Each step by its first words (up to its first parenthesis).
   std::string steps;
   for (const std::string& step : report.steps)

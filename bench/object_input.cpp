@@ -25,16 +25,16 @@ ObjectInput load_object_argument(const std::string& path, const RepairRequest& r
   const IntakeOptions options{request.repair ? RepairMode::kAuto : RepairMode::kNever,
                               request.tolerance};
   if (std::filesystem::path(path).extension() == ".json") {
-    const Scene scene = load_scene(path);
+    Scene scene = load_scene(path);
+    // --repair asks for at least "auto"; a scene's own repair setting holds otherwise.
+    if (request.repair && scene.object.intake.repair == RepairMode::kNever)
+      scene.object.intake.repair = RepairMode::kAuto;
+    if (request.repair) scene.object.intake.repair_tolerance = request.tolerance;
     input.name = scene.name;
     input.scene = scene;
-    if (request.repair) {
-      IntakeResult taken = intake_mesh(scene_object_mesh(scene), options, path);
-      input.mesh = std::move(taken.mesh);
-      input.intake = std::move(taken.report);
-      return input;
-    }
-    input.mesh = scene_object_mesh(scene);
+    SceneObjectMesh object = scene_object(scene);
+    input.mesh = std::move(object.mesh);
+    input.intake = std::move(object.intake);
   } else {
     input.name = std::filesystem::path(path).stem().string();
     if (request.repair || is_point_cloud_file(path)) {

@@ -543,7 +543,11 @@ SceneObjectMesh scene_object(const Scene& scene) {
       mesh = std::move(intake.mesh);
       result.intake = std::move(intake.report);
     } catch (const InputError& e) {
-      throw IntakeRefused(where + e.what());
+      // The reason names the mesh as the scene writes it ("packaged:cow.off"), not where this
+      // machine keeps it, so that results read the same everywhere.
+      std::string reason = e.what();
+      if (reason.rfind(o.mesh_path, 0) == 0) reason = o.mesh + reason.substr(o.mesh_path.size());
+      throw IntakeRefused(where + reason);
     }
   }
   double factor = o.units * o.scale;  // metres per unit of the input
