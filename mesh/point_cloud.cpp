@@ -1,8 +1,10 @@
 #include "cagebench/mesh/point_cloud.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/printable.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/child_process.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/wrap.hpp"
 
@@ -39,40 +41,6 @@ namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Messages
-
-// A file's bytes as they may appear in a one-line message: printable ASCII kept, every other
-// byte as \xNN, cut after `limit` characters.
-std::string excerpt(const std::string& bytes, std::size_t limit = 40) {
-  static const char* const hex = "0123456789ABCDEF";
-  std::string out;
-  for (const char ch : bytes) {
-    const auto c = static_cast<unsigned char>(ch);
-    std::string piece;
-    if (c >= 0x20 && c < 0x7f) {
-      piece = std::string(1, ch);
-    } else {
-      piece = std::string("\\x") + hex[c >> 4] + hex[c & 15];
-    }
-    if (out.size() + piece.size() > limit) return out + "...";
-    out += piece;
-  }
-  return out;
-}
-
-// The path as it may appear in a one-line message: control characters as \xNN (other bytes,
-// UTF-8 included, as given).
-std::string shown_path(const std::string& path) {
-  std::string out;
-  for (const char ch : path) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c == 0x7f) {
-      out += excerpt(std::string(1, ch));
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Reading
@@ -163,9 +131,10 @@ bool parse_count(const std::string& token, std::uint64_t& value) {
 double text_coordinate(const std::string& token, const std::string& where) {
   double value = 0;
   if (!parse_number(token, value))
-    throw InputError(where + ": '" + excerpt(token) + "' is not a number");
+    throw InputError(where + ": '" + printable_text(token, 40) + "' is not a number");
   if (!std::isfinite(value))
-    throw InputError(where + ": '" + excerpt(token) + "' is a NaN or infinite coordinate");
+    throw InputError(where + ": '" + printable_text(token, 40) +
+                     "' is a NaN or infinite coordinate");
   return value;
 }
 
@@ -235,7 +204,7 @@ PointCloud read_xyz(const std::string& path, const std::string& name, bool pts) 
     for (std::size_t k = numbers; k < tok.size(); ++k) {
       double ignored = 0;
       if (!parse_number(tok[k], ignored))
-        throw InputError(lines.where() + ": '" + excerpt(tok[k]) + "' is not a number");
+        throw InputError(lines.where() + ": '" + printable_text(tok[k], 40) + "' is not a number");
     }
     cloud.points.emplace_back(v[0], v[1], v[2]);
     if (numbers == 6) cloud.normals.emplace_back(v[3], v[4], v[5]);
@@ -323,7 +292,8 @@ struct PlyHeader {
 PlyHeader read_ply_header(LineReader& lines, const std::string& name) {
   std::string line;
   if (!lines.next(line) || line != "ply")
-    throw InputError(name + ": not a PLY file (first line '" + excerpt(line) + "', not 'ply')");
+    throw InputError(name + ": not a PLY file (first line '" + printable_text(line, 40) +
+                     "', not 'ply')");
   PlyHeader header;
   while (lines.next(line)) {
     const std::vector<std::string> tok = tokens_of(line);
@@ -336,11 +306,13 @@ PlyHeader read_ply_header(LineReader& lines, const std::string& name) {
       header.format = tok[1];
       if (header.format != "ascii" && header.format != "binary_little_endian" &&
           header.format != "binary_big_endian")
-        throw InputError(lines.where() + ": unknown PLY format '" + excerpt(header.format) + "'");
+        throw InputError(lines.where() + ": unknown PLY format '" +
+                         printable_text(header.format, 40) + "'");
     } else if (keyword == "element") {
       PlyElement element;
       if (tok.size() != 3 || !parse_count(tok[2], element.count))
-        throw InputError(lines.where() + ": malformed element line '" + excerpt(line) + "'");
+        throw InputError(lines.where() + ": malformed element line '" + printable_text(line, 40) +
+                         "'");
       element.name = tok[1];
       header.elements.push_back(element);
     } else if (keyword == "property") {
@@ -351,21 +323,26 @@ PlyHeader read_ply_header(LineReader& lines, const std::string& name) {
       if (tok.size() > 1 && tok[1] == "list") {
         property.is_list = true;
         if (tok.size() != 5)
-          throw InputError(lines.where() + ": malformed list property '" + excerpt(line) + "'");
+          throw InputError(lines.where() + ": malformed list property '" +
+                           printable_text(line, 40) + "'");
         property.count_type = ply_scalar(tok[2]);
         if (property.count_type.size == 0 || property.count_type.kind == Scalar::kFloat)
-          throw InputError(lines.where() + ": bad list count type '" + excerpt(tok[2]) + "'");
+          throw InputError(lines.where() + ": bad list count type '" + printable_text(tok[2], 40) +
+                           "'");
         next = 3;
       } else if (tok.size() != 3) {
-        throw InputError(lines.where() + ": malformed property line '" + excerpt(line) + "'");
+        throw InputError(lines.where() + ": malformed property line '" + printable_text(line, 40) +
+                         "'");
       }
       property.type = ply_scalar(tok[next]);
       if (property.type.size == 0)
-        throw InputError(lines.where() + ": unknown property type '" + excerpt(tok[next]) + "'");
+        throw InputError(lines.where() + ": unknown property type '" +
+                         printable_text(tok[next], 40) + "'");
       property.name = tok[next + 1];
       header.elements.back().properties.push_back(property);
     } else {
-      throw InputError(lines.where() + ": unknown PLY header line '" + excerpt(line) + "'");
+      throw InputError(lines.where() + ": unknown PLY header line '" + printable_text(line, 40) +
+                       "'");
     }
   }
   throw InputError(name + ": PLY header has no end_header");
@@ -438,8 +415,8 @@ PointCloud read_ply_points(const std::string& path, const std::string& name, std
     std::uint64_t min_bytes = 0;
     for (const PlyProperty& p : element.properties)
       min_bytes += ascii ? 2 : (p.is_list ? p.count_type.size : p.type.size);
-    check_declared_points(name, "'" + excerpt(element.name) + "' elements", element.count,
-                          min_bytes, ascii ? body : body - used, is_vertex);
+    check_declared_points(name, "'" + printable_text(element.name, 40) + "' elements",
+                          element.count, min_bytes, ascii ? body : body - used, is_vertex);
     if (is_vertex) {
       cloud.points.reserve(element.count);
       if (layout.has_normals()) cloud.normals.reserve(element.count);
@@ -447,7 +424,9 @@ PointCloud read_ply_points(const std::string& path, const std::string& name, std
     std::vector<double> values(element.properties.size());
     std::string line;
     for (std::uint64_t i = 0; i < element.count; ++i) {
-      auto where = [&] { return name + ": " + excerpt(element.name) + " " + std::to_string(i); };
+      auto where = [&] {
+        return name + ": " + printable_text(element.name, 40) + " " + std::to_string(i);
+      };
       if (ascii) {
         if (!lines.next(line))
           throw InputError(where() + ": file ends (" + std::to_string(i) + " of " +
@@ -459,11 +438,13 @@ PointCloud read_ply_points(const std::string& path, const std::string& name, std
           std::uint64_t n = 1;
           if (p.is_list) {
             if (t >= tok.size() || !parse_count(tok[t], n))
-              throw InputError(lines.where() + ": bad list count for '" + excerpt(p.name) + "'");
+              throw InputError(lines.where() + ": bad list count for '" +
+                               printable_text(p.name, 40) + "'");
             ++t;
           }
           if (n > tok.size() - t)
-            throw InputError(lines.where() + ": expected more values ('" + excerpt(line) + "')");
+            throw InputError(lines.where() + ": expected more values ('" +
+                             printable_text(line, 40) + "')");
           if (!p.is_list && is_vertex) {
             const bool kept = static_cast<int>(k) == layout.coordinate[0] ||
                               static_cast<int>(k) == layout.coordinate[1] ||
@@ -474,7 +455,8 @@ PointCloud read_ply_points(const std::string& path, const std::string& name, std
             if (kept) {
               values[k] = text_coordinate(tok[t], lines.where());
             } else if (!parse_number(tok[t], values[k])) {
-              throw InputError(lines.where() + ": '" + excerpt(tok[t]) + "' is not a number");
+              throw InputError(lines.where() + ": '" + printable_text(tok[t], 40) +
+                               "' is not a number");
             }
           }
           t += n;
@@ -541,7 +523,7 @@ PointCloud read_pcd(const std::string& path, const std::string& name, std::uintm
     for (std::size_t k = 1; k < tok.size(); ++k) {
       std::uint64_t v = 0;
       if (!parse_count(tok[k], v))
-        throw InputError(lines.where() + ": '" + excerpt(tok[k]) + "' is not a count");
+        throw InputError(lines.where() + ": '" + printable_text(tok[k], 40) + "' is not a count");
       out.push_back(v);
     }
     return out;
@@ -572,7 +554,8 @@ PointCloud read_pcd(const std::string& path, const std::string& name, std::uintm
       if (tok.size() != 2) throw InputError(lines.where() + ": DATA takes one word");
       data = tok[1];
     } else {
-      throw InputError(lines.where() + ": unknown PCD header line '" + excerpt(line) + "'");
+      throw InputError(lines.where() + ": unknown PCD header line '" + printable_text(line, 40) +
+                       "'");
     }
   }
   if (fields.empty()) throw InputError(name + ": PCD header has no FIELDS line");
@@ -593,12 +576,12 @@ PointCloud read_pcd(const std::string& path, const std::string& name, std::uintm
     } else if ((types[k] == "I" || types[k] == "U") && int_size) {
       s.kind = types[k] == "I" ? Scalar::kSigned : Scalar::kUnsigned;
     } else {
-      throw InputError(name + ": field '" + excerpt(fields[k]) + "' has TYPE '" +
-                       excerpt(types[k]) + "' and SIZE " + std::to_string(sizes[k]) +
+      throw InputError(name + ": field '" + printable_text(fields[k], 40) + "' has TYPE '" +
+                       printable_text(types[k], 40) + "' and SIZE " + std::to_string(sizes[k]) +
                        " (expected F 4/8, I or U 1/2/4/8)");
     }
     if (counts[k] == 0 || counts[k] > 1 << 20)
-      throw InputError(name + ": field '" + excerpt(fields[k]) + "' has COUNT " +
+      throw InputError(name + ": field '" + printable_text(fields[k], 40) + "' has COUNT " +
                        std::to_string(counts[k]));
     scalars.push_back(s);
     row_bytes += s.size * counts[k];
@@ -683,7 +666,7 @@ PointCloud read_pcd(const std::string& path, const std::string& name, std::uintm
                      ": DATA binary_compressed is not supported (save the cloud with "
                      "DATA ascii or binary)");
   } else {
-    throw InputError(name + ": unknown PCD DATA '" + excerpt(data) + "'");
+    throw InputError(name + ": unknown PCD DATA '" + printable_text(data, 40) + "'");
   }
   return cloud;
 }
@@ -758,6 +741,8 @@ constexpr double kMaxInventedArea = 0.2;
 // shows as a narrower neck; 0.15 keeps the cut under a few percent of a neck a dozen spacings
 // wide at little cost (the mesher takes a third of the time of the Poisson solve).
 constexpr double kMesherAngle = 20;
+// The most the Poisson solver and mesher may take (a 50 000-point cloud takes about 3 s).
+constexpr int kPoissonSeconds = 30;
 constexpr double kMesherRadius = 30;
 constexpr double kMesherDistance = 0.15;
 
@@ -949,9 +934,9 @@ bool is_point_cloud_file(const std::string& path) {
   if (!in) return false;
   if (ext == "xyz" || ext == "pts" || ext == "pcd") return true;
   if (ext != "ply") return false;
-  LineReader lines(in, shown_path(path));
+  LineReader lines(in, printable_text(path));
   try {
-    const PlyHeader header = read_ply_header(lines, shown_path(path));
+    const PlyHeader header = read_ply_header(lines, printable_text(path));
     bool vertices = false;
     for (const PlyElement& element : header.elements) {
       if (element.name == "face" && element.count > 0) return false;
@@ -964,13 +949,13 @@ bool is_point_cloud_file(const std::string& path) {
 }
 
 PointCloud read_point_cloud(const std::string& path) {
-  const std::string name = shown_path(path);
+  const std::string name = printable_text(path);
   const std::uintmax_t size = file_size_of(path, name);
   const std::string ext = lower_extension(path);
   if (ext == "xyz" || ext == "pts") return read_xyz(path, name, ext == "pts");
   if (ext == "ply") return read_ply_points(path, name, size);
   if (ext == "pcd") return read_pcd(path, name, size);
-  throw InputError(name + ": unknown point cloud format '." + excerpt(ext) +
+  throw InputError(name + ": unknown point cloud format '." + printable_text(ext, 40) +
                    "' (known: .xyz .pts .ply .pcd)");
 }
 
@@ -1048,38 +1033,61 @@ SurfaceReconstruction reconstruct_surface(const PointCloud& cloud, const std::st
   SurfaceReconstruction result;
   result.spacing = spacing;
   result.normals_estimated = !given_normals;
-  if (!given_normals) {
-    // Normals from local quadric (jet) fits, oriented consistently by propagation along a
-    // minimum spanning tree of the neighbour graph; points it cannot reach are dropped.
+  // Normals from local quadric (jet) fits, oriented consistently by propagation along a minimum
+  // spanning tree of the neighbour graph; points it cannot reach are dropped.
+  auto estimate_normals = [&]() {
     CGAL::jet_estimate_normals<CGAL::Sequential_tag>(points, kNormalNeighbours, params);
     const auto unoriented = CGAL::mst_orient_normals(points, kNormalNeighbours, params);
     points.erase(unoriented, points.end());
     if (points.size() < kMinCloudPoints)
       throw InputError(what + ": the normals of only " + std::to_string(points.size()) +
                        " points could be oriented consistently");
-  }
+  };
   // Outward: for outward normals of a closed surface, the sum of n . (p - c) over evenly spread
   // points is about 3 * volume / area-per-point (divergence theorem), so positive.
-  double outwardness = 0;
-  for (const PointNormal& p : points)
-    outwardness +=
-        CGAL::to_double(p.second * (p.first - Point(centroid.x(), centroid.y(), centroid.z())));
-  if (outwardness < 0)
-    for (PointNormal& p : points) p.second = -p.second;
-
+  auto orient_outward = [&]() {
+    double outwardness = 0;
+    for (const PointNormal& p : points)
+      outwardness +=
+          CGAL::to_double(p.second * (p.first - Point(centroid.x(), centroid.y(), centroid.z())));
+    if (outwardness < 0)
+      for (PointNormal& p : points) p.second = -p.second;
+  };
   // Poisson reconstruction: of CGAL's methods (Poisson, advancing front, scale space) the only
   // one whose surface is closed by construction (a level set of an implicit function, meshed as
   // a manifold without boundary), and it averages out noise instead of interpolating it. The
-  // other two interpolate the points and leave holes where the sampling is sparse.
-  SurfaceMesh mesh = poisson_surface(points, fit_spacing);
-  result.method = std::string(given_normals ? "Poisson (given normals)"
-                                            : "Poisson (normals estimated by jet fitting, "
-                                              "oriented along a minimum spanning tree)") +
+  // other two interpolate the points and leave holes where the sampling is sparse. With normals
+  // that do not fit the points the mesher may refine without end: it runs apart, time-limited.
+  auto poisson = [&]() {
+    return compute_in_child_process(
+        [&]() -> std::optional<SurfaceMesh> {
+          SurfaceMesh surface = poisson_surface(points, fit_spacing);
+          if (surface.faces.empty()) return std::nullopt;
+          return surface;
+        },
+        kPoissonSeconds);
+  };
+  if (!given_normals) estimate_normals();
+  orient_outward();
+  std::optional<SurfaceMesh> poisson_mesh = poisson();
+  if (!poisson_mesh && given_normals) {
+    estimate_normals();
+    orient_outward();
+    poisson_mesh = poisson();
+    result.normals_estimated = true;
+    preparation += ", normals estimated (the file's gave no surface)";
+  }
+  SurfaceMesh mesh = poisson_mesh ? std::move(*poisson_mesh) : SurfaceMesh{};
+  result.method = std::string(given_normals && !result.normals_estimated
+                                  ? "Poisson (given normals)"
+                                  : "Poisson (normals estimated by jet fitting, "
+                                    "oriented along a minimum spanning tree)") +
                   preparation;
   std::string why;
   bool solid = false;
   if (mesh.faces.empty()) {
-    why = "the Poisson solver found no surface";
+    why = "the Poisson solver and mesher found no surface within " +
+          std::to_string(kPoissonSeconds) + " s";
   } else if (!orient_closed(mesh)) {
     why = "the Poisson surface is not closed and manifold";
   } else {

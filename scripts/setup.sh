@@ -21,15 +21,17 @@ if ((${#missing[@]})); then
 fi
 
 archive=/usr/share/doc/libcgal-dev/data.tar.gz
-if [[ ! -f "$mesh_dir/.unpacked" ]]; then
+# The meshes (data/meshes) and point clouds (data/points_3) of libcgal-demo, in one folder; the
+# marker's name changes when the set unpacked does.
+if [[ ! -f "$mesh_dir/.unpacked-meshes-points" ]]; then
   [[ -f "$archive" ]] || { echo "setup: $archive not found (package libcgal-demo)" >&2; exit 1; }
   mkdir -p "$(dirname "$mesh_dir")"
   tmp=$(mktemp -d "$(dirname "$mesh_dir")/.meshes.XXXXXX")
-  tar xzf "$archive" -C "$tmp" --strip-components=2 data/meshes
-  touch "$tmp/.unpacked"
+  tar xzf "$archive" -C "$tmp" --strip-components=2 data/meshes data/points_3
+  touch "$tmp/.unpacked-meshes-points"
   rm -rf "$mesh_dir"
   mv "$tmp" "$mesh_dir"
-  echo "setup: meshes unpacked into $mesh_dir"
+  echo "setup: meshes and point clouds unpacked into $mesh_dir"
 fi
 
 launcher=()
