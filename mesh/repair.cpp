@@ -2,8 +2,8 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
-#include "cagebench/geometry/random.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
+#include "cagebench/geometry/surface_sampling.hpp"
 #include "cagebench/geometry/triangle_bvh.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/child_process.hpp"
@@ -67,34 +67,11 @@ std::string length(double value) {
   return text;
 }
 
-// Every vertex and about `count` points spread by area over the faces, from a fixed seed.
+// Every vertex and `count` points spread by area over the faces, from a fixed seed.
 std::vector<Vec3> surface_samples(const SurfaceMesh& mesh, std::size_t count) {
   std::vector<Vec3> samples = mesh.vertices;
-  std::vector<double> cumulative;
-  cumulative.reserve(mesh.faces.size());
-  double total = 0;
-  for (const auto& f : mesh.faces) {
-    const Vec3& a = mesh.vertices[f[0]];
-    total += (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm();
-    cumulative.push_back(total);
-  }
-  if (!(total > 0)) return samples;
-  SplitMix64 random(0x5eed);
-  for (std::size_t i = 0; i < count; ++i) {
-    const double pick = uniform01(random) * total;
-    const std::size_t face = std::min<std::size_t>(
-        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) -
-                                 cumulative.begin()),
-        mesh.faces.size() - 1);
-    double u = uniform01(random), v = uniform01(random);
-    if (u + v > 1) {
-      u = 1 - u;
-      v = 1 - v;
-    }
-    const auto& f = mesh.faces[face];
-    const Vec3& a = mesh.vertices[f[0]];
-    samples.push_back(a + u * (mesh.vertices[f[1]] - a) + v * (mesh.vertices[f[2]] - a));
-  }
+  const std::vector<Vec3> spread = sample_surface(mesh, count, 0x5eed);
+  samples.insert(samples.end(), spread.begin(), spread.end());
   return samples;
 }
 

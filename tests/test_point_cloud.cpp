@@ -6,6 +6,7 @@
 #include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/necks.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
+#include "cagebench/geometry/surface_sampling.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/point_cloud.hpp"
 #include "cagebench/mesh/procedural.hpp"
@@ -315,33 +316,6 @@ class Random {
   std::mt19937_64 engine_;
 };
 
-// `count` points uniform by area on the surface, each moved by isotropic Gaussian noise.
-std::vector<Vec3> sample_surface(const SurfaceMesh& mesh, std::size_t count, double sigma,
-                                 std::uint64_t seed) {
-  std::vector<double> cumulative;
-  double total = 0;
-  for (const auto& f : mesh.faces) {
-    const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
-    total += 0.5 * (b - a).cross(c - a).norm();
-    cumulative.push_back(total);
-  }
-  Random random(seed);
-  std::vector<Vec3> points;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t f = std::min<std::size_t>(
-        std::lower_bound(cumulative.begin(), cumulative.end(), random.uniform() * total) -
-            cumulative.begin(),
-        mesh.faces.size() - 1);
-    const auto& face = mesh.faces[f];
-    const double s = std::sqrt(random.uniform()), t = random.uniform();
-    const Vec3 p = (1 - s) * mesh.vertices[face[0]] + s * (1 - t) * mesh.vertices[face[1]] +
-                   s * t * mesh.vertices[face[2]];
-    const Vec3 noise(random.normal(), random.normal(), random.normal());
-    points.push_back(p + sigma * noise);
-  }
-  return points;
-}
-
 std::vector<Vec3> sphere_points(std::size_t count, double radius, std::uint64_t seed) {
   Random random(seed);
   std::vector<Vec3> points;
@@ -432,7 +406,7 @@ TEST(Reconstruction, NoisyDumbbellKeepsItsNeckAndIsCaged) {
   const double diagonal = cagebench::bounding_box(dumbbell.mesh).diagonal();
   const double sigma = 0.005 * diagonal;
   PointCloud cloud;
-  cloud.points = sample_surface(dumbbell.mesh, 20000, sigma, 7);
+  cloud.points = sample_surface(dumbbell.mesh, 20000, 7, sigma);
   const cagebench::SurfaceReconstruction result = cagebench::reconstruct_surface(cloud, "dumbbell");
   const cagebench::MeshReport report = cagebench::analyze_mesh(result.mesh);
   ASSERT_TRUE(cagebench::is_solid_surface(report));

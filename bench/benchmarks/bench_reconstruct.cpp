@@ -3,6 +3,7 @@
 // (normals are estimated), as the reconstruction tests use. Target: 50k points in at most 5 s
 // (median wall time).
 
+#include "cagebench/geometry/surface_sampling.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/point_cloud.hpp"
 #include "cagebench/mesh/procedural.hpp"
@@ -19,46 +20,15 @@
 namespace cagebench {
 namespace {
 
-// `count` points uniform by area on the surface, each moved by isotropic Gaussian noise of
-// standard deviation `sigma`; the same points on every platform for a given seed.
-PointCloud sample_surface(const SurfaceMesh& mesh, std::size_t count, double sigma,
-                          std::uint64_t seed) {
-  std::mt19937_64 engine(seed);
-  auto uniform = [&] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
-  auto normal = [&] {  // Box-Muller
-    const double u = 1 - uniform(), v = uniform();
-    return std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * v);
-  };
-  std::vector<double> cumulative;
-  double total = 0;
-  for (const auto& f : mesh.faces) {
-    const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
-    total += 0.5 * (b - a).cross(c - a).norm();
-    cumulative.push_back(total);
-  }
-  PointCloud cloud;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t f = std::min<std::size_t>(
-        std::lower_bound(cumulative.begin(), cumulative.end(), uniform() * total) -
-            cumulative.begin(),
-        mesh.faces.size() - 1);
-    const auto& face = mesh.faces[f];
-    const double s = std::sqrt(uniform()), t = uniform();
-    const Vec3 p = (1 - s) * mesh.vertices[face[0]] + s * (1 - t) * mesh.vertices[face[1]] +
-                   s * t * mesh.vertices[face[2]];
-    const double x = normal(), y = normal(), z = normal();
-    cloud.points.push_back(p + sigma * Vec3(x, y, z));
-  }
-  return cloud;
-}
-
 const PointCloud& dumbbell_cloud(std::size_t count) {
   static std::map<std::size_t, PointCloud> clouds;
   auto it = clouds.find(count);
   if (it == clouds.end()) {
     const ProceduralObject dumbbell = make_procedural("dumbbell");
     const double sigma = 0.005 * bounding_box(dumbbell.mesh).diagonal();
-    it = clouds.emplace(count, sample_surface(dumbbell.mesh, count, sigma, 7)).first;
+    PointCloud cloud;
+    cloud.points = sample_surface(dumbbell.mesh, count, 7, sigma);
+    it = clouds.emplace(count, std::move(cloud)).first;
   }
   return it->second;
 }
