@@ -472,4 +472,23 @@ SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, 
   return m;
 }
 
+std::vector<SurfaceMesh> split_components(const SurfaceMesh& mesh) {
+  std::vector<SurfaceMesh> parts;
+  for (const auto& faces : edge_components(mesh)) {
+    SurfaceMesh& part = parts.emplace_back();
+    std::unordered_map<int, int> index;
+    for (std::uint32_t f : faces) {
+      std::array<int, 3> face{};
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.faces[f][k];
+        auto [it, added] = index.emplace(v, static_cast<int>(part.vertices.size()));
+        if (added) part.vertices.push_back(mesh.vertices[v]);
+        face[k] = it->second;
+      }
+      part.faces.push_back(face);
+    }
+  }
+  return parts;
+}
+
 }  // namespace cagebench

@@ -65,6 +65,10 @@ struct RepairReport {
 SurfaceMesh repair_mesh(const SurfaceMesh& mesh, const RepairOptions& options,
                         RepairReport* report = nullptr);
 
+// The edge-connected components of the faces, each a mesh of its own (its vertices in the order
+// its faces first use them), in an order fixed by the mesh.
+std::vector<SurfaceMesh> split_components(const SurfaceMesh& mesh);
+
 // Signed volume enclosed by the faces (positive for a closed outward surface).
 double signed_volume(const SurfaceMesh& mesh);
 

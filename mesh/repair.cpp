@@ -79,44 +79,6 @@ bool is_solid(const SurfaceMesh& mesh) {
   return !mesh.faces.empty() && is_solid_surface(analyze_mesh(mesh));
 }
 
-// The faces of `mesh` split by edge-connected component, each a mesh of its own.
-std::vector<SurfaceMesh> components_of(const SurfaceMesh& mesh) {
-  std::vector<int> parent(mesh.faces.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::map<std::pair<int, int>, int> edge_face;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
-      auto [it, inserted] = edge_face.emplace(std::minmax(a, b), static_cast<int>(f));
-      if (!inserted) parent[find(static_cast<int>(f))] = find(it->second);
-    }
-  std::map<int, int> component_of_root;
-  std::vector<SurfaceMesh> components;
-  std::vector<std::map<int, int>> vertex_maps;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const int root = find(static_cast<int>(f));
-    auto [it, inserted] = component_of_root.emplace(root, static_cast<int>(components.size()));
-    if (inserted) {
-      components.emplace_back();
-      vertex_maps.emplace_back();
-    }
-    SurfaceMesh& part = components[it->second];
-    std::map<int, int>& index = vertex_maps[it->second];
-    std::array<int, 3> face{};
-    for (int k = 0; k < 3; ++k) {
-      auto [v, added] = index.emplace(mesh.faces[f][k], static_cast<int>(part.vertices.size()));
-      if (added) part.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
-      face[k] = v->second;
-    }
-    part.faces.push_back(face);
-  }
-  return components;
-}
-
 struct HoleFilling {
   SurfaceMesh mesh;          // stitched, holes filled
   std::size_t stitched = 0;  // border edge pairs stitched
@@ -347,7 +309,7 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
   }
 
   if (!is_solid_surface(report) && report.closed && report.manifold) {
-    std::vector<SurfaceMesh> shells = components_of(mesh);
+    std::vector<SurfaceMesh> shells = split_components(mesh);
     const bool shells_solid =
         shells.size() > 1 &&
         std::all_of(shells.begin(), shells.end(), [](const SurfaceMesh& s) { return is_solid(s); });
