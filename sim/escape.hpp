@@ -6,6 +6,7 @@
 // deterministic: one Bullet world per trial, stepped single-threaded in a fixed order.
 
 #include "cagebench/base/stage.hpp"
+#include "cagebench/certificate/kept_feature.hpp"
 #include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
@@ -16,16 +17,6 @@
 #include <vector>
 
 namespace cagebench {
-
-// A feature that the deformable object keeps (Definitions 16, 17, 19): material within
-// `thickness` of `path` moves rigidly (the thickness-preserving core), and material within
-// `end_radius` of the path's two end points too (the wide parts of a neck, whose size must stay at
-// least end_radius). A neck is {path, epsilon, d}; each path of a double fork is {p, epsilon, 0}.
-struct KeptFeature {
-  Polyline path;
-  double thickness = 0;
-  double end_radius = 0;
-};
 
 struct EscapeSetup {
   SurfaceMesh object;                  // the object's surface (escape distance, size)

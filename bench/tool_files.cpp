@@ -1,0 +1,48 @@
+#include "cagebench/bench/tool_files.hpp"
+
+#include "cagebench/base/json_read.hpp"
+#include "cagebench/geometry/json_points.hpp"
+
+namespace cagebench {
+
+std::vector<OrientedBox> boxes_from_json(const nlohmann::json& document, const std::string& file) {
+  const JsonField root(document, file);
+  const JsonField list = root.has("boxes") ? root.member("boxes") : root;
+  if (!list.is_array()) list.fail("expected a list of boxes or {\"boxes\": [...]}");
+  std::vector<OrientedBox> boxes;
+  for (const JsonField& b : list.elements()) {
+    OrientedBox box;
+    box.center = read_vec3(b.member("center"));
+    const JsonField half_extents = b.member("half_extents");
+    box.half_extents = read_vec3(half_extents);
+    if (box.half_extents.minCoeff() <= 0) half_extents.fail("expected positive numbers");
+    if (const auto rotation = b.optional_member("rotation"))
+      box.rotation = read_rotation_rows(*rotation);
+    boxes.push_back(box);
+  }
+  return boxes;
+}
+
+std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
+                                         const std::string& file) {
+  const JsonField root(document, file);
+  const JsonField list = root.has("grippers") ? root.member("grippers") : root;
+  if (!list.is_array() || list.require_array() == 0)
+    list.fail("expected a list of gripper poses or {\"grippers\": [...]}");
+  std::vector<GripperPose> poses;
+  for (const JsonField& g : list.elements()) {
+    GripperPose pose;
+    const JsonField phi = g.member("phi");
+    pose.phi = phi.number();
+    if (pose.phi < model.phi_min || pose.phi > model.phi_max)
+      phi.fail("outside the finger range of " + model.name);
+    const JsonField palm = g.member("palm");
+    pose.palm.translation() = read_vec3(palm.member("position"));
+    if (const auto rotation = palm.optional_member("rotation"))
+      pose.palm.linear() = read_rotation_rows(*rotation);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+}  // namespace cagebench

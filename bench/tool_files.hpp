@@ -1,0 +1,27 @@
+#pragma once
+// The caging-tool files that `escape`, `plan` and `render` take: boxes and gripper poses
+// (formats in docs/cli.md).
+
+#include "cagebench/geometry/oriented_box.hpp"
+#include "cagebench/robots/gripper.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace cagebench {
+
+// Boxes: a list, or an object with "boxes": [...]; each {"center": [x,y,z], "half_extents":
+// [hx,hy,hz], "rotation": [[row], [row], [row]] (optional, identity)} in metres, world space.
+// This is the "boxes" list `cagebench gripper --json` prints. Throws InputError naming `file` and
+// the field for a malformed document.
+std::vector<OrientedBox> boxes_from_json(const nlohmann::json& document, const std::string& file);
+
+// Gripper poses: a list, or {"grippers": [...]}; each {"palm": {"position": [x,y,z], "rotation":
+// [[row], [row], [row]]}, "phi": finger angle} (rotation optional, identity), phi within the
+// model's finger range. Throws InputError naming `file` and the field otherwise.
+std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
+                                         const std::string& file);
+
+}  // namespace cagebench
