@@ -23,6 +23,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Bullet REQUIRED)
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -45,7 +47,8 @@ target_include_directories(cagebench_headers INTERFACE
 install(TARGETS cagebench_headers EXPORT cagebenchTargets)
 
 # The pipeline, one library per folder, each using only those before it:
-#   base -> geometry -> mesh -> features, certificate (= core) -> robots -> sim, render -> bench
+#   base -> geometry -> mesh -> features, certificate (= core) -> robots -> sim, plan, render
+#   -> bench
 add_subdirectory(base)
 add_subdirectory(geometry)
 add_subdirectory(mesh)
@@ -59,6 +62,7 @@ target_link_libraries(cagebench_core INTERFACE cagebench_base cagebench_geometry
 install(TARGETS cagebench_core EXPORT cagebenchTargets)
 add_subdirectory(robots)
 add_subdirectory(sim)
+add_subdirectory(plan)
 add_subdirectory(render)
 add_subdirectory(bench)
 

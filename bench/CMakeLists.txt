@@ -4,7 +4,7 @@ file(GLOB CAGEBENCH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 list(FILTER CAGEBENCH_APP_SOURCES EXCLUDE REGEX "/(cmd_[a-z_]+|main)\\.cpp$")
 file(GLOB CAGEBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_library(cagebench_app STATIC ${CAGEBENCH_APP_SOURCES})
-target_link_libraries(cagebench_app PUBLIC cagebench_core cagebench_robots cagebench_sim
+target_link_libraries(cagebench_app PUBLIC cagebench_core cagebench_robots cagebench_sim cagebench_plan
   cagebench_render nlohmann_json::nlohmann_json
   PRIVATE cagebench_warnings TBB::tbb)
 set_source_files_properties(versions.cpp PROPERTIES

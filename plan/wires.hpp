@@ -1,0 +1,25 @@
+#pragma once
+// A caging loop made a tool for the planner: its tool curves as a wire of capsules (its gaps stay
+// open), started clear of the object's surface.
+
+#include "cagebench/geometry/types.hpp"
+#include "cagebench/plan/collision.hpp"
+
+#include <vector>
+
+namespace cagebench {
+
+struct WireTools {
+  std::vector<Capsule> wires;  // one capsule per segment of the loop's tool curves
+  double radius = 0;           // the wire's radius
+  double largest_offset = 0;   // how far a loop point was moved out (0: none moved)
+};
+
+// The tool curves of `loop` as wires of `radius` (0: the object's bounding-box diagonal / 200). A
+// loop on the surface (Algorithm 3's loops lie on it) or nearer to it than twice the radius is
+// moved out along the surface normal to twice the radius, segments subdivided where needed, so that
+// the wire starts clear of `object`. Throws InputError when a loop point lies inside the object
+// (the loop passes through it), for a loop without tool segments, or when no clear wire results.
+WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius = 0);
+
+}  // namespace cagebench
