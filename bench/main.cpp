@@ -38,8 +38,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "cagebench: " << cagebench::printable_text(e.what())
+              << " (--help lists the options)\n";
+    return kExitBadInput;
   }
   try {
     for (auto& [sub, run] : runners)
