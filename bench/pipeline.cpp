@@ -7,10 +7,12 @@
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/names.hpp"
+#include "cagebench/bench/plan_json.hpp"
 #include "cagebench/bench/stage_results.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/plan/escape_planner.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/sim/escape.hpp"
 
@@ -286,6 +288,81 @@ void escape_stage(PipelineState& state, int, json& result) {
   result["escape"] = merge_details(to_json(e), reports);
 }
 
+// Planner runs on the grippers at `poses`, summarised; a start in collision is recorded, not
+// raised (a refused attempt may penetrate the object within the synthesis' tolerance).
+PlannerRunsResult planner_runs(const PipelineState& state, const std::vector<GripperPose>& poses,
+                               const PlanOptions& options, const std::string& configuration,
+                               const std::string& verdict, json& details) {
+  PlannerRunsResult r;
+  r.configuration = configuration;
+  r.verdict = verdict;
+  r.time_limit = options.time_limit;
+  PlanBody body;
+  body.surface = state.mesh;
+  PlanTools tools;
+  tools.boxes = gripper_obstacles(*state.gripper, poses);
+  try {
+    const PlanReport report = plan_escapes(body, tools, options);
+    r.runs = options.runs;
+    r.escapes = report.escapes;
+    r.failed = report.failed;
+    r.median_escape_s = median_escape_seconds(report);
+    details.push_back(to_json(report, false));
+  } catch (const InputError& e) {
+    r.refused = e.what();
+    details.push_back(json::object());
+  }
+  return r;
+}
+
+void planner_stage(PipelineState& state, int, json& result) {
+  const Suite& suite = suite_of(state);
+  const SuitePlannerOptions& o = suite.planner;
+  if (!stage_runs_on(o.scenes, state.scene.name)) return;
+  if (!state.synthesis) {
+    if (state.suite && listed(suite.stages, "synthesis")) return;  // not a synthesis scene
+    throw InputError(state.scene.name + ": stage planner needs stage synthesis");
+  }
+  const SceneSynthesis& s = *state.synthesis;
+  const EscapeConfiguration c = escape_configuration(s);
+  PlannerStageResult p;
+  p.planner = o.planner;
+  json details = json::array();
+  if (c.poses.empty()) {
+    result["planner"] = to_json(p);
+    return;
+  }
+  PlanOptions options;
+  options.planner = planner_kind_from_string(o.planner);
+  options.runs = o.runs;
+  options.time_limit = o.time;
+  options.seed = state.scene.seed;
+  p.configurations.push_back(planner_runs(state, c.poses, options,
+                                          c.certified ? "certified cage" : "last verified attempt",
+                                          to_string(c.certificate->verdict), details));
+  if (o.control)
+    p.configurations.push_back(planner_runs(state, released(*state.gripper, c.poses), options,
+                                            "opened control", "opened", details));
+  // The refused attempts, evenly spaced among them (the tested one left out).
+  std::vector<std::size_t> refused;
+  const auto& attempts = s.synthesis.result.attempts;
+  for (std::size_t i = 0; i < attempts.size(); ++i)
+    if (attempts[i].outcome == AttemptOutcome::kNotVerified && !attempts[i].poses.empty() &&
+        static_cast<int>(i) != c.attempt)
+      refused.push_back(i);
+  const std::size_t sample = std::min<std::size_t>(refused.size(), o.undecided);
+  PlanOptions quick = options;
+  quick.runs = o.undecided_runs;
+  quick.time_limit = o.undecided_time;
+  for (std::size_t k = 0; k < sample; ++k) {
+    const std::size_t i = refused[k * refused.size() / sample];
+    p.configurations.push_back(planner_runs(state, attempts[i].poses, quick,
+                                            "attempt " + std::to_string(i),
+                                            to_string(Verdict::kUndecided), details));
+  }
+  result["planner"] = merge_details(to_json(p), {{"configurations", details}});
+}
+
 void images_stage(PipelineState& state, int, json& result) {
   using namespace cagebench::render;
   RenderScene scene;
@@ -387,11 +464,8 @@ PipelineState make_pipeline_state(const Scene& scene, const std::string& out_dir
 }
 
 std::map<std::string, StageFunction> pipeline_stages() {
-  return {{"features", features_stage},
-          {"loops", loops_stage},
-          {"synthesis", synthesis_stage},
-          {"escape", escape_stage},
-          {"images", images_stage}};
+  return {{"features", features_stage}, {"loops", loops_stage},     {"synthesis", synthesis_stage},
+          {"escape", escape_stage},     {"planner", planner_stage}, {"images", images_stage}};
 }
 
 }  // namespace cagebench::cli

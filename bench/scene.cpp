@@ -11,6 +11,7 @@
 #include "cagebench/mesh/packaged.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/mesh/wrap.hpp"
+#include "cagebench/plan/escape_planner.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -338,8 +339,8 @@ fs::path folder_of(const std::string& path) {
 }  // namespace
 
 const std::vector<std::string>& suite_stages() {
-  static const std::vector<std::string> stages{"features", "loops", "synthesis", "escape",
-                                               "images"};
+  static const std::vector<std::string> stages{"features", "loops",   "synthesis",
+                                               "escape",   "planner", "images"};
   return stages;
 }
 
@@ -351,7 +352,8 @@ Scene load_scene(const std::string& path) {
 Suite load_suite(const std::string& path) {
   const json document = read_json_file(path);
   const Field f(document, path, "");
-  f.require_object({"name", "description", "scenes", "objects", "stages", "synthesis", "escape"});
+  f.require_object(
+      {"name", "description", "scenes", "objects", "stages", "synthesis", "escape", "planner"});
   Suite suite;
   suite.file = path;
   std::string stem = fs::path(path).stem().string();  // "x.suite.json" is suite "x"
@@ -448,6 +450,23 @@ Suite load_suite(const std::string& path) {
     if (e.has("control")) suite.escape.control = e.member("control").boolean();
     if (e.has("sim_time")) suite.escape.sim_time = e.member("sim_time").positive();
     if (e.has("scenes")) suite.escape.scenes = scene_names(e.member("scenes"));
+  }
+  if (f.has("planner")) {
+    const Field p = f.member("planner");
+    p.require_object({"planner", "runs", "time", "control", "undecided", "undecided_runs",
+                      "undecided_time", "scenes"});
+    SuitePlannerOptions& o = suite.planner;
+    if (p.has("planner")) o.planner = p.member("planner").one_of(planner_names());
+    if (p.has("runs")) o.runs = count(p.member("runs"));
+    if (p.has("time")) o.time = p.member("time").positive();
+    if (p.has("control")) o.control = p.member("control").boolean();
+    if (p.has("undecided")) {
+      const Field n = p.member("undecided");
+      o.undecided = n.integer() == 0 ? 0 : count(n);
+    }
+    if (p.has("undecided_runs")) o.undecided_runs = count(p.member("undecided_runs"));
+    if (p.has("undecided_time")) o.undecided_time = p.member("undecided_time").positive();
+    if (p.has("scenes")) o.scenes = scene_names(p.member("scenes"));
   }
   return suite;
 }

@@ -104,6 +104,19 @@ struct SuiteEscapeOptions {
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
 };
 
+// The suite's planner stage (plan/escape_planner.hpp) on every synthesis scene: the configuration
+// the escape trials test, its opened control and a sample of the attempts the verifier refused.
+struct SuitePlannerOptions {
+  std::string planner = "rrtconnect";
+  int runs = 20;     // runs on the tested configuration and on the control
+  double time = 10;  // seconds per run
+  bool control = true;
+  int undecided = 3;  // refused attempts planned against (evenly spaced among them); 0: none
+  int undecided_runs = 4;
+  double undecided_time = 2;
+  std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
+};
+
 struct Suite {
   std::string name;  // "name" in the file, else the file name without ".suite.json"
   std::string file;
@@ -113,6 +126,7 @@ struct Suite {
   std::vector<std::string> stages;  // a subset of suite_stages(), in the file's order
   SuiteSynthesisOptions synthesis;
   SuiteEscapeOptions escape;
+  SuitePlannerOptions planner;
 };
 
 // True when the stage whose scene list is `scenes` (empty: every scene) runs on scene `name`.

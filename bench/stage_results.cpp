@@ -328,6 +328,40 @@ EscapeStageResult escape_stage_from_json(const JsonField& f) {
   return e;
 }
 
+json to_json(const PlannerStageResult& p) {
+  json configurations = json::array();
+  for (const PlannerRunsResult& c : p.configurations) {
+    json j = {{"configuration", c.configuration},
+              {"verdict", c.verdict},
+              {"runs", c.runs},
+              {"escapes", c.escapes},
+              {"failed", c.failed},
+              {"median_escape_s", c.median_escape_s},
+              {"time_limit", c.time_limit}};
+    if (!c.refused.empty()) j["refused"] = c.refused;
+    configurations.push_back(j);
+  }
+  return {{"planner", p.planner}, {"configurations", configurations}};
+}
+
+PlannerStageResult planner_stage_from_json(const JsonField& f) {
+  PlannerStageResult p;
+  p.planner = f.member("planner").string();
+  for (const JsonField& c : f.member("configurations").elements()) {
+    PlannerRunsResult r;
+    r.configuration = c.member("configuration").string();
+    r.verdict = c.member("verdict").string();
+    r.runs = read_int(c.member("runs"));
+    r.escapes = read_int(c.member("escapes"));
+    r.failed = read_int(c.member("failed"));
+    r.median_escape_s = c.member("median_escape_s").number();
+    r.time_limit = c.member("time_limit").number();
+    if (const auto refused = c.optional_member("refused")) r.refused = refused->string();
+    p.configurations.push_back(r);
+  }
+  return p;
+}
+
 json to_json(const ImagesStageResult& r) {
   return {{"file", r.file}, {"grippers", r.grippers}};
 }
@@ -345,6 +379,7 @@ json to_json(const SceneResult& s) {
   if (s.loops) j["loops"] = to_json(*s.loops);
   if (s.synthesis) j["synthesis"] = to_json(*s.synthesis);
   if (s.escape) j["escape"] = to_json(*s.escape);
+  if (s.planner) j["planner"] = to_json(*s.planner);
   if (s.images) j["images"] = to_json(*s.images);
   return j;
 }
@@ -365,6 +400,8 @@ SceneResult scene_result_from_json(const JsonField& f) {
   if (const auto synthesis = f.optional_member("synthesis"))
     s.synthesis = synthesis_stage_from_json(*synthesis);
   if (const auto escape = f.optional_member("escape")) s.escape = escape_stage_from_json(*escape);
+  if (const auto planner = f.optional_member("planner"))
+    s.planner = planner_stage_from_json(*planner);
   if (const auto images = f.optional_member("images")) s.images = images_stage_from_json(*images);
   return s;
 }

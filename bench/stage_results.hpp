@@ -138,6 +138,27 @@ struct EscapeStageResult {
   std::optional<EscapeTrialsResult> control_deformable;  // grippers opened, when asked
 };
 
+// Planner runs against one configuration of the grippers.
+struct PlannerRunsResult {
+  // "certified cage", "last verified attempt", "opened control" or "attempt N" (a refused
+  // attempt, N its index among the synthesis attempts).
+  std::string configuration;
+  // The certificate's verdict ("caged", "undecided"), "opened" for the control.
+  std::string verdict;
+  int runs = 0;
+  int escapes = 0;
+  int failed = 0;
+  double median_escape_s = 0;  // over the escaped runs; 0 when none escaped
+  double time_limit = 0;       // seconds per run
+  std::string refused;         // why no run was made (the start pose collides); empty otherwise
+};
+
+// The "planner" object of a scene result.
+struct PlannerStageResult {
+  std::string planner;
+  std::vector<PlannerRunsResult> configurations;
+};
+
 // The "images" object of a scene result.
 struct ImagesStageResult {
   std::string file;  // relative to the result folder
@@ -168,6 +189,7 @@ struct SceneResult {
   std::optional<LoopsStageResult> loops;
   std::optional<SynthesisStageResult> synthesis;
   std::optional<EscapeStageResult> escape;
+  std::optional<PlannerStageResult> planner;
   std::optional<ImagesStageResult> images;
 };
 
@@ -196,6 +218,9 @@ nlohmann::json to_json(const SynthesisMethodResult& method);
 SynthesisMethodResult synthesis_method_from_json(const JsonField& field);
 
 nlohmann::json to_json(const SynthesisStageResult& synthesis);
+
+nlohmann::json to_json(const PlannerStageResult& planner);
+PlannerStageResult planner_stage_from_json(const JsonField& field);
 SynthesisStageResult synthesis_stage_from_json(const JsonField& field);
 
 nlohmann::json to_json(const EscapeTrialsResult& trials);

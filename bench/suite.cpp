@@ -185,8 +185,47 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                 "max strain", "control rigid escapes", "control deformable escapes",
                 "rigid trial ms", "deformable trial ms"},
                {}};
+  Table planning{"Escape planning",
+                 {"model", "configuration", "verdict", "runs", "escapes", "median time to escape s",
+                  "budget s"},
+                 {}};
+  // Planner and Bullet trials on the same configurations, summed over the suite's scenes.
+  struct Agreement {
+    int configurations = 0, escaping = 0, runs = 0, escapes = 0, trials = 0, trial_escapes = 0;
+    bool has_trials = false;
+  };
+  std::map<std::string, Agreement> agreement;
   for (const SceneResult& s : scenes) {
     const std::string& model = s.scene;
+    if (s.planner)
+      for (const PlannerRunsResult& c : s.planner->configurations) {
+        planning.rows.push_back({model, c.configuration, c.verdict,
+                                 c.refused.empty() ? value_cell(c.runs) : "refused: start collides",
+                                 value_cell(c.escapes),
+                                 c.escapes ? value_cell(c.median_escape_s) : kNoValue,
+                                 value_cell(c.time_limit)});
+        if (!c.refused.empty()) continue;
+        const std::string group = c.verdict == "opened"  ? "opened controls"
+                                  : c.verdict == "caged" ? "certified cages"
+                                                         : "undecided configurations";
+        Agreement& a = agreement[group];
+        ++a.configurations;
+        a.escaping += c.escapes > 0;
+        a.runs += c.runs;
+        a.escapes += c.escapes;
+        const bool tested =
+            c.configuration != "opened control" && !c.configuration.starts_with("attempt ");
+        const std::optional<EscapeTrialsResult>* trials = !s.escape ? nullptr
+                                                          : tested  ? &s.escape->rigid
+                                                          : c.configuration == "opened control"
+                                                              ? &s.escape->control_rigid
+                                                              : nullptr;
+        if (trials && *trials) {
+          a.has_trials = true;
+          a.trials += (*trials)->trials;
+          a.trial_escapes += (*trials)->escapes;
+        }
+      }
     if (refused(s)) {  // a row in the necks table, the one table that lists every scene
       std::vector<std::string> row(necks.columns.size(), kNoValue);
       row.front() = model;
@@ -241,8 +280,21 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
            e.deformable ? value_cell(e.deformable->trial_ms) : kNoValue});
     }
   }
+  Table agree{
+      "Planner and trials",
+      {"configurations", "count", "with an escape found", "planner escapes", "rigid trial escapes"},
+      {}};
+  for (const char* group : {"certified cages", "opened controls", "undecided configurations"}) {
+    const auto it = agreement.find(group);
+    if (it == agreement.end()) continue;
+    const Agreement& a = it->second;
+    agree.rows.push_back(
+        {group, value_cell(a.configurations), value_cell(a.escaping),
+         value_cell(a.escapes) + "/" + value_cell(a.runs),
+         a.has_trials ? value_cell(a.trial_escapes) + "/" + value_cell(a.trials) : kNoValue});
+  }
   std::vector<Table> tables;
-  for (Table* t : {&necks, &forks, &synthesis, &escape})
+  for (Table* t : {&necks, &forks, &synthesis, &escape, &planning, &agree})
     if (!t->rows.empty()) tables.push_back(*t);
   return tables;
 }

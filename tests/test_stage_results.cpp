@@ -593,3 +593,40 @@ TEST(StageResults, VerifyAndEscapeRefuseNeckFilesOfTheWrongShape) {
 
 }  // namespace
 }  // namespace cagebench::cli
+
+namespace cagebench::cli {
+namespace {
+
+TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
+  SceneResult s = full_scene();
+  PlannerStageResult p;
+  p.planner = "rrtconnect";
+  p.configurations.push_back({"certified cage", "caged", 20, 0, 0, 0, 10, ""});
+  p.configurations.push_back({"opened control", "opened", 20, 19, 0, 0.25, 10, ""});
+  p.configurations.push_back({"attempt 3", "undecided", 4, 1, 0, 1.5, 2, ""});
+  p.configurations.push_back({"attempt 9", "undecided", 0, 0, 0, 0, 2, "start collides"});
+  s.planner = p;
+  // The JSON reads back to the same JSON.
+  const json j = to_json(p);
+  EXPECT_EQ(to_json(planner_stage_from_json(JsonField(j, "x.json"))), j);
+  const std::vector<Table> tables = suite_tables({s});
+  ASSERT_EQ(tables.size(), 6u);
+  EXPECT_EQ(tables[4].title, "Escape planning");
+  ASSERT_EQ(tables[4].rows.size(), 4u);
+  EXPECT_EQ(tables[4].rows[1], (std::vector<std::string>{"toy", "opened control", "opened", "20",
+                                                         "19", "0.25", "10"}));
+  EXPECT_EQ(tables[4].rows[3][3], "refused: start collides");
+  EXPECT_EQ(tables[5].title, "Planner and trials");
+  ASSERT_EQ(tables[5].rows.size(), 3u);
+  // The certified cage against the escape stage's rigid trials (0/8), the control against the
+  // control's (8/8); the refused attempt is not counted.
+  EXPECT_EQ(tables[5].rows[0],
+            (std::vector<std::string>{"certified cages", "1", "0", "0/20", "0/8"}));
+  EXPECT_EQ(tables[5].rows[1],
+            (std::vector<std::string>{"opened controls", "1", "1", "19/20", "8/8"}));
+  EXPECT_EQ(tables[5].rows[2],
+            (std::vector<std::string>{"undecided configurations", "1", "1", "1/4", "-"}));
+}
+
+}  // namespace
+}  // namespace cagebench::cli
