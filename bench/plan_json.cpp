@@ -72,19 +72,22 @@ nlohmann::json to_json(const PlanReport& report, bool with_paths) {
           {"results", results}};
 }
 
+std::string escape_report_key(const nlohmann::json& document, const std::string& file) {
+  const JsonField root(document, file);
+  if (root.has("results")) return "";
+  if (root.has("caged") && root.member("caged").has("results") &&
+      root.member("caged").member("escapes").number() > 0)
+    return "caged";
+  if (root.has("opened")) return "opened";
+  if (root.has("caged")) return "caged";
+  return "";
+}
+
 std::vector<Motion> escape_path_from_json(const nlohmann::json& document, const std::string& file,
                                           int run) {
   const JsonField root(document, file);
-  JsonField report = root;
-  if (!root.has("results")) {
-    if (root.has("caged") && root.member("caged").has("results") &&
-        root.member("caged").member("escapes").number() > 0)
-      report = root.member("caged");
-    else if (root.has("opened"))
-      report = root.member("opened");
-    else if (root.has("caged"))
-      report = root.member("caged");
-  }
+  const std::string key = escape_report_key(document, file);
+  const JsonField report = key.empty() ? root : root.member(key);
   const JsonField results = report.member("results");
   const std::size_t count = results.require_array();
   if (run >= 0) {

@@ -20,6 +20,12 @@ namespace cagebench {
 // Without `with_paths` the paths are left out.
 nlohmann::json to_json(const PlanReport& report, bool with_paths = true);
 
+// Which report of `document` escape_path_from_json reads: "" for a plan report itself (it has
+// "results"), else of a `cagebench plan --json` output "caged" when that report has an escape,
+// else "opened" when there is one, else "caged" (or "" when neither is there). Throws InputError
+// naming `file` when a report's escape count is malformed.
+std::string escape_report_key(const nlohmann::json& document, const std::string& file);
+
 // The path of run `run` (or of the first escaped run when `run` < 0) of a plan report as
 // written by to_json, or of a `cagebench plan --json` output (its "caged" report, else its
 // "opened" one). Throws InputError naming `file` when there is no such path.
