@@ -23,6 +23,7 @@
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace cagebench::render {
 namespace {
@@ -41,6 +42,8 @@ std::mutex& render_mutex() {
 // Every point the scene draws, for framing.
 std::vector<Vec3> scene_points(const RenderScene& scene) {
   std::vector<Vec3> points = scene.object.vertices;
+  for (const ObjectCopy& copy : scene.copies)
+    for (const Vec3& v : scene.object.vertices) points.push_back(copy.motion * v);
   for (const PathDrawing& p : scene.paths)
     points.insert(points.end(), p.points.begin(), p.points.end());
   for (const LoopDrawing& l : scene.loops)
@@ -256,33 +259,45 @@ void draw_text(const std::string& text, float x, float y, float scale) {
   glPopMatrix();
 }
 
-// The object's triangles as corner arrays (positions, normals), drawn back to front.
+// The triangles of the object and of its copies as corner arrays (positions, normals, colours),
+// drawn back to front all together.
 struct SurfaceArrays {
-  std::vector<float> positions, normals;
+  std::vector<float> positions, normals, colours;
   std::vector<Eigen::Vector3d> centroids;
 };
 
-SurfaceArrays surface_arrays(const SurfaceMesh& mesh) {
+SurfaceArrays surface_arrays(const RenderScene& scene) {
+  const SurfaceMesh& mesh = scene.object;
   SurfaceArrays a;
   const std::vector<Vec3> normals = corner_normals(mesh);
-  a.positions.reserve(9 * mesh.faces.size());
-  a.normals.reserve(9 * mesh.faces.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    Vec3 c = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const Vec3& p = mesh.vertices[mesh.faces[f][k]];
-      c += p / 3;
-      for (int i = 0; i < 3; ++i) {
-        a.positions.push_back(float(p[i]));
-        a.normals.push_back(float(normals[3 * f + k][i]));
+  const std::size_t placements = 1 + scene.copies.size();
+  a.positions.reserve(placements * 9 * mesh.faces.size());
+  a.normals.reserve(placements * 9 * mesh.faces.size());
+  a.colours.reserve(placements * 12 * mesh.faces.size());
+  a.centroids.reserve(placements * mesh.faces.size());
+  for (std::size_t placement = 0; placement < placements; ++placement) {
+    const ObjectCopy* copy = placement == 0 ? nullptr : &scene.copies[placement - 1];
+    const Colour& colour = copy ? copy->colour : scene.object_colour;
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+      Vec3 c = Vec3::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& v = mesh.vertices[mesh.faces[f][k]];
+        const Vec3 p = copy ? Vec3(copy->motion * v) : v;
+        const Vec3 n = copy ? Vec3(copy->motion.linear() * normals[3 * f + k]) : normals[3 * f + k];
+        c += p / 3;
+        for (int i = 0; i < 3; ++i) {
+          a.positions.push_back(float(p[i]));
+          a.normals.push_back(float(n[i]));
+        }
+        a.colours.insert(a.colours.end(), {colour.r, colour.g, colour.b, colour.a});
       }
+      a.centroids.push_back(c);
     }
-    a.centroids.push_back(c);
   }
   return a;
 }
 
-void draw_surface(const SurfaceArrays& a, const Eigen::Matrix4d& view, const Colour& colour) {
+void draw_surface(const SurfaceArrays& a, const Eigen::Matrix4d& view) {
   const std::size_t n = a.centroids.size();
   std::vector<double> depth(n);
   const Eigen::RowVector3d row = view.block<1, 3>(2, 0);
@@ -295,13 +310,15 @@ void draw_surface(const SurfaceArrays& a, const Eigen::Matrix4d& view, const Col
   std::vector<unsigned> elements(3 * n);
   for (std::size_t i = 0; i < n; ++i)
     for (unsigned k = 0; k < 3; ++k) elements[3 * i + k] = 3 * order[i] + k;
-  set_colour(colour, colour.a);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
+  glEnableClientState(GL_COLOR_ARRAY);
   glVertexPointer(3, GL_FLOAT, 0, a.positions.data());
   glNormalPointer(GL_FLOAT, 0, a.normals.data());
+  glColorPointer(4, GL_FLOAT, 0, a.colours.data());
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(elements.size()), GL_UNSIGNED_INT,
                  elements.data());
+  glDisableClientState(GL_COLOR_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
 }
@@ -363,6 +380,23 @@ void append_to_string(void* context, void* data, int size) {
   static_cast<std::string*>(context)->append(static_cast<const char*>(data), size);
 }
 
+// The centre of the mesh's bounding box and the box's diagonal (the mesh has vertices).
+std::pair<Vec3, double> bounding_box_centre(const SurfaceMesh& mesh) {
+  Vec3 lo = mesh.vertices.front(), hi = lo;
+  for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  return {0.5 * (lo + hi), (hi - lo).norm()};
+}
+
+// The pose a fraction t of the way from a to b: translation linear, rotation along the shortest
+// arc (as the planner's state space interpolates).
+Eigen::Isometry3d between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  m.linear() = qa.normalized().slerp(t, qb.normalized()).toRotationMatrix();
+  m.translation() = (1 - t) * a.translation() + t * b.translation();
+  return m;
+}
+
 }  // namespace
 
 std::optional<Eigen::Vector2d> ViewCamera::project(const Vec3& p) const {
@@ -391,6 +425,51 @@ void add_loop(RenderScene& scene, const Loop& loop, LoopKind kind) {
   scene.loops.push_back({loop,
                          kind == LoopKind::kSurface ? palette::surface_loop : palette::caging_loop,
                          palette::gap, 3});
+}
+
+std::vector<Eigen::Isometry3d> ghost_poses(const SurfaceMesh& object,
+                                           const std::vector<Eigen::Isometry3d>& path,
+                                           int max_copies) {
+  if (path.empty()) throw InputError("render: the escape path has no poses");
+  if (object.vertices.empty()) throw InputError("render: an escape path needs the object drawn");
+  if (max_copies < 1)
+    throw InputError("render: max_copies " + std::to_string(max_copies) + " is below 1");
+  for (const Eigen::Isometry3d& m : path)
+    if (!m.matrix().allFinite())
+      throw InputError("render: the escape path has a pose that is not finite");
+  const auto [centre, size] = bounding_box_centre(object);
+  std::vector<double> at(path.size(), 0);  // the centre's arc length at each pose
+  for (std::size_t i = 1; i < path.size(); ++i)
+    at[i] = at[i - 1] + (path[i] * centre - path[i - 1] * centre).norm();
+  const double length = at.back();
+  if (!(length > 0) || !(size > 0)) return {path.back()};
+  const int count = int(std::clamp(std::floor(10 * length / size), 1.0, double(max_copies)));
+  std::vector<Eigen::Isometry3d> poses;
+  std::size_t segment = 0;
+  for (int j = 1; j < count; ++j) {
+    const double s = length * j / count;
+    while (segment + 2 < path.size() && at[segment + 1] < s) ++segment;
+    const double span = at[segment + 1] - at[segment];
+    poses.push_back(between(path[segment], path[segment + 1],
+                            span > 0 ? std::clamp((s - at[segment]) / span, 0.0, 1.0) : 1.0));
+  }
+  poses.push_back(path.back());
+  return poses;
+}
+
+int add_escape_path(RenderScene& scene, const std::vector<Eigen::Isometry3d>& path,
+                    int max_copies) {
+  const std::vector<Eigen::Isometry3d> poses = ghost_poses(scene.object, path, max_copies);
+  for (std::size_t j = 1; j <= poses.size(); ++j) {
+    Colour colour = palette::ghost;
+    colour.a *= float(0.5 * (1 + double(j) / double(poses.size())));
+    scene.copies.push_back({poses[j - 1], colour});
+  }
+  const Vec3 centre = bounding_box_centre(scene.object).first;
+  Polyline line;
+  for (const Eigen::Isometry3d& m : path) line.push_back(m * centre);
+  scene.paths.push_back({line, palette::escape_path, 3, true});
+  return int(poses.size());
 }
 
 std::vector<std::string> caption_lines(const ResultCaption& c) {
@@ -491,7 +570,7 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
   Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
   for (const Vec3& p : scene_points(scene)) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double dash = 0.02 * (hi - lo).norm();
-  const SurfaceArrays surface = surface_arrays(scene.object);
+  const SurfaceArrays surface = surface_arrays(scene);
   const int band = caption_band_height(scene, o);
   const double tscale = text_scale(o);
 
@@ -581,7 +660,7 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
         glDepthMask(GL_FALSE);
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(1.0f, 2.0f);
-        draw_surface(surface, cam.view, scene.object_colour);
+        draw_surface(surface, cam.view);
         glDisable(GL_POLYGON_OFFSET_FILL);
         glDepthMask(GL_TRUE);
         glDisable(GL_BLEND);

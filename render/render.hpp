@@ -8,6 +8,7 @@
 #include "cagebench/robots/gripper.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
@@ -46,10 +47,18 @@ struct ColouredBox {
   Colour colour;
 };
 
+// The object once more at another pose (e.g. a ghost of it along an escape path), its surface
+// drawn in `colour` like the object's: world point = motion * point of the object as given.
+struct ObjectCopy {
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  Colour colour;
+};
+
 // Everything one image shows.
 struct RenderScene {
   SurfaceMesh object;                                // may be empty
   Colour object_colour{0.86f, 0.58f, 0.30f, 0.38f};  // alpha < 1: paths inside show through
+  std::vector<ObjectCopy> copies;  // the object again at other poses (needs `object`)
   std::vector<PathDrawing> paths;
   std::vector<LoopDrawing> loops;
   std::vector<ColouredBox> boxes;
@@ -66,6 +75,8 @@ inline constexpr Colour caging_loop{0.45f, 0.20f, 0.75f, 1};              // vio
 inline constexpr Colour gap{0.10f, 0.70f, 0.15f, 1};                      // green, dashed
 inline constexpr Colour gripper{0.55f, 0.60f, 0.66f, 1};                  // steel grey
 inline constexpr Colour gripper_translucent{0.55f, 0.60f, 0.66f, 0.45f};  // links in results
+inline constexpr Colour ghost{0.96f, 0.78f, 0.58f, 0.24f};                // the object moved on
+inline constexpr Colour escape_path{0.12f, 0.12f, 0.12f, 1};              // near black
 }  // namespace palette
 
 // Adds a neck's path (red, end points marked).
@@ -82,6 +93,26 @@ enum class LoopKind { kSurface, kCaging };
 
 // Adds a loop: a surface loop in blue, a caging loop in violet; gap segments dashed green.
 void add_loop(RenderScene& scene, const Loop& loop, LoopKind kind);
+
+// The poses at which add_escape_path shows the object along `path` (motions of the object from
+// its start placement, start first): evenly spaced by the arc length of the object's centre (the
+// centre of its bounding box) along the polyline of its positions, the end pose included, the
+// start left out (the object itself is drawn there). Between two poses of the path the pose is
+// interpolated as the planner moves: translation linearly, rotation along the shortest arc.
+// Gives min(max_copies, floor(10 * length / size)) poses, at least one (the end pose), where
+// size is the diagonal of the object's bounding box. Throws InputError when the path is empty,
+// the object has no vertices or max_copies < 1.
+std::vector<Eigen::Isometry3d> ghost_poses(const SurfaceMesh& object,
+                                           const std::vector<Eigen::Isometry3d>& path,
+                                           int max_copies = 8);
+
+// Adds an escape path of scene.object (set it first): copies of the object at ghost_poses in the
+// pale ghost colour, fainter towards the start (copy j of n at alpha ghost.a * (1 + j / n) / 2,
+// the end pose at ghost.a), and the path of its centre through every pose of `path` as a
+// near-black line with its ends marked. Returns the number of copies added. Throws as
+// ghost_poses.
+int add_escape_path(RenderScene& scene, const std::vector<Eigen::Isometry3d>& path,
+                    int max_copies = 8);
 
 // The facts a result image states; unset numbers are left out.
 struct ResultCaption {

@@ -19,6 +19,7 @@
 #pragma GCC diagnostic pop
 
 #include <sys/wait.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -581,6 +582,183 @@ TEST(RenderCommand, GrippersFlagDrawsTheSynthesisedCage) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(fa), {}),
             std::string(std::istreambuf_iterator<char>(fb), {}));
   std::filesystem::remove_all(dir);
+}
+
+// An escape path of three poses: 0.25 m along x, then 0.15 m along y while turning a quarter
+// about the z axis (the dumbbell's axis, so that its centre moves straight): 0.4 m in all.
+std::vector<Eigen::Isometry3d> l_shaped_path() {
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity(), b = a, c = a;
+  b.translation() = Vec3(0.25, 0, 0);
+  c.translation() = Vec3(0.25, 0.15, 0);
+  c.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  return {a, b, c};
+}
+
+// The dumbbell's bounding-box centre.
+const Vec3 kDumbbellCentre(0, 0, kBall + kBall + kLength / 2);
+
+TEST(EscapePath, GhostPosesAreEvenAlongTheCentresPathAndEndAtTheLastPose) {
+  const SurfaceMesh mesh = dumbbell();
+  const std::vector<Eigen::Isometry3d> path = l_shaped_path();
+  // The centre moves 0.4 m, the box diagonal is 0.33 m: 12 spacings of a tenth fit, 8 are drawn,
+  // 0.05 m apart.
+  const std::vector<Eigen::Isometry3d> poses = render::ghost_poses(mesh, path);
+  ASSERT_EQ(poses.size(), 8u);
+  for (int j = 1; j <= 8; ++j) {
+    const double s = 0.05 * j;
+    const Vec3 expected = kDumbbellCentre + (s <= 0.25 ? Vec3(s, 0, 0) : Vec3(0.25, s - 0.25, 0));
+    EXPECT_LT((poses[j - 1] * kDumbbellCentre - expected).norm(), 1e-12) << "copy " << j;
+  }
+  EXPECT_EQ(poses.back().matrix(), path.back().matrix());
+  EXPECT_TRUE(poses[4].isApprox(path[1], 1e-12));
+  // A third of the way along the turning segment: turned by 30 degrees.
+  EXPECT_TRUE(poses[5].linear().isApprox(
+      Eigen::AngleAxisd(M_PI / 6, Vec3::UnitZ()).toRotationMatrix(), 1e-12));
+
+  const std::vector<Eigen::Isometry3d> three = render::ghost_poses(mesh, path, 3);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_LT((three[0] * kDumbbellCentre - (kDumbbellCentre + Vec3(0.4 / 3, 0, 0))).norm(), 1e-12);
+  EXPECT_LT((three[1] * kDumbbellCentre - (kDumbbellCentre + Vec3(0.25, 0.8 / 3 - 0.25, 0))).norm(),
+            1e-12);
+  // A short move gives only the end pose, and so does a path of one pose.
+  Eigen::Isometry3d nudge = Eigen::Isometry3d::Identity();
+  nudge.translation() = Vec3(0.03, 0, 0);
+  EXPECT_EQ(render::ghost_poses(mesh, {Eigen::Isometry3d::Identity(), nudge}).size(), 1u);
+  EXPECT_EQ(render::ghost_poses(mesh, {nudge}).size(), 1u);
+
+  EXPECT_THROW(render::ghost_poses(mesh, {}), cagebench::InputError);
+  EXPECT_THROW(render::ghost_poses(SurfaceMesh{}, path), cagebench::InputError);
+  EXPECT_THROW(render::ghost_poses(mesh, path, 0), cagebench::InputError);
+  Eigen::Isometry3d bad = nudge;
+  bad.translation().x() = NAN;
+  EXPECT_THROW(render::ghost_poses(mesh, {nudge, bad}), cagebench::InputError);
+
+  // add_escape_path: the copies at those poses, fainter towards the start, and the centre's path
+  // through every pose.
+  render::RenderScene scene;
+  scene.object = mesh;
+  EXPECT_EQ(render::add_escape_path(scene, path), 8);
+  ASSERT_EQ(scene.copies.size(), 8u);
+  for (std::size_t j = 0; j < 8; ++j) {
+    EXPECT_EQ(scene.copies[j].motion.matrix(), poses[j].matrix());
+    if (j > 0) {
+      EXPECT_GT(scene.copies[j].colour.a, scene.copies[j - 1].colour.a);
+    }
+  }
+  EXPECT_FLOAT_EQ(scene.copies.back().colour.a, render::palette::ghost.a);
+  ASSERT_EQ(scene.paths.size(), 1u);
+  ASSERT_EQ(scene.paths[0].points.size(), 3u);
+  EXPECT_LT((scene.paths[0].points[2] - (kDumbbellCentre + Vec3(0.25, 0.15, 0))).norm(), 1e-12);
+  EXPECT_TRUE(scene.paths[0].mark_ends);
+}
+
+// The centre's path, near black, seen through the surfaces.
+bool is_dark(const Pixel& p) {
+  return std::max({r(p), g(p), b(p)}) < 120;
+}
+
+// The mesh moved rigidly.
+SurfaceMesh moved(SurfaceMesh mesh, const Eigen::Isometry3d& motion) {
+  for (Vec3& v : mesh.vertices) v = motion * v;
+  return mesh;
+}
+
+// Checks the image of a scene with an escape path (added last): inside the silhouette of the end
+// pose, where no other copy, the object and no line cover it, the pixels are ghost coloured;
+// inside the object's own silhouette, away from the copies, they are not; the centre's path is
+// dark where it projects.
+void expect_escape_path_drawn(const render::RenderScene& scene, const render::Image& im,
+                              const render::ViewCamera& cam) {
+  ASSERT_FALSE(scene.copies.empty());
+  const std::size_t n = std::size_t(im.width) * im.height;
+  const std::vector<bool> start = silhouette(scene.object, cam, im.width, im.height);
+  const std::vector<bool> end =
+      silhouette(moved(scene.object, scene.copies.back().motion), cam, im.width, im.height);
+  std::vector<bool> others(n, false);
+  for (std::size_t c = 0; c + 1 < scene.copies.size(); ++c) {
+    const std::vector<bool> m =
+        silhouette(moved(scene.object, scene.copies[c].motion), cam, im.width, im.height);
+    for (std::size_t i = 0; i < n; ++i) others[i] = others[i] || m[i];
+  }
+  std::vector<std::vector<Eigen::Vector2d>> lines;
+  for (const render::PathDrawing& p : scene.paths) {
+    lines.emplace_back();
+    for (const Vec3& q : p.points) lines.back().push_back(*cam.project(q));
+  }
+  for (const render::LoopDrawing& l : scene.loops)
+    for (const Polyline& t : l.loop.tools) {
+      lines.emplace_back();
+      for (const Vec3& q : t) lines.back().push_back(*cam.project(q));
+    }
+  auto near_line = [&](int x, int y) {
+    for (const auto& line : lines)
+      for (std::size_t i = 0; i + 1 < line.size(); ++i)
+        if (distance_to_segment({x + 0.5, y + 0.5}, line[i], line[i + 1]) < 6) return true;
+    for (const auto& line : lines)
+      for (const Eigen::Vector2d& q : line)
+        if ((q - Eigen::Vector2d(x + 0.5, y + 0.5)).norm() < 10) return true;  // end dots
+    return false;
+  };
+  int end_only = 0, end_covered = 0, start_only = 0;
+  double end_blue = 0, start_blue = 0;
+  for (int y = cam.y + 1; y + 1 < cam.y + cam.height; ++y)
+    for (int x = cam.x + 1; x + 1 < cam.x + cam.width; ++x) {
+      // Away from silhouette edges: the pixel and its four neighbours agree.
+      auto inside = [&](const std::vector<bool>& m) {
+        const std::size_t i = std::size_t(y) * im.width + x;
+        return m[i] && m[i - 1] && m[i + 1] && m[i - im.width] && m[i + im.width];
+      };
+      auto touches = [&](const std::vector<bool>& m) {
+        const std::size_t i = std::size_t(y) * im.width + x;
+        return m[i] || m[i - 1] || m[i + 1] || m[i - im.width] || m[i + im.width];
+      };
+      if (near_line(x, y)) continue;
+      const Pixel p = im.pixel(x, y);
+      if (inside(end) && !touches(start) && !touches(others)) {
+        ++end_only;
+        end_covered += !is_background(p) && r(p) - b(p) >= 12;  // warm, drawn
+        end_blue += b(p);
+      }
+      if (inside(start) && !touches(end) && !touches(others)) {
+        ++start_only;
+        start_blue += b(p);
+      }
+    }
+  EXPECT_GT(end_only, 100);
+  EXPECT_GT(double(end_covered) / end_only, 0.98) << end_covered << " of " << end_only;
+  // Paler than the object: the white behind shows through more.
+  if (start_only > 50) {
+    EXPECT_GT(end_blue / end_only, start_blue / start_only + 25);
+  }
+  // The centre's path (the escape path drawn last of the paths) is dark along its length.
+  const std::vector<Eigen::Vector2d>& centre = lines[scene.paths.size() - 1];
+  int hits = 0, samples = 0;
+  for (std::size_t i = 0; i + 1 < centre.size(); ++i)
+    for (int k = 1; k < 8; ++k, ++samples)
+      hits += found_near(im, centre[i] + (centre[i + 1] - centre[i]) * (k / 8.0), 1, is_dark);
+  EXPECT_EQ(hits, samples);
+}
+
+TEST(EscapePath, GhostShowsAtTheEndPoseAndTheCentresPathIsDrawn) {
+  render::RenderScene scene;
+  scene.object = dumbbell();
+  render::add_escape_path(scene, l_shaped_path());
+  for (int views : {1, 4}) {
+    render::RenderOptions o;
+    o.width = 480;
+    o.height = 360;
+    o.views = views;
+    const render::Image im = render::render_scene(scene, o);
+    const auto cams = render::scene_cameras(scene, o);
+    for (const auto& cam : cams) {
+      SCOPED_TRACE("views " + std::to_string(views) + ", view at " + std::to_string(cam.x) + "," +
+                   std::to_string(cam.y));
+      expect_escape_path_drawn(scene, im, cam);
+    }
+  }
+  // The same bytes again.
+  EXPECT_EQ(render::render_scene(scene, small_options(1)).rgb,
+            render::render_scene(scene, small_options(1)).rgb);
 }
 
 }  // namespace
