@@ -1,5 +1,6 @@
 // `cagebench render MESH|SCENE --out FILE.png`: an off-screen image of an object with the
-// necks, double forks and loops read from files, or (--grippers) with a synthesised cage.
+// necks, double forks and loops read from files, or (--grippers) with a synthesised cage, and
+// (--escape-path) the object ghosted along a planned escape path.
 
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
@@ -10,6 +11,7 @@
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/pipeline.hpp"
+#include "cagebench/bench/plan_json.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/render/render.hpp"
 
@@ -64,6 +66,8 @@ const CommandRegistration registration{Command{
         bool grippers = false;
         std::string method = "region";
         std::int64_t seed = -1;
+        std::string escape_path;
+        int escape_run = -1;
       };
       auto o = std::make_shared<Options>();
       app.add_option("MESH_OR_SCENE", o->object, "Mesh file or scene file (*.json)")->required();
@@ -97,6 +101,15 @@ const CommandRegistration registration{Command{
           ->default_val("region");
       app.add_option("--seed", o->seed, "With --grippers: synthesis seed (default: the scene's)")
           ->check(CLI::NonNegativeNumber);
+      auto* escape_path = app.add_option(
+          "--escape-path", o->escape_path,
+          "Plan JSON (`plan --json` or a plan report): draw the object ghosted along an escape "
+          "path and its centre's path");
+      app.add_option("--escape-run", o->escape_run,
+                     "With --escape-path: the run whose path is drawn (0 = the first; default: "
+                     "the first run that escaped)")
+          ->check(CLI::Range(0, 1000000))
+          ->needs(escape_path);
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
@@ -107,8 +120,17 @@ const CommandRegistration registration{Command{
         std::vector<std::string> inputs = object_argument_files(o->object);
         for (const auto* files : {&o->necks, &o->forks, &o->loops})
           inputs.insert(inputs.end(), files->begin(), files->end());
+        if (!o->escape_path.empty()) inputs.push_back(o->escape_path);
         require_safe_output("--out", o->out, inputs);
         const ObjectInput object = load_object_argument(o->object, o->repair);
+        // Read before any synthesis, so that a bad plan file is refused at once.
+        std::vector<Motion> escape;
+        std::string escape_report;
+        if (!o->escape_path.empty()) {
+          const nlohmann::json plan = read_json_file(o->escape_path);
+          escape = escape_path_from_json(plan, o->escape_path, o->escape_run);
+          escape_report = escape_report_key(plan, o->escape_path);
+        }
         render::RenderScene scene;
         scene.object = object.mesh;
         std::vector<std::string> lines = {
@@ -178,6 +200,26 @@ const CommandRegistration registration{Command{
                        {"verdict", caption.verdict},
                        {"theorem", caption.theorem}};
         }
+        if (!o->escape_path.empty()) {
+          const int copies = render::add_escape_path(scene, escape);
+          double length = 0;
+          const Polyline& centre = scene.paths.back().points;
+          for (std::size_t i = 1; i < centre.size(); ++i)
+            length += (centre[i] - centre[i - 1]).norm();
+          lines.push_back("escape path (" +
+                          (escape_report == "opened" ? "opened control, " : std::string()) +
+                          (o->escape_run < 0 ? std::string("first escape")
+                                             : "run " + std::to_string(o->escape_run)) +
+                          "): " + std::to_string(escape.size()) + " poses, " + number(length) +
+                          " m, " + std::to_string(copies) + (copies == 1 ? " copy" : " copies"));
+          drawn["escape_path"] = {
+              {"file", o->escape_path},
+              {"report", escape_report},
+              {"run", o->escape_run < 0 ? nlohmann::json() : nlohmann::json(o->escape_run)},
+              {"poses", escape.size()},
+              {"copies", copies},
+              {"length", length}};
+        }
         scene.caption = o->caption.empty() ? lines : o->caption;
         const render::Image image = render::render_scene(scene, o->render);
         const std::string png = render::encode_png(image);
@@ -198,7 +240,12 @@ const CommandRegistration registration{Command{
           std::cout << "written " << o->out << " (" << image.width << "x" << image.height << ", "
                     << o->render.views << (o->render.views == 1 ? " view" : " views") << ", "
                     << drawn["necks"].size() << " necks, " << drawn["forks"].size()
-                    << " double forks, " << drawn["loops"].size() << " loops)\n";
+                    << " double forks, " << drawn["loops"].size() << " loops"
+                    << (drawn.contains("escape_path")
+                            ? ", escape path with " + drawn["escape_path"]["copies"].dump() +
+                                  " copies"
+                            : std::string())
+                    << ")\n";
           if (o->grippers)
             std::cout << "synthesis: " << synthesis["method"].get<std::string>() << ", "
                       << synthesis["attempts"] << " attempts, "

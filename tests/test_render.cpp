@@ -2,11 +2,15 @@
 // image is deterministic, and the PNG decodes to the same pixels.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/bench/plan_json.hpp"
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -759,6 +763,178 @@ TEST(EscapePath, GhostShowsAtTheEndPoseAndTheCentresPathIsDrawn) {
   // The same bytes again.
   EXPECT_EQ(render::render_scene(scene, small_options(1)).rgb,
             render::render_scene(scene, small_options(1)).rgb);
+}
+
+// An escape pose as a plan report writes it.
+nlohmann::json pose_json(const Eigen::Isometry3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r)
+    rows.push_back({m.linear()(r, 0), m.linear()(r, 1), m.linear()(r, 2)});
+  return {{"translation", {m.translation().x(), m.translation().y(), m.translation().z()}},
+          {"rotation", rows}};
+}
+
+// A `plan --json` output by hand: the cage held (no escape), the opened control's second run
+// escaped along `path`.
+nlohmann::json plan_document(const std::vector<Eigen::Isometry3d>& path) {
+  nlohmann::json poses = nlohmann::json::array();
+  for (const Eigen::Isometry3d& m : path) poses.push_back(pose_json(m));
+  const nlohmann::json held = {{"seed", 1}, {"outcome", "no escape"}};
+  return {{"object", "dumbbell"},
+          {"caged", {{"escapes", 0}, {"results", {held}}}},
+          {"opened",
+           {{"escapes", 1},
+            {"results", {held, {{"seed", 2}, {"outcome", "escaped"}, {"path", poses}}}}}}};
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(RenderCommand, EscapePathDrawsTheGhostsWhereTheyProjectAndRefusesBadPlans) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("render_escape_path");
+  using cagebench::testing::shell_quote;
+  const std::string mesh = dir + "/dumbbell.off", plan = dir + "/plan.json";
+  cagebench::write_mesh(mesh, dumbbell());
+  write_text(plan, plan_document(l_shaped_path()).dump());
+  const std::string png = dir + "/path.png";
+  const std::string size = " --width 480 --height 360 --caption 'escape path'";
+  const auto r = cagebench::testing::run_cagebench("render " + shell_quote(mesh) + " --out " +
+                                                   shell_quote(png) + " --escape-path " +
+                                                   shell_quote(plan) + size + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["drawn"]["escape_path"]["poses"], 3);
+  EXPECT_EQ(out["drawn"]["escape_path"]["copies"], 8);
+  EXPECT_EQ(out["drawn"]["escape_path"]["report"], "opened");
+  EXPECT_TRUE(out["drawn"]["escape_path"]["run"].is_null());
+  EXPECT_NEAR(out["drawn"]["escape_path"]["length"].get<double>(), 0.4, 1e-9);
+
+  // The scene the command drew, rebuilt here, gives the cameras to check the pixels with.
+  render::RenderScene scene;
+  scene.object = cagebench::read_mesh(mesh);
+  render::add_escape_path(scene,
+                          cagebench::escape_path_from_json(cagebench::read_json_file(plan), plan));
+  scene.caption = {"escape path"};
+  render::RenderOptions o;
+  o.width = 480;
+  o.height = 360;
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(png.c_str(), &w, &h, &channels, 3);
+  ASSERT_NE(pixels, nullptr);
+  render::Image im;
+  im.width = w;
+  im.height = h;
+  im.rgb.assign(pixels, pixels + std::size_t(w) * h * 3);
+  stbi_image_free(pixels);
+  ASSERT_EQ(w, o.width);
+  ASSERT_EQ(h, o.height);
+  expect_escape_path_drawn(scene, im, render::scene_cameras(scene, o)[0]);
+
+  // Run 1 is the first that escaped: the same image. Without the path the image differs.
+  const std::string run1 = dir + "/run1.png", plain = dir + "/plain.png";
+  EXPECT_EQ(run_cagebench("render " + shell_quote(mesh) + " --out " + shell_quote(run1) +
+                          " --escape-path " + shell_quote(plan) + " --escape-run 1" + size),
+            0);
+  EXPECT_EQ(file_text(run1), file_text(png));
+  EXPECT_EQ(run_cagebench("render " + shell_quote(mesh) + " --out " + shell_quote(plain) + size),
+            0);
+  EXPECT_NE(file_text(plain), file_text(png));
+
+  // Bad plans: exit 2, one line on stderr, nothing written.
+  write_text(dir + "/held.json",
+             R"({"caged": {"escapes": 0, "results": [{"seed": 1, "outcome": "no escape"}]}})");
+  write_text(dir + "/broken.json", R"({"results": [{"outcome": "escaped", "path": [)");
+  nlohmann::json short_pose = plan_document(l_shaped_path());
+  short_pose["opened"]["results"][1]["path"][1]["translation"] = {0.25, 0};
+  write_text(dir + "/short_pose.json", short_pose.dump());
+  const std::string bad = dir + "/bad.png";
+  for (const std::string& args :
+       {" --escape-path " + shell_quote(dir + "/held.json"),        // no run escaped
+        " --escape-path " + shell_quote(plan) + " --escape-run 0",  // that run did not escape
+        " --escape-path " + shell_quote(plan) + " --escape-run 2",  // no such run
+        " --escape-path " + shell_quote(plan) + " --escape-run -1",
+        " --escape-path " + shell_quote(dir + "/broken.json"),  // not JSON
+        " --escape-path " + shell_quote(dir + "/short_pose.json"),
+        " --escape-path " + shell_quote(dir + "/missing.json"),
+        std::string(" --escape-run 1")}) {  // without --escape-path
+    SCOPED_TRACE(args);
+    const auto refused = cagebench::testing::run_cagebench("render " + shell_quote(mesh) +
+                                                           " --out " + shell_quote(bad) + args);
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(std::filesystem::exists(bad));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The pale ghost: lighter than the object (most of its pixels: where several layers stack, it
+// darkens), still warm, not white.
+bool is_ghost(const Pixel& p) {
+  return !is_background(p) && b(p) >= 170 && r(p) - b(p) >= 12 && r(p) >= g(p) && g(p) >= b(p);
+}
+
+TEST(RenderCommand, EscapePathFromThePlanCommandAndWithTheSynthesisedGrippers) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("render_plan_path");
+  using cagebench::testing::shell_quote;
+  // A thin dumbbell in an open loop about its bar (a 30 mm arc left out): the planner finds the
+  // way out through the gap.
+  const std::string mesh = dir + "/dumbbell.off", loop = dir + "/loop.json",
+                    plan = dir + "/plan.json";
+  ASSERT_EQ(run_cagebench("object dumbbell --param r=0.008 --out " + shell_quote(mesh)), 0);
+  nlohmann::json arc = nlohmann::json::array();
+  const double left_out = 0.03 / 0.02;  // radians of the arc left out
+  for (int i = 0; i <= 48; ++i) {
+    const double a = left_out / 2 + (2 * M_PI - left_out) * i / 48;
+    arc.push_back({0.02 * std::cos(a), 0.02 * std::sin(a), 0.15});
+  }
+  write_text(loop, nlohmann::json{{"tools", {arc}}}.dump());
+  const auto planned =
+      cagebench::testing::run_cagebench("plan " + shell_quote(mesh) + " --loop " +
+                                        shell_quote(loop) + " --runs 1 --time 5 --quiet --json");
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  write_text(plan, planned.out);
+  const nlohmann::json report = nlohmann::json::parse(planned.out);
+  ASSERT_EQ(report["caged"]["escapes"], 1);
+  const std::size_t poses = report["caged"]["results"][0]["path"].size();
+
+  const std::string with = dir + "/with.png", without = dir + "/without.png";
+  const std::string common =
+      " --loop " + shell_quote(loop) + " --width 320 --height 240 --caption 'plan'";
+  const auto r = cagebench::testing::run_cagebench("render " + shell_quote(mesh) + " --out " +
+                                                   shell_quote(with) + common + " --escape-path " +
+                                                   shell_quote(plan) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["drawn"]["escape_path"]["poses"], poses);
+  EXPECT_EQ(out["drawn"]["escape_path"]["report"], "caged");
+  EXPECT_GE(out["drawn"]["escape_path"]["copies"].get<int>(), 1);
+  ASSERT_EQ(
+      run_cagebench("render " + shell_quote(mesh) + " --out " + shell_quote(without) + common), 0);
+  EXPECT_NE(file_text(with), file_text(without));
+
+  // With a scene and --grippers: the gripper is drawn along with the ghosts.
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
+  const std::string grippers = dir + "/grippers.png";
+  const auto g = cagebench::testing::run_cagebench(
+      "render " + shell_quote(scene) + " --grippers --out " + shell_quote(grippers) +
+      " --width 320 --height 240 --escape-path " + shell_quote(plan) + " --json");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out)["drawn"]["escape_path"]["poses"], poses);
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(grippers.c_str(), &w, &h, &channels, 3);
+  ASSERT_NE(pixels, nullptr);
+  int gripper = 0, ghost = 0;
+  for (int i = 0; i < w * h; ++i) {
+    const Pixel p{pixels[3 * i], pixels[3 * i + 1], pixels[3 * i + 2]};
+    gripper += steel(p);
+    ghost += is_ghost(p);
+  }
+  stbi_image_free(pixels);
+  EXPECT_GT(gripper, w * h / 200);
+  EXPECT_GT(ghost, w * h / 50);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
