@@ -2,11 +2,15 @@
 // image is deterministic, and the PNG decodes to the same pixels.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/json_file.hpp"
+#include "cagebench/bench/plan_json.hpp"
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
+#include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/tests/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,6 +23,7 @@
 #pragma GCC diagnostic pop
 
 #include <sys/wait.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -580,6 +585,355 @@ TEST(RenderCommand, GrippersFlagDrawsTheSynthesisedCage) {
   std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(fa), {}),
             std::string(std::istreambuf_iterator<char>(fb), {}));
+  std::filesystem::remove_all(dir);
+}
+
+// An escape path of three poses: 0.25 m along x, then 0.15 m along y while turning a quarter
+// about the z axis (the dumbbell's axis, so that its centre moves straight): 0.4 m in all.
+std::vector<Eigen::Isometry3d> l_shaped_path() {
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity(), b = a, c = a;
+  b.translation() = Vec3(0.25, 0, 0);
+  c.translation() = Vec3(0.25, 0.15, 0);
+  c.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  return {a, b, c};
+}
+
+// The dumbbell's bounding-box centre.
+const Vec3 kDumbbellCentre(0, 0, kBall + kBall + kLength / 2);
+
+TEST(EscapePath, GhostPosesAreEvenAlongTheCentresPathAndEndAtTheLastPose) {
+  const SurfaceMesh mesh = dumbbell();
+  const std::vector<Eigen::Isometry3d> path = l_shaped_path();
+  // The centre moves 0.4 m, the box diagonal is 0.33 m: 12 spacings of a tenth fit, 8 are drawn,
+  // 0.05 m apart.
+  const std::vector<Eigen::Isometry3d> poses = render::ghost_poses(mesh, path);
+  ASSERT_EQ(poses.size(), 8u);
+  for (int j = 1; j <= 8; ++j) {
+    const double s = 0.05 * j;
+    const Vec3 expected = kDumbbellCentre + (s <= 0.25 ? Vec3(s, 0, 0) : Vec3(0.25, s - 0.25, 0));
+    EXPECT_LT((poses[j - 1] * kDumbbellCentre - expected).norm(), 1e-12) << "copy " << j;
+  }
+  EXPECT_EQ(poses.back().matrix(), path.back().matrix());
+  EXPECT_TRUE(poses[4].isApprox(path[1], 1e-12));
+  // A third of the way along the turning segment: turned by 30 degrees.
+  EXPECT_TRUE(poses[5].linear().isApprox(
+      Eigen::AngleAxisd(M_PI / 6, Vec3::UnitZ()).toRotationMatrix(), 1e-12));
+
+  const std::vector<Eigen::Isometry3d> three = render::ghost_poses(mesh, path, 3);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_LT((three[0] * kDumbbellCentre - (kDumbbellCentre + Vec3(0.4 / 3, 0, 0))).norm(), 1e-12);
+  EXPECT_LT((three[1] * kDumbbellCentre - (kDumbbellCentre + Vec3(0.25, 0.8 / 3 - 0.25, 0))).norm(),
+            1e-12);
+  // A short move gives only the end pose, and so does a path of one pose.
+  Eigen::Isometry3d nudge = Eigen::Isometry3d::Identity();
+  nudge.translation() = Vec3(0.03, 0, 0);
+  EXPECT_EQ(render::ghost_poses(mesh, {Eigen::Isometry3d::Identity(), nudge}).size(), 1u);
+  EXPECT_EQ(render::ghost_poses(mesh, {nudge}).size(), 1u);
+
+  EXPECT_THROW(render::ghost_poses(mesh, {}), cagebench::InputError);
+  EXPECT_THROW(render::ghost_poses(SurfaceMesh{}, path), cagebench::InputError);
+  EXPECT_THROW(render::ghost_poses(mesh, path, 0), cagebench::InputError);
+  Eigen::Isometry3d bad = nudge;
+  bad.translation().x() = NAN;
+  EXPECT_THROW(render::ghost_poses(mesh, {nudge, bad}), cagebench::InputError);
+
+  // add_escape_path: the copies at those poses, fainter towards the start, and the centre's path
+  // through every pose.
+  render::RenderScene scene;
+  scene.object = mesh;
+  EXPECT_EQ(render::add_escape_path(scene, path), 8);
+  ASSERT_EQ(scene.copies.size(), 8u);
+  for (std::size_t j = 0; j < 8; ++j) {
+    EXPECT_EQ(scene.copies[j].motion.matrix(), poses[j].matrix());
+    if (j > 0) {
+      EXPECT_GT(scene.copies[j].colour.a, scene.copies[j - 1].colour.a);
+    }
+  }
+  EXPECT_FLOAT_EQ(scene.copies.back().colour.a, render::palette::ghost.a);
+  ASSERT_EQ(scene.paths.size(), 1u);
+  ASSERT_EQ(scene.paths[0].points.size(), 3u);
+  EXPECT_LT((scene.paths[0].points[2] - (kDumbbellCentre + Vec3(0.25, 0.15, 0))).norm(), 1e-12);
+  EXPECT_TRUE(scene.paths[0].mark_ends);
+}
+
+// The centre's path, near black, seen through the surfaces.
+bool is_dark(const Pixel& p) {
+  return std::max({r(p), g(p), b(p)}) < 120;
+}
+
+// The mesh moved rigidly.
+SurfaceMesh moved(SurfaceMesh mesh, const Eigen::Isometry3d& motion) {
+  for (Vec3& v : mesh.vertices) v = motion * v;
+  return mesh;
+}
+
+// Checks the image of a scene with an escape path (added last): inside the silhouette of the end
+// pose, where no other copy, the object and no line cover it, the pixels are ghost coloured;
+// inside the object's own silhouette, away from the copies, they are not; the centre's path is
+// dark where it projects.
+void expect_escape_path_drawn(const render::RenderScene& scene, const render::Image& im,
+                              const render::ViewCamera& cam) {
+  ASSERT_FALSE(scene.copies.empty());
+  const std::size_t n = std::size_t(im.width) * im.height;
+  const std::vector<bool> start = silhouette(scene.object, cam, im.width, im.height);
+  const std::vector<bool> end =
+      silhouette(moved(scene.object, scene.copies.back().motion), cam, im.width, im.height);
+  std::vector<bool> others(n, false);
+  for (std::size_t c = 0; c + 1 < scene.copies.size(); ++c) {
+    const std::vector<bool> m =
+        silhouette(moved(scene.object, scene.copies[c].motion), cam, im.width, im.height);
+    for (std::size_t i = 0; i < n; ++i) others[i] = others[i] || m[i];
+  }
+  std::vector<std::vector<Eigen::Vector2d>> lines;
+  for (const render::PathDrawing& p : scene.paths) {
+    lines.emplace_back();
+    for (const Vec3& q : p.points) lines.back().push_back(*cam.project(q));
+  }
+  for (const render::LoopDrawing& l : scene.loops)
+    for (const Polyline& t : l.loop.tools) {
+      lines.emplace_back();
+      for (const Vec3& q : t) lines.back().push_back(*cam.project(q));
+    }
+  auto near_line = [&](int x, int y) {
+    for (const auto& line : lines)
+      for (std::size_t i = 0; i + 1 < line.size(); ++i)
+        if (distance_to_segment({x + 0.5, y + 0.5}, line[i], line[i + 1]) < 6) return true;
+    for (const auto& line : lines)
+      for (const Eigen::Vector2d& q : line)
+        if ((q - Eigen::Vector2d(x + 0.5, y + 0.5)).norm() < 10) return true;  // end dots
+    return false;
+  };
+  int end_only = 0, end_covered = 0, start_only = 0;
+  double end_blue = 0, start_blue = 0;
+  for (int y = cam.y + 1; y + 1 < cam.y + cam.height; ++y)
+    for (int x = cam.x + 1; x + 1 < cam.x + cam.width; ++x) {
+      // Away from silhouette edges: the pixel and its four neighbours agree.
+      auto inside = [&](const std::vector<bool>& m) {
+        const std::size_t i = std::size_t(y) * im.width + x;
+        return m[i] && m[i - 1] && m[i + 1] && m[i - im.width] && m[i + im.width];
+      };
+      auto touches = [&](const std::vector<bool>& m) {
+        const std::size_t i = std::size_t(y) * im.width + x;
+        return m[i] || m[i - 1] || m[i + 1] || m[i - im.width] || m[i + im.width];
+      };
+      if (near_line(x, y)) continue;
+      const Pixel p = im.pixel(x, y);
+      if (inside(end) && !touches(start) && !touches(others)) {
+        ++end_only;
+        end_covered += !is_background(p) && r(p) - b(p) >= 12;  // warm, drawn
+        end_blue += b(p);
+      }
+      if (inside(start) && !touches(end) && !touches(others)) {
+        ++start_only;
+        start_blue += b(p);
+      }
+    }
+  EXPECT_GT(end_only, 100);
+  EXPECT_GT(double(end_covered) / end_only, 0.98) << end_covered << " of " << end_only;
+  // Paler than the object: the white behind shows through more.
+  if (start_only > 50) {
+    EXPECT_GT(end_blue / end_only, start_blue / start_only + 25);
+  }
+  // The centre's path (the escape path drawn last of the paths) is dark along its length.
+  const std::vector<Eigen::Vector2d>& centre = lines[scene.paths.size() - 1];
+  int hits = 0, samples = 0;
+  for (std::size_t i = 0; i + 1 < centre.size(); ++i)
+    for (int k = 1; k < 8; ++k, ++samples)
+      hits += found_near(im, centre[i] + (centre[i + 1] - centre[i]) * (k / 8.0), 1, is_dark);
+  EXPECT_EQ(hits, samples);
+}
+
+TEST(EscapePath, GhostShowsAtTheEndPoseAndTheCentresPathIsDrawn) {
+  render::RenderScene scene;
+  scene.object = dumbbell();
+  render::add_escape_path(scene, l_shaped_path());
+  for (int views : {1, 4}) {
+    render::RenderOptions o;
+    o.width = 480;
+    o.height = 360;
+    o.views = views;
+    const render::Image im = render::render_scene(scene, o);
+    const auto cams = render::scene_cameras(scene, o);
+    for (const auto& cam : cams) {
+      SCOPED_TRACE("views " + std::to_string(views) + ", view at " + std::to_string(cam.x) + "," +
+                   std::to_string(cam.y));
+      expect_escape_path_drawn(scene, im, cam);
+    }
+  }
+  // The same bytes again.
+  EXPECT_EQ(render::render_scene(scene, small_options(1)).rgb,
+            render::render_scene(scene, small_options(1)).rgb);
+}
+
+// An escape pose as a plan report writes it.
+nlohmann::json pose_json(const Eigen::Isometry3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r)
+    rows.push_back({m.linear()(r, 0), m.linear()(r, 1), m.linear()(r, 2)});
+  return {{"translation", {m.translation().x(), m.translation().y(), m.translation().z()}},
+          {"rotation", rows}};
+}
+
+// A `plan --json` output by hand: the cage held (no escape), the opened control's second run
+// escaped along `path`.
+nlohmann::json plan_document(const std::vector<Eigen::Isometry3d>& path) {
+  nlohmann::json poses = nlohmann::json::array();
+  for (const Eigen::Isometry3d& m : path) poses.push_back(pose_json(m));
+  const nlohmann::json held = {{"seed", 1}, {"outcome", "no escape"}};
+  return {{"object", "dumbbell"},
+          {"caged", {{"escapes", 0}, {"results", {held}}}},
+          {"opened",
+           {{"escapes", 1},
+            {"results", {held, {{"seed", 2}, {"outcome", "escaped"}, {"path", poses}}}}}}};
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(RenderCommand, EscapePathDrawsTheGhostsWhereTheyProjectAndRefusesBadPlans) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("render_escape_path");
+  using cagebench::testing::shell_quote;
+  const std::string mesh = dir + "/dumbbell.off", plan = dir + "/plan.json";
+  cagebench::write_mesh(mesh, dumbbell());
+  write_text(plan, plan_document(l_shaped_path()).dump());
+  const std::string png = dir + "/path.png";
+  const std::string size = " --width 480 --height 360 --caption 'escape path'";
+  const auto r = cagebench::testing::run_cagebench("render " + shell_quote(mesh) + " --out " +
+                                                   shell_quote(png) + " --escape-path " +
+                                                   shell_quote(plan) + size + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["drawn"]["escape_path"]["poses"], 3);
+  EXPECT_EQ(out["drawn"]["escape_path"]["copies"], 8);
+  EXPECT_EQ(out["drawn"]["escape_path"]["report"], "opened");
+  EXPECT_TRUE(out["drawn"]["escape_path"]["run"].is_null());
+  EXPECT_NEAR(out["drawn"]["escape_path"]["length"].get<double>(), 0.4, 1e-9);
+
+  // The scene the command drew, rebuilt here, gives the cameras to check the pixels with.
+  render::RenderScene scene;
+  scene.object = cagebench::read_mesh(mesh);
+  render::add_escape_path(scene,
+                          cagebench::escape_path_from_json(cagebench::read_json_file(plan), plan));
+  scene.caption = {"escape path"};
+  render::RenderOptions o;
+  o.width = 480;
+  o.height = 360;
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(png.c_str(), &w, &h, &channels, 3);
+  ASSERT_NE(pixels, nullptr);
+  render::Image im;
+  im.width = w;
+  im.height = h;
+  im.rgb.assign(pixels, pixels + std::size_t(w) * h * 3);
+  stbi_image_free(pixels);
+  ASSERT_EQ(w, o.width);
+  ASSERT_EQ(h, o.height);
+  expect_escape_path_drawn(scene, im, render::scene_cameras(scene, o)[0]);
+
+  // Run 1 is the first that escaped: the same image. Without the path the image differs.
+  const std::string run1 = dir + "/run1.png", plain = dir + "/plain.png";
+  EXPECT_EQ(run_cagebench("render " + shell_quote(mesh) + " --out " + shell_quote(run1) +
+                          " --escape-path " + shell_quote(plan) + " --escape-run 1" + size),
+            0);
+  EXPECT_EQ(file_text(run1), file_text(png));
+  EXPECT_EQ(run_cagebench("render " + shell_quote(mesh) + " --out " + shell_quote(plain) + size),
+            0);
+  EXPECT_NE(file_text(plain), file_text(png));
+
+  // Bad plans: exit 2, one line on stderr, nothing written.
+  write_text(dir + "/held.json",
+             R"({"caged": {"escapes": 0, "results": [{"seed": 1, "outcome": "no escape"}]}})");
+  write_text(dir + "/broken.json", R"({"results": [{"outcome": "escaped", "path": [)");
+  nlohmann::json short_pose = plan_document(l_shaped_path());
+  short_pose["opened"]["results"][1]["path"][1]["translation"] = {0.25, 0};
+  write_text(dir + "/short_pose.json", short_pose.dump());
+  const std::string bad = dir + "/bad.png";
+  for (const std::string& args :
+       {" --escape-path " + shell_quote(dir + "/held.json"),        // no run escaped
+        " --escape-path " + shell_quote(plan) + " --escape-run 0",  // that run did not escape
+        " --escape-path " + shell_quote(plan) + " --escape-run 2",  // no such run
+        " --escape-path " + shell_quote(plan) + " --escape-run -1",
+        " --escape-path " + shell_quote(dir + "/broken.json"),  // not JSON
+        " --escape-path " + shell_quote(dir + "/short_pose.json"),
+        " --escape-path " + shell_quote(dir + "/missing.json"),
+        std::string(" --escape-run 1")}) {  // without --escape-path
+    SCOPED_TRACE(args);
+    const auto refused = cagebench::testing::run_cagebench("render " + shell_quote(mesh) +
+                                                           " --out " + shell_quote(bad) + args);
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(std::filesystem::exists(bad));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The pale ghost: lighter than the object (most of its pixels: where several layers stack, it
+// darkens), still warm, not white.
+bool is_ghost(const Pixel& p) {
+  return !is_background(p) && b(p) >= 170 && r(p) - b(p) >= 12 && r(p) >= g(p) && g(p) >= b(p);
+}
+
+TEST(RenderCommand, EscapePathFromThePlanCommandAndWithTheSynthesisedGrippers) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("render_plan_path");
+  using cagebench::testing::shell_quote;
+  // A thin dumbbell in an open loop about its bar (a 30 mm arc left out): the planner finds the
+  // way out through the gap.
+  const std::string mesh = dir + "/dumbbell.off", loop = dir + "/loop.json",
+                    plan = dir + "/plan.json";
+  ASSERT_EQ(run_cagebench("object dumbbell --param r=0.008 --out " + shell_quote(mesh)), 0);
+  nlohmann::json arc = nlohmann::json::array();
+  const double left_out = 0.03 / 0.02;  // radians of the arc left out
+  for (int i = 0; i <= 48; ++i) {
+    const double a = left_out / 2 + (2 * M_PI - left_out) * i / 48;
+    arc.push_back({0.02 * std::cos(a), 0.02 * std::sin(a), 0.15});
+  }
+  write_text(loop, nlohmann::json{{"tools", {arc}}}.dump());
+  const auto planned =
+      cagebench::testing::run_cagebench("plan " + shell_quote(mesh) + " --loop " +
+                                        shell_quote(loop) + " --runs 1 --time 5 --quiet --json");
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  write_text(plan, planned.out);
+  const nlohmann::json report = nlohmann::json::parse(planned.out);
+  ASSERT_EQ(report["caged"]["escapes"], 1);
+  const std::size_t poses = report["caged"]["results"][0]["path"].size();
+
+  const std::string with = dir + "/with.png", without = dir + "/without.png";
+  const std::string common =
+      " --loop " + shell_quote(loop) + " --width 320 --height 240 --caption 'plan'";
+  const auto r = cagebench::testing::run_cagebench("render " + shell_quote(mesh) + " --out " +
+                                                   shell_quote(with) + common + " --escape-path " +
+                                                   shell_quote(plan) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["drawn"]["escape_path"]["poses"], poses);
+  EXPECT_EQ(out["drawn"]["escape_path"]["report"], "caged");
+  EXPECT_GE(out["drawn"]["escape_path"]["copies"].get<int>(), 1);
+  ASSERT_EQ(
+      run_cagebench("render " + shell_quote(mesh) + " --out " + shell_quote(without) + common), 0);
+  EXPECT_NE(file_text(with), file_text(without));
+
+  // With a scene and --grippers: the gripper is drawn along with the ghosts.
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json";
+  const std::string grippers = dir + "/grippers.png";
+  const auto g = cagebench::testing::run_cagebench(
+      "render " + shell_quote(scene) + " --grippers --out " + shell_quote(grippers) +
+      " --width 320 --height 240 --escape-path " + shell_quote(plan) + " --json");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out)["drawn"]["escape_path"]["poses"], poses);
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load(grippers.c_str(), &w, &h, &channels, 3);
+  ASSERT_NE(pixels, nullptr);
+  int gripper = 0, ghost = 0;
+  for (int i = 0; i < w * h; ++i) {
+    const Pixel p{pixels[3 * i], pixels[3 * i + 1], pixels[3 * i + 2]};
+    gripper += steel(p);
+    ghost += is_ghost(p);
+  }
+  stbi_image_free(pixels);
+  EXPECT_GT(gripper, w * h / 200);
+  EXPECT_GT(ghost, w * h / 50);
   std::filesystem::remove_all(dir);
 }
 
