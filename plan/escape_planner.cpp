@@ -420,19 +420,28 @@ PlanReport plan_escapes(const PlanBody& body, const PlanTools& tools, const Plan
   const double deadline = options.time_limit + 60;
   tbb::parallel_for(0, options.runs, 1, [&](int i) {
     const std::uint64_t seed = run_seed(options.seed, i);
-    const auto bytes = run_in_child_process(
-        [&]() -> std::optional<std::string> {
-          try {
-            return serialise(plan_escape_run(world, options, seed));
-          } catch (const std::exception& e) {
-            PlanRun failed;
-            failed.seed = seed;
-            failed.failure = std::string("the planner stopped: ") + e.what();
-            return serialise(failed);
-          }
-        },
-        deadline);
-    std::optional<PlanRun> run = bytes ? deserialise(*bytes) : std::nullopt;
+    const auto attempt = [&] {
+      return run_in_child_process(
+          [&]() -> std::optional<std::string> {
+            try {
+              return serialise(plan_escape_run(world, options, seed));
+            } catch (const std::exception& e) {
+              PlanRun failed;
+              failed.seed = seed;
+              failed.failure = std::string("the planner stopped: ") + e.what();
+              return serialise(failed);
+            }
+          },
+          deadline);
+    };
+    // A child that dies without an answer is started again (twice at most): the run is the same
+    // for its seed, and a child forked while other threads of this process hold a lock it needs
+    // may not get far.
+    std::optional<PlanRun> run;
+    for (int tries = 0; tries < 3 && !run; ++tries) {
+      const std::optional<std::string> bytes = attempt();
+      if (bytes) run = deserialise(*bytes);
+    }
     if (!run) {
       run = PlanRun{};
       run->seed = seed;
