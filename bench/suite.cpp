@@ -186,8 +186,8 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                 "rigid trial ms", "deformable trial ms"},
                {}};
   Table planning{"Escape planning",
-                 {"model", "configuration", "verdict", "runs", "escapes", "median time to escape s",
-                  "budget s"},
+                 {"model", "configuration", "verdict", "runs", "escapes", "failed runs",
+                  "median time to escape s", "budget s"},
                  {}};
   // Planner and Bullet trials on the same configurations, summed over the suite's scenes.
   struct Agreement {
@@ -201,7 +201,7 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
       for (const PlannerRunsResult& c : s.planner->configurations) {
         planning.rows.push_back({model, c.configuration, c.verdict,
                                  c.refused.empty() ? value_cell(c.runs) : "refused: start collides",
-                                 value_cell(c.escapes),
+                                 value_cell(c.escapes), value_cell(c.failed),
                                  c.escapes ? value_cell(c.median_escape_s) : kNoValue,
                                  value_cell(c.time_limit)});
         if (!c.refused.empty()) continue;

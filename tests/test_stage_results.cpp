@@ -614,7 +614,7 @@ TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
   EXPECT_EQ(tables[4].title, "Escape planning");
   ASSERT_EQ(tables[4].rows.size(), 4u);
   EXPECT_EQ(tables[4].rows[1], (std::vector<std::string>{"toy", "opened control", "opened", "20",
-                                                         "19", "0.25", "10"}));
+                                                         "19", "0", "0.25", "10"}));
   EXPECT_EQ(tables[4].rows[3][3], "refused: start collides");
   EXPECT_EQ(tables[5].title, "Planner and trials");
   ASSERT_EQ(tables[5].rows.size(), 3u);
