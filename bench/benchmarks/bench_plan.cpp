@@ -41,7 +41,7 @@ const Fixture& fixture() {
     f->body.surface = cagebench::make_procedural("dumbbell", scene.object.params, 72).mesh;
     f->world = std::make_unique<cagebench::CollisionWorld>(f->body, f->tools);
     std::mt19937_64 random(7);
-    std::uniform_real_distribution<double> shift(-0.004, 0.004), turn(-0.05, 0.05);
+    std::uniform_real_distribution<double> shift(-0.001, 0.001), turn(-0.01, 0.01);
     const cagebench::Vec3 centre = f->world->body_sphere().center;
     for (int i = 0; i < 1024; ++i) {
       const Eigen::Matrix3d r = (Eigen::AngleAxisd(turn(random), cagebench::Vec3::UnitX()) *
