@@ -71,11 +71,7 @@ struct Options {
   bool json = false, no_control = false, open_in_place = false;
   double cell_size = 0;
   std::optional<std::uint64_t> replay, seed;
-  // Scene mode: the synthesis.
-  std::string method = "region";
-  int hands = 0;
-  std::int64_t synth_seed = -1;
-  int tries = 50;
+  SceneSynthesisRequest synthesis;  // scene mode
   EscapeOptions e;
 };
 
@@ -124,17 +120,12 @@ std::string reasons_text(const std::vector<std::string>& reasons) {
 // `escape SCENE`: the scene's cage synthesised, then the trials on it and on it opened.
 int run_scene(const Options& o, const ObjectInput& object) {
   const GripperModel model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
-  SceneSynthesisOptions so;
-  so.method = synthesis_method_from_string(o.method);
-  so.hands = o.hands;
-  so.seed = o.synth_seed;
-  so.tries_per_edge = o.tries;
-  const SceneSynthesis synthesis = synthesize_scene(*object.scene, object.mesh, model, so);
+  const SceneSynthesis synthesis =
+      synthesize_scene(*object.scene, object.mesh, model, scene_synthesis_options(o.synthesis));
   const EscapeConfiguration config = escape_configuration(synthesis);
   nlohmann::json j = {{"object", object.name}, {"synthesis", to_json(model, synthesis)}};
   j["certified"] = config.certified;
-  j["configuration"] =
-      config.certified ? "certified cage" : (config.poses.empty() ? "none" : "uncertified");
+  j["configuration"] = configuration_name(config);
   if (config.certificate) {
     j["verdict"] = to_string(config.certificate->verdict);
     j["theorem"] = to_string(config.certificate->theorem);
@@ -162,9 +153,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
     if (o.json)
       std::cout << j.dump(2) << '\n';
     else
-      std::printf("  nothing to test: %s\n", synthesis.features.empty()
-                                                 ? "no neck and no double fork found"
-                                                 : "no attempt reached the verifier");
+      std::printf("  nothing to test: %s\n", nothing_to_test_reason(synthesis).c_str());
     return kExitNoResult;
   }
   const TetMesh tets = object_tets(object.mesh, o.cell_size);
@@ -215,15 +204,7 @@ int run_files(const Options& o, const ObjectInput& object) {
     setup.loop = caging_loop(*model, poses[0]);
   else
     throw InputError("escape: give the caging loop with --loop");
-  if (!o.neck.empty()) {
-    const Neck neck = neck_from_json(read_json_file(o.neck), o.neck);
-    setup.features.push_back(KeptFeature{neck.path, neck.epsilon, neck.d});
-  }
-  if (!o.fork.empty()) {
-    const DoubleFork fork = fork_from_json(read_json_file(o.fork), o.fork);
-    setup.features.push_back(KeptFeature{fork.p, fork.epsilon, 0});
-    setup.features.push_back(KeptFeature{fork.p_prime, fork.epsilon, 0});
-  }
+  setup.features = kept_features_from_files(o.neck, o.fork);
   if (o.e.deformable && setup.features.empty())
     std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
   if (o.replay) return print_replay(o, setup);
@@ -279,16 +260,7 @@ const CommandRegistration registration{Command{
       app.add_flag("--open-in-place", o->open_in_place,
                    "Scene control: open every gripper where it is (default: the first opened, "
                    "the others let go)");
-      app.add_option("--method", o->method,
-                     "Scene synthesis: region (Algorithms 5, 6) or loop (Algorithm 4)")
-          ->check(CLI::IsMember(synthesis_method_names()));
-      app.add_option("--hands", o->hands, "Scene synthesis: 1 or 2 grippers (default: the scene's)")
-          ->check(CLI::IsMember({1, 2}));
-      app.add_option("--synth-seed", o->synth_seed,
-                     "Scene synthesis: random seed (default: the scene's)")
-          ->check(CLI::NonNegativeNumber);
-      app.add_option("--tries", o->tries, "Scene synthesis: approach directions per edge")
-          ->check(CLI::PositiveNumber);
+      add_scene_synthesis_options(app, o->synthesis);
       app.add_option("--trials", o->e.trials, "Number of trials")->check(CLI::PositiveNumber);
       app.add_option("--seed", o->seed,
                      "Global trial seed (trial i uses a seed mixed from it and i); default: the "

@@ -35,11 +35,7 @@ struct Options {
   std::string planner = "rrtconnect";
   std::optional<std::uint64_t> seed;
   PlanOptions p;
-  // Scene mode: the synthesis.
-  std::string method = "region";
-  int hands = 0;
-  std::int64_t synth_seed = -1;
-  int tries = 50;
+  SceneSynthesisRequest synthesis;  // scene mode
 };
 
 // One tool set planned against, with its report.
@@ -101,20 +97,6 @@ PlanBody plan_body(const Options& o, const ObjectInput& object,
   return core_body(features);
 }
 
-std::vector<KeptFeature> file_features(const Options& o) {
-  std::vector<KeptFeature> features;
-  if (!o.neck.empty()) {
-    const Neck neck = neck_from_json(read_json_file(o.neck), o.neck);
-    features.push_back(KeptFeature{neck.path, neck.epsilon, neck.d});
-  }
-  if (!o.fork.empty()) {
-    const DoubleFork fork = fork_from_json(read_json_file(o.fork), o.fork);
-    features.push_back(KeptFeature{fork.p, fork.epsilon, 0});
-    features.push_back(KeptFeature{fork.p_prime, fork.epsilon, 0});
-  }
-  return features;
-}
-
 int print_all(const Options& o, nlohmann::json j, const std::vector<Planned>& planned,
               const std::vector<std::string>& keys) {
   for (std::size_t i = 0; i < planned.size(); ++i) j[keys[i]] = to_json(planned[i].report);
@@ -128,16 +110,11 @@ int print_all(const Options& o, nlohmann::json j, const std::vector<Planned>& pl
 // `plan SCENE`: the scene's cage synthesised, then planning against it and against it opened.
 int run_scene(const Options& o, const ObjectInput& object) {
   const GripperModel model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
-  SceneSynthesisOptions so;
-  so.method = synthesis_method_from_string(o.method);
-  so.hands = o.hands;
-  so.seed = o.synth_seed;
-  so.tries_per_edge = o.tries;
-  const SceneSynthesis synthesis = synthesize_scene(*object.scene, object.mesh, model, so);
+  const SceneSynthesis synthesis =
+      synthesize_scene(*object.scene, object.mesh, model, scene_synthesis_options(o.synthesis));
   const EscapeConfiguration config = escape_configuration(synthesis);
   nlohmann::json j = {{"object", object.name}};
-  j["configuration"] =
-      config.certified ? "certified cage" : (config.poses.empty() ? "none" : "uncertified");
+  j["configuration"] = configuration_name(config);
   if (config.certificate) {
     j["verdict"] = to_string(config.certificate->verdict);
     j["theorem"] = to_string(config.certificate->theorem);
@@ -150,9 +127,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
     if (o.json)
       std::cout << j.dump(2) << '\n';
     else
-      std::printf("  nothing to plan against: %s\n", synthesis.features.empty()
-                                                         ? "no neck and no double fork found"
-                                                         : "no attempt reached the verifier");
+      std::printf("  nothing to plan against: %s\n", nothing_to_test_reason(synthesis).c_str());
     return kExitNoResult;
   }
   const PlanBody body = plan_body(
@@ -177,7 +152,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
 
 // `plan OBJECT --boxes/--grippers/--loop`: the tools as given.
 int run_files(const Options& o, const ObjectInput& object) {
-  const PlanBody body = plan_body(o, object, file_features(o));
+  const PlanBody body = plan_body(o, object, kept_features_from_files(o.neck, o.fork));
   PlanTools tools, open;
   nlohmann::json j = {{"object", object.name}};
   std::optional<GripperModel> model;
@@ -260,16 +235,7 @@ const CommandRegistration registration{Command{
                      "Longest move of any object point between checked poses (m; 0 = default: "
                      "half the thinnest tool, at most the object's radius / 20)")
           ->check(CLI::NonNegativeNumber);
-      app.add_option("--method", o->method,
-                     "Scene synthesis: region (Algorithms 5, 6) or loop (Algorithm 4)")
-          ->check(CLI::IsMember(synthesis_method_names()));
-      app.add_option("--hands", o->hands, "Scene synthesis: 1 or 2 grippers (default: the scene's)")
-          ->check(CLI::IsMember({1, 2}));
-      app.add_option("--synth-seed", o->synth_seed,
-                     "Scene synthesis: random seed (default: the scene's)")
-          ->check(CLI::NonNegativeNumber);
-      app.add_option("--tries", o->tries, "Scene synthesis: approach directions per edge")
-          ->check(CLI::PositiveNumber);
+      add_scene_synthesis_options(app, o->synthesis);
       add_repair_options(app, o->repair);
       app.add_flag("--quiet", o->quiet, "No progress output");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");

@@ -3,7 +3,9 @@
 // a static CommandRegistration; main() builds the CLI from the registry.
 
 #include "cagebench/bench/intake_json.hpp"
+#include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_synthesis.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -50,6 +52,39 @@ inline void add_repair_options(CLI::App& app, RepairRequest& request) {
                  "With --repair: the farthest the repair may move the surface, as a fraction of "
                  "the bounding-box diagonal (default 0.01)")
       ->check(CLI::Range(1e-9, 0.5));
+}
+
+// The scene synthesis `escape` and `plan` run on a scene before testing its cage.
+struct SceneSynthesisRequest {
+  std::string method = "region";
+  int hands = 0;           // 0: the scene's
+  std::int64_t seed = -1;  // -1: the scene's
+  int tries_per_edge = 50;
+};
+
+// Adds --method, --hands, --synth-seed and --tries, which fill `request`.
+inline void add_scene_synthesis_options(CLI::App& app, SceneSynthesisRequest& request) {
+  app.add_option("--method", request.method,
+                 "Scene synthesis: region (Algorithms 5, 6) or loop (Algorithm 4)")
+      ->check(CLI::IsMember(synthesis_method_names()));
+  app.add_option("--hands", request.hands,
+                 "Scene synthesis: 1 or 2 grippers (default: the scene's)")
+      ->check(CLI::IsMember({1, 2}));
+  app.add_option("--synth-seed", request.seed,
+                 "Scene synthesis: random seed (default: the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--tries", request.tries_per_edge, "Scene synthesis: approach directions per edge")
+      ->check(CLI::PositiveNumber);
+}
+
+// The synthesis options `request` asks for.
+inline SceneSynthesisOptions scene_synthesis_options(const SceneSynthesisRequest& request) {
+  SceneSynthesisOptions options;
+  options.method = synthesis_method_from_string(request.method);
+  options.hands = request.hands;
+  options.seed = request.seed;
+  options.tries_per_edge = request.tries_per_edge;
+  return options;
 }
 
 // Prints how the object came in, when it was not used as is: a summary line and every step.

@@ -27,6 +27,16 @@ std::vector<KeptFeature> kept_features(const CagingFeature& feature) {
   return {KeptFeature{fork.p, fork.epsilon, 0}, KeptFeature{fork.p_prime, fork.epsilon, 0}};
 }
 
+std::string configuration_name(const EscapeConfiguration& configuration) {
+  if (configuration.certified) return "certified cage";
+  return configuration.poses.empty() ? "none" : "uncertified";
+}
+
+std::string nothing_to_test_reason(const SceneSynthesis& synthesis) {
+  return synthesis.features.empty() ? "no neck and no double fork found"
+                                    : "no attempt reached the verifier";
+}
+
 EscapeConfiguration escape_configuration(const SceneSynthesis& synthesis) {
   EscapeConfiguration c;
   const CertifiedSynthesis& s = synthesis.synthesis;

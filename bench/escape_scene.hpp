@@ -9,6 +9,7 @@
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
 
+#include <string>
 #include <vector>
 
 namespace cagebench {
@@ -41,6 +42,12 @@ struct EscapeConfiguration {
   const Certificate* certificate = nullptr;  // its certificate (nullptr when poses is empty)
 };
 EscapeConfiguration escape_configuration(const SceneSynthesis& synthesis);
+
+// "certified cage", "uncertified" (an attempt the certificate refused) or "none" (no poses).
+std::string configuration_name(const EscapeConfiguration& configuration);
+
+// Why a synthesis left nothing to test: no feature found, or no attempt reached the verifier.
+std::string nothing_to_test_reason(const SceneSynthesis& synthesis);
 
 // The set-up for trials on escape_configuration(synthesis): the grippers' boxes (every finger
 // released (the control) with `open_grippers`), the loop read off the poses as synthesised

@@ -1,6 +1,9 @@
 #include "cagebench/bench/tool_files.hpp"
 
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
+#include "cagebench/bench/escape_scene.hpp"
+#include "cagebench/bench/feature_json.hpp"
 #include "cagebench/geometry/json_points.hpp"
 
 namespace cagebench {
@@ -43,6 +46,19 @@ std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const G
     poses.push_back(pose);
   }
   return poses;
+}
+
+std::vector<KeptFeature> kept_features_from_files(const std::string& neck_file,
+                                                  const std::string& fork_file) {
+  std::vector<KeptFeature> features;
+  if (!neck_file.empty())
+    features = kept_features(neck_from_json(read_json_file(neck_file), neck_file));
+  if (!fork_file.empty()) {
+    const std::vector<KeptFeature> fork =
+        kept_features(fork_from_json(read_json_file(fork_file), fork_file));
+    features.insert(features.end(), fork.begin(), fork.end());
+  }
+  return features;
 }
 
 }  // namespace cagebench

@@ -2,6 +2,7 @@
 // The caging-tool files that `escape`, `plan` and `render` take: boxes and gripper poses
 // (formats in docs/cli.md).
 
+#include "cagebench/certificate/kept_feature.hpp"
 #include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/robots/gripper.hpp"
 
@@ -23,5 +24,11 @@ std::vector<OrientedBox> boxes_from_json(const nlohmann::json& document, const s
 // model's finger range. Throws InputError naming `file` and the field otherwise.
 std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
                                          const std::string& file);
+
+// What a deformable object keeps for the neck in `neck_file` and the double fork in `fork_file`
+// (either may be empty: none), as kept_features (bench/escape_scene.hpp) gives them. Throws
+// InputError for a file that cannot be read or is not a neck or fork report.
+std::vector<KeptFeature> kept_features_from_files(const std::string& neck_file,
+                                                  const std::string& fork_file);
 
 }  // namespace cagebench
