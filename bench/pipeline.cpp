@@ -224,6 +224,16 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
   result["synthesis"] = merge_details(to_json(synthesis), {{"methods", method_details}});
 }
 
+// Whether a stage that tests the synthesis (escape, planner) runs on this scene: the stage's scene
+// list names it and it has a synthesis. Throws InputError when the suite has no synthesis stage.
+bool runs_on_synthesis(const PipelineState& state, const std::vector<std::string>& scenes,
+                       const std::string& stage) {
+  if (!stage_runs_on(scenes, state.scene.name)) return false;
+  if (state.synthesis) return true;
+  if (state.suite && listed(suite_of(state).stages, "synthesis")) return false;  // not one
+  throw InputError(state.scene.name + ": stage " + stage + " needs stage synthesis");
+}
+
 // The numbers of `run` the escape table shows.
 EscapeTrialsResult escape_trials_result(const TimedEscapeReport& run) {
   const EscapeReport& report = run.report;
@@ -238,13 +248,8 @@ EscapeTrialsResult escape_trials_result(const TimedEscapeReport& run) {
 }
 
 void escape_stage(PipelineState& state, int, json& result) {
-  const Suite& suite = suite_of(state);
-  const SuiteEscapeOptions& o = suite.escape;
-  if (!stage_runs_on(o.scenes, state.scene.name)) return;
-  if (!state.synthesis) {
-    if (state.suite && listed(suite.stages, "synthesis")) return;  // not a synthesis scene
-    throw InputError(state.scene.name + ": stage escape needs stage synthesis");
-  }
+  const SuiteEscapeOptions& o = suite_of(state).escape;
+  if (!runs_on_synthesis(state, o.scenes, "escape")) return;
   TetOptions tet_options;
   tet_options.cell_size = o.cell_size > 0 ? o.cell_size : deformable_cell_size(state.mesh);
   const Stopwatch tet_watch;
@@ -316,13 +321,8 @@ PlannerRunsResult planner_runs(const PipelineState& state, const std::vector<Gri
 }
 
 void planner_stage(PipelineState& state, int, json& result) {
-  const Suite& suite = suite_of(state);
-  const SuitePlannerOptions& o = suite.planner;
-  if (!stage_runs_on(o.scenes, state.scene.name)) return;
-  if (!state.synthesis) {
-    if (state.suite && listed(suite.stages, "synthesis")) return;  // not a synthesis scene
-    throw InputError(state.scene.name + ": stage planner needs stage synthesis");
-  }
+  const SuitePlannerOptions& o = suite_of(state).planner;
+  if (!runs_on_synthesis(state, o.scenes, "planner")) return;
   const SceneSynthesis& s = *state.synthesis;
   const EscapeConfiguration c = escape_configuration(s);
   PlannerStageResult p;

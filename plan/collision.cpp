@@ -78,7 +78,7 @@ Piece box_piece(const OrientedBox& box, const std::string& what) {
   return piece;
 }
 
-// A sphere around every point of `points` (centre: the middle of their bounding box).
+// A sphere around every ball of `parts` (centre: the middle of their bounding box).
 Ball bounding_ball(const std::vector<Ball>& parts) {
   Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity()), high = -low;
   for (const Ball& b : parts) {
