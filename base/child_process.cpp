@@ -8,18 +8,45 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <string>
 
 namespace cagebench {
 
-std::optional<std::string> run_in_child_process(
-    const std::function<std::optional<std::string>()>& compute, double timeout_seconds) {
+std::string ChildResult::why() const {
+  switch (end) {
+    case ChildEnd::kAnswered:
+      return "the child process answered";
+    case ChildEnd::kNoAnswer:
+      return "the child process exited with code " + std::to_string(code) + " without an answer";
+    case ChildEnd::kSignalled: {
+      const char* name = ::strsignal(code);
+      return "the child process was killed by signal " + std::to_string(code) +
+             (name ? std::string(" (") + name + ")" : std::string());
+    }
+    case ChildEnd::kTimedOut:
+      return "the child process ran past its time limit and was killed";
+    case ChildEnd::kInProcess:
+      return bytes ? "computed in this process" : "the computation in this process gave nothing";
+  }
+  return "unknown";
+}
+
+ChildResult run_in_child_process(const std::function<std::optional<std::string>()>& compute,
+                                 double timeout_seconds) {
+  const auto in_process = [&] {
+    ChildResult result;
+    result.end = ChildEnd::kInProcess;
+    result.bytes = compute();
+    return result;
+  };
   int channel[2];
-  if (::pipe(channel) != 0) return compute();
+  if (::pipe(channel) != 0) return in_process();
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(channel[0]);
     ::close(channel[1]);
-    return compute();
+    return in_process();
   }
   if (child == 0) {
     ::close(channel[0]);
@@ -68,8 +95,20 @@ std::optional<std::string> run_in_child_process(
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
-  if (timed_out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
-  return received;
+  ChildResult result;
+  if (timed_out) {
+    result.end = ChildEnd::kTimedOut;
+  } else if (WIFSIGNALED(status)) {
+    result.end = ChildEnd::kSignalled;
+    result.code = WTERMSIG(status);
+  } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    result.end = ChildEnd::kNoAnswer;
+    result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  } else {
+    result.end = ChildEnd::kAnswered;
+    result.bytes = std::move(received);
+  }
+  return result;
 }
 
 }  // namespace cagebench

@@ -25,7 +25,7 @@ std::optional<SurfaceMesh> compute_in_child_process(
                  mesh->faces.size() * sizeof(std::array<int, 3>));
     return bytes;
   };
-  const std::optional<std::string> received = run_in_child_process(packed, timeout_seconds);
+  const std::optional<std::string> received = run_in_child_process(packed, timeout_seconds).bytes;
   if (!received) return std::nullopt;
   std::uint64_t counts[2];
   if (received->size() < sizeof counts) return std::nullopt;

@@ -369,7 +369,10 @@ PlanRun plan_escape_run(const CollisionWorld& world, const PlanOptions& options,
   planner->setProblemDefinition(problem);
   planner->setup();
   const auto begin = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = planner->solve(options.time_limit);
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(options.time_limit),
+      ob::PlannerTerminationCondition(
+          [&] { return options.max_states > 0 && context.checks >= options.max_states; })));
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   run.states_checked = context.checks;
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !problem->hasExactSolution()) {
@@ -438,15 +441,17 @@ PlanReport plan_escapes(const PlanBody& body, const PlanTools& tools, const Plan
     // for its seed, and a child forked while other threads of this process hold a lock it needs
     // may not get far.
     std::optional<PlanRun> run;
+    std::string why;
     for (int tries = 0; tries < 3 && !run; ++tries) {
-      const std::optional<std::string> bytes = attempt();
-      if (bytes) run = deserialise(*bytes);
+      const ChildResult child = attempt();
+      if (child.bytes) run = deserialise(*child.bytes);
+      why = child.bytes && !run ? "the child process sent a malformed answer" : child.why();
     }
     if (!run) {
       run = PlanRun{};
       run->seed = seed;
       run->seconds = options.time_limit;
-      run->failure = "the run crashed or overran its time limit";
+      run->failure = why + " (3 tries)";
     }
     report.runs[i] = *run;
     if (listener) listener(i, report.runs[i]);
