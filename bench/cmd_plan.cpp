@@ -59,8 +59,11 @@ void print_report(const Planned& planned) {
   const PlanReport& r = planned.report;
   std::printf("%s: %d / %zu runs escaped", planned.title.c_str(), r.escapes, r.runs.size());
   if (r.failed) std::printf(" (%d runs failed)", r.failed);
-  std::printf("\n  %s, %.3g s per run, seed %llu, motion checked every %.3g mm\n",
+  std::printf("\n  %s, %.3g s%s per run, seed %llu, motion checked every %.3g mm\n",
               to_string(r.options.planner).c_str(), r.options.time_limit,
+              r.options.max_states
+                  ? (" or " + std::to_string(r.options.max_states) + " states").c_str()
+                  : "",
               (unsigned long long)r.options.seed, r.step * 1000);
   if (r.escapes) std::printf("  median time to escape %.3g s\n", median_escape_seconds(r));
   std::uint64_t states = 0;
@@ -226,6 +229,10 @@ const CommandRegistration registration{Command{
           ->check(CLI::IsMember(planner_names()));
       app.add_option("--time", o->p.time_limit, "Planning time per run (s, default 10)")
           ->check(CLI::Range(1e-3, 3600.0));
+      app.add_option("--states", o->p.max_states,
+                     "A run also stops after this many collision queries (default 0: no bound); "
+                     "a run stopped by it ends alike on every machine")
+          ->check(CLI::Range(std::uint64_t(0), std::uint64_t(1) << 50));
       app.add_option("--runs", o->p.runs, "Independent runs, run in parallel (default 20)")
           ->check(CLI::Range(1, 100000));
       app.add_option("--seed", o->seed,

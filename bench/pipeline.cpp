@@ -302,6 +302,7 @@ PlannerRunsResult planner_runs(const PipelineState& state, const std::vector<Gri
   r.configuration = configuration;
   r.verdict = verdict;
   r.time_limit = options.time_limit;
+  r.max_states = options.max_states;
   PlanBody body;
   body.surface = state.mesh;
   PlanTools tools;
@@ -336,6 +337,7 @@ void planner_stage(PipelineState& state, int, json& result) {
   options.planner = planner_kind_from_string(o.planner);
   options.runs = o.runs;
   options.time_limit = o.time;
+  options.max_states = o.states;
   options.seed = state.scene.seed;
   p.configurations.push_back(planner_runs(state, c.poses, options,
                                           c.certified ? "certified cage" : "last verified attempt",
@@ -354,6 +356,7 @@ void planner_stage(PipelineState& state, int, json& result) {
   PlanOptions quick = options;
   quick.runs = o.undecided_runs;
   quick.time_limit = o.undecided_time;
+  quick.max_states = o.undecided_states;
   for (std::size_t k = 0; k < sample; ++k) {
     const std::size_t i = refused[k * refused.size() / sample];
     p.configurations.push_back(planner_runs(state, attempts[i].poses, quick,

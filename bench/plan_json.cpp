@@ -61,6 +61,7 @@ nlohmann::json to_json(const PlanReport& report, bool with_paths) {
   }
   return {{"planner", to_string(report.options.planner)},
           {"time_limit", report.options.time_limit},
+          {"max_states", report.options.max_states},
           {"runs", report.options.runs},
           {"seed", report.options.seed},
           {"step", report.step},

@@ -11,7 +11,8 @@
 
 namespace cagebench {
 
-// {"planner", "time_limit" (s per run), "runs", "seed", "step" (m), "escapes", "failed",
+// {"planner", "time_limit" (s per run), "max_states" (collision queries per run, 0: no bound),
+//  "runs", "seed", "step" (m), "escapes", "failed",
 //  "median_escape_s", "object_sphere": {"center", "radius"}, "tools_sphere": {...},
 //  "results": [{"seed", "outcome" ("escaped", "no escape", "failed"), "seconds",
 //  "states_checked", "states_per_second", escaped: "path_length" (m), "path_rotation" (rad),

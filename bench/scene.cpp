@@ -453,12 +453,16 @@ Suite load_suite(const std::string& path) {
   }
   if (f.has("planner")) {
     const Field p = f.member("planner");
-    p.require_object({"planner", "runs", "time", "control", "undecided", "undecided_runs",
-                      "undecided_time", "scenes"});
+    p.require_object({"planner", "runs", "time", "states", "control", "undecided", "undecided_runs",
+                      "undecided_time", "undecided_states", "scenes"});
+    auto states = [](const Field& field) {
+      return static_cast<std::uint64_t>(field.integer_in(0, std::int64_t(1) << 50));
+    };
     SuitePlannerOptions& o = suite.planner;
     if (p.has("planner")) o.planner = p.member("planner").one_of(planner_names());
     if (p.has("runs")) o.runs = count(p.member("runs"));
     if (p.has("time")) o.time = p.member("time").positive();
+    if (p.has("states")) o.states = states(p.member("states"));
     if (p.has("control")) o.control = p.member("control").boolean();
     if (p.has("undecided")) {
       const Field n = p.member("undecided");
@@ -466,6 +470,7 @@ Suite load_suite(const std::string& path) {
     }
     if (p.has("undecided_runs")) o.undecided_runs = count(p.member("undecided_runs"));
     if (p.has("undecided_time")) o.undecided_time = p.member("undecided_time").positive();
+    if (p.has("undecided_states")) o.undecided_states = states(p.member("undecided_states"));
     if (p.has("scenes")) o.scenes = scene_names(p.member("scenes"));
   }
   return suite;

@@ -108,12 +108,14 @@ struct SuiteEscapeOptions {
 // the escape trials test, its opened control and a sample of the attempts the verifier refused.
 struct SuitePlannerOptions {
   std::string planner = "rrtconnect";
-  int runs = 20;     // runs on the tested configuration and on the control
-  double time = 10;  // seconds per run
+  int runs = 20;             // runs on the tested configuration and on the control
+  double time = 10;          // seconds per run
+  std::uint64_t states = 0;  // collision queries per run (0: no bound): results alike anywhere
   bool control = true;
   int undecided = 3;  // refused attempts planned against (evenly spaced among them); 0: none
   int undecided_runs = 4;
   double undecided_time = 2;
+  std::uint64_t undecided_states = 0;
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
 };
 

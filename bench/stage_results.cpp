@@ -337,7 +337,8 @@ json to_json(const PlannerStageResult& p) {
               {"escapes", c.escapes},
               {"failed", c.failed},
               {"median_escape_s", c.median_escape_s},
-              {"time_limit", c.time_limit}};
+              {"time_limit", c.time_limit},
+              {"max_states", c.max_states}};
     if (!c.refused.empty()) j["refused"] = c.refused;
     configurations.push_back(j);
   }
@@ -356,6 +357,7 @@ PlannerStageResult planner_stage_from_json(const JsonField& f) {
     r.failed = read_int(c.member("failed"));
     r.median_escape_s = c.member("median_escape_s").number();
     r.time_limit = c.member("time_limit").number();
+    r.max_states = read_seed(c.member("max_states"));
     if (const auto refused = c.optional_member("refused")) r.refused = refused->string();
     p.configurations.push_back(r);
   }

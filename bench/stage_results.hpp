@@ -148,9 +148,10 @@ struct PlannerRunsResult {
   int runs = 0;
   int escapes = 0;
   int failed = 0;
-  double median_escape_s = 0;  // over the escaped runs; 0 when none escaped
-  double time_limit = 0;       // seconds per run
-  std::string refused;         // why no run was made (the start pose collides); empty otherwise
+  double median_escape_s = 0;    // over the escaped runs; 0 when none escaped
+  double time_limit = 0;         // seconds per run
+  std::uint64_t max_states = 0;  // collision queries per run; 0: no bound
+  std::string refused;           // why no run was made (the start pose collides); empty otherwise
 };
 
 // The "planner" object of a scene result.

@@ -187,7 +187,7 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                {}};
   Table planning{"Escape planning",
                  {"model", "configuration", "verdict", "runs", "escapes", "failed runs",
-                  "median time to escape s", "budget s"},
+                  "median time to escape s", "budget s", "budget states"},
                  {}};
   // Planner and Bullet trials on the same configurations, summed over the suite's scenes.
   struct Agreement {
@@ -203,7 +203,8 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                                  c.refused.empty() ? value_cell(c.runs) : "refused: start collides",
                                  value_cell(c.escapes), value_cell(c.failed),
                                  c.escapes ? value_cell(c.median_escape_s) : kNoValue,
-                                 value_cell(c.time_limit)});
+                                 value_cell(c.time_limit),
+                                 c.max_states ? value_cell(c.max_states) : kNoValue});
         if (!c.refused.empty()) continue;
         const std::string group = c.verdict == "opened"  ? "opened controls"
                                   : c.verdict == "caged" ? "certified cages"

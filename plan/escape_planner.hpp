@@ -32,6 +32,9 @@ PlannerKind planner_kind_from_string(const std::string& name);
 struct PlanOptions {
   PlannerKind planner = PlannerKind::kRrtConnect;
   double time_limit = 10;  // seconds of planning per run (> 0)
+  // A run also stops after this many collision queries (0: no such bound). A run stopped by it
+  // ends alike on every machine; one stopped by the time limit depends on the machine's speed.
+  std::uint64_t max_states = 0;
   int runs = 20;           // independent runs, each with its own seed
   std::uint64_t seed = 1;  // run i uses run_seed(seed, i)
   // The longest distance any point of the object moves between two poses checked along a

@@ -156,6 +156,21 @@ TEST(EscapePlanner, TheSameSeedGivesTheSamePathBitForBit) {
   EXPECT_NE(elsewhere.runs[0].seed, first.runs[0].seed);
 }
 
+TEST(EscapePlanner, AStatesBudgetStopsEveryRunAtTheSamePlace) {
+  PlanOptions options = quick(2, 60);
+  options.max_states = 20000;
+  const PlanTools closed = wires_of(ring_around_bar(0.02, 0));
+  const PlanReport first = plan_escapes(surface_body(), closed, options);
+  const PlanReport second = plan_escapes(surface_body(), closed, options);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(first.runs[r].outcome, PlanOutcome::kNoEscape);
+    EXPECT_LT(first.runs[r].seconds, 30);  // stopped by the budget, not the clock
+    EXPECT_GE(first.runs[r].states_checked, options.max_states);
+    EXPECT_LT(first.runs[r].states_checked, 2 * options.max_states);
+    EXPECT_EQ(first.runs[r].states_checked, second.runs[r].states_checked);
+  }
+}
+
 TEST(EscapePlanner, EveryPlannerFindsTheWideGap) {
   for (const std::string& name : planner_names()) {
     PlanOptions options = quick(1, 20);

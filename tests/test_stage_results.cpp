@@ -601,10 +601,10 @@ TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
   SceneResult s = full_scene();
   PlannerStageResult p;
   p.planner = "rrtconnect";
-  p.configurations.push_back({"certified cage", "caged", 20, 0, 0, 0, 10, ""});
-  p.configurations.push_back({"opened control", "opened", 20, 19, 0, 0.25, 10, ""});
-  p.configurations.push_back({"attempt 3", "undecided", 4, 1, 0, 1.5, 2, ""});
-  p.configurations.push_back({"attempt 9", "undecided", 0, 0, 0, 0, 2, "start collides"});
+  p.configurations.push_back({"certified cage", "caged", 20, 0, 0, 0, 10, 0, ""});
+  p.configurations.push_back({"opened control", "opened", 20, 19, 0, 0.25, 10, 1000000, ""});
+  p.configurations.push_back({"attempt 3", "undecided", 4, 1, 0, 1.5, 2, 0, ""});
+  p.configurations.push_back({"attempt 9", "undecided", 0, 0, 0, 0, 2, 0, "start collides"});
   s.planner = p;
   // The JSON reads back to the same JSON.
   const json j = to_json(p);
@@ -614,7 +614,7 @@ TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
   EXPECT_EQ(tables[4].title, "Escape planning");
   ASSERT_EQ(tables[4].rows.size(), 4u);
   EXPECT_EQ(tables[4].rows[1], (std::vector<std::string>{"toy", "opened control", "opened", "20",
-                                                         "19", "0", "0.25", "10"}));
+                                                         "19", "0", "0.25", "10", "1000000"}));
   EXPECT_EQ(tables[4].rows[3][3], "refused: start collides");
   EXPECT_EQ(tables[5].title, "Planner and trials");
   ASSERT_EQ(tables[5].rows.size(), 3u);
