@@ -40,9 +40,13 @@ Eigen::Matrix3d z_to(const Vec3& direction) {
   return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), direction / length).toRotationMatrix();
 }
 
-Piece capsule_piece(const Capsule& c, const std::string& what) {
+void check_capsule(const Capsule& c, const std::string& what) {
   if (!finite(c.a) || !finite(c.b) || !std::isfinite(c.radius) || c.radius <= 0)
     throw InputError(what + ": expected finite end points and a positive radius");
+}
+
+Piece capsule_piece(const Capsule& c, const std::string& what) {
+  check_capsule(c, what);
   const double length = (c.b - c.a).norm();
   Piece piece;
   piece.placement.linear() = z_to(c.b - c.a);
@@ -91,6 +95,57 @@ Ball bounding_ball(const std::vector<Ball>& parts) {
   return ball;
 }
 
+// The bounding-volume hierarchy of a triangle soup.
+Geometry triangle_hierarchy(const std::vector<fcl::Vector3d>& vertices,
+                            const std::vector<fcl::Triangle>& triangles) {
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  model->addSubModel(vertices, triangles);
+  model->endModel();
+  return model;
+}
+
+// Every wire capsule as an octagonal prism around it (circumscribed, and longer by the radius at
+// each end, so that it holds the capsule), all in one hierarchy: one query for the whole wire
+// instead of one per segment.
+Piece wire_piece(const std::vector<Capsule>& wires) {
+  constexpr int kSides = 8;
+  const double kPi = 3.14159265358979323846;
+  const double widen = 1 / std::cos(kPi / kSides);
+  std::vector<fcl::Vector3d> vertices;
+  std::vector<fcl::Triangle> triangles;
+  std::vector<Ball> bounds;
+  for (std::size_t i = 0; i < wires.size(); ++i) {
+    const Capsule& c = wires[i];
+    check_capsule(c, "wire piece " + std::to_string(i));
+    const Eigen::Matrix3d frame = z_to(c.b - c.a);
+    const Vec3 axis = frame.col(2);
+    const Vec3 ends[2] = {c.a - c.radius * axis, c.b + c.radius * axis};
+    const std::size_t first = vertices.size();
+    for (const Vec3& end : ends)
+      for (int k = 0; k < kSides; ++k) {
+        const double angle = 2 * kPi * k / kSides;
+        vertices.push_back(end +
+                           widen * c.radius *
+                               (std::cos(angle) * frame.col(0) + std::sin(angle) * frame.col(1)));
+      }
+    auto at = [&](int end, int k) { return static_cast<int>(first + end * kSides + k % kSides); };
+    for (int k = 0; k < kSides; ++k) {
+      triangles.emplace_back(at(0, k), at(0, k + 1), at(1, k + 1));
+      triangles.emplace_back(at(0, k), at(1, k + 1), at(1, k));
+    }
+    for (int k = 1; k + 1 < kSides; ++k) {
+      triangles.emplace_back(at(0, 0), at(0, k + 1), at(0, k));
+      triangles.emplace_back(at(1, 0), at(1, k), at(1, k + 1));
+    }
+    bounds.push_back({0.5 * (c.a + c.b), 0.5 * (c.b - c.a).norm() + 2 * c.radius});
+  }
+  Piece piece;
+  piece.geometry = triangle_hierarchy(vertices, triangles);
+  piece.bound = bounding_ball(bounds);
+  return piece;
+}
+
 std::string point_text(const Vec3& p) {
   char text[96];
   std::snprintf(text, sizeof text, "[%.4g, %.4g, %.4g] m", p.x(), p.y(), p.z());
@@ -136,12 +191,8 @@ CollisionWorld::CollisionWorld(const PlanBody& body, const PlanTools& tools)
         if (v < 0 || v >= n) throw InputError("the object has a face index out of range");
       triangles.emplace_back(f[0], f[1], f[2]);
     }
-    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    model->beginModel(static_cast<int>(triangles.size()), n);
-    model->addSubModel(vertices, triangles);
-    model->endModel();
     Piece piece;
-    piece.geometry = model;
+    piece.geometry = triangle_hierarchy(vertices, triangles);
     std::vector<Ball> points;
     for (const Vec3& v : body.surface.vertices) points.push_back({v, 0});
     piece.bound = bounding_ball(points);
@@ -158,9 +209,9 @@ CollisionWorld::CollisionWorld(const PlanBody& body, const PlanTools& tools)
     m.thinnest_tool = std::min(m.thinnest_tool, 2 * tools.boxes[i].half_extents.minCoeff());
   }
   m.box_count = tools.boxes.size();
-  for (std::size_t i = 0; i < tools.wires.size(); ++i) {
-    m.tools.push_back(capsule_piece(tools.wires[i], "wire " + std::to_string(i)));
-    m.thinnest_tool = std::min(m.thinnest_tool, 2 * tools.wires[i].radius);
+  if (!tools.wires.empty()) {
+    m.tools.push_back(wire_piece(tools.wires));
+    for (const Capsule& c : tools.wires) m.thinnest_tool = std::min(m.thinnest_tool, 2 * c.radius);
   }
   if (m.tools.empty()) throw InputError("no tools: give at least one box, gripper or loop");
   std::vector<Ball> parts;
@@ -194,9 +245,8 @@ std::string CollisionWorld::tool_name(int index) const {
   if (static_cast<std::size_t>(index) < m.box_count)
     return "box " + std::to_string(index) + " (centre " +
            point_text(m.source_tools.boxes[index].center) + ")";
-  const std::size_t wire = index - m.box_count;
-  return "wire piece " + std::to_string(wire) + " (from " +
-         point_text(m.source_tools.wires[wire].a) + ")";
+  return "the wire (" + std::to_string(m.source_tools.wires.size()) + " pieces from " +
+         point_text(m.source_tools.wires.front().a) + ")";
 }
 
 int CollisionWorld::colliding_tool(const Motion& motion) const {
@@ -239,9 +289,12 @@ std::optional<std::string> CollisionWorld::start_problem() const {
     return "the object overlaps " + tool_name(t) + " at the start";
   if (m.source.surface.faces.empty()) return std::nullopt;
   const SurfaceQueries queries(m.source.surface);
-  for (std::size_t t = 0; t < m.tools.size(); ++t)
-    if (queries.contains(m.tools[t].placement.translation()))
-      return tool_name(static_cast<int>(t)) + " lies inside the object at the start";
+  for (std::size_t b = 0; b < m.box_count; ++b)
+    if (queries.contains(m.source_tools.boxes[b].center))
+      return tool_name(static_cast<int>(b)) + " lies inside the object at the start";
+  for (const Capsule& c : m.source_tools.wires)
+    if (queries.contains(0.5 * (c.a + c.b)))
+      return "a piece of the wire from " + point_text(c.a) + " lies inside the object at the start";
   const Vec3 vertex = m.source.surface.vertices[m.source.surface.faces[0][0]];
   for (std::size_t b = 0; b < m.box_count; ++b) {
     const OrientedBox& box = m.source_tools.boxes[b];

@@ -37,7 +37,9 @@ struct PlanBody {
 };
 
 // The fixed tools: solid boxes (gripper links, caging boxes) and wires (capsules along the tool
-// curves of a loop).
+// curves of a loop). The wire's capsules are checked as one tool, each held in an octagonal
+// prism around it (circumscribed, longer by the radius at each end): slightly fatter than the
+// capsules, so that one query covers the whole wire.
 struct PlanTools {
   std::vector<OrientedBox> boxes;
   std::vector<Capsule> wires;
@@ -61,10 +63,11 @@ class CollisionWorld {
   // The smallest full extent of a box or diameter of a wire.
   double thinnest_tool() const;
   std::size_t tool_count() const;
-  // "box 3 (centre [x, y, z] m)" or "wire 2 (...)": a tool named for messages; index as below.
+  // "box 3 (centre [x, y, z] m)" or "the wire (96 pieces from ...)": a tool named for messages;
+  // index as below.
   std::string tool_name(int index) const;
 
-  // The index of a tool (boxes first, then wires) that the body moved by `motion` overlaps, or
+  // The index of a tool (boxes first, then the wire) that the body moved by `motion` overlaps, or
   // -1. Touching counts as overlap. A surface body detects the crossing of surfaces only: a tool
   // wholly inside it, or it wholly inside a tool, is found by start_problem, and no motion step
   // of the planner is long enough to reach such a placement from a free one.
