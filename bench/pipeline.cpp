@@ -13,11 +13,13 @@
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
 #include "cagebench/plan/escape_planner.hpp"
+#include "cagebench/plan/wires.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/sim/escape.hpp"
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <set>
 
@@ -295,7 +297,11 @@ void escape_stage(PipelineState& state, int, json& result) {
 
 // Planner runs on the grippers at `poses`, summarised; a start in collision is recorded, not
 // raised (a refused attempt may penetrate the object within the synthesis' tolerance).
-PlannerRunsResult planner_runs(const PipelineState& state, const std::vector<GripperPose>& poses,
+// Planner runs on the object among the tools `make_tools` gives, summarised; a start in collision
+// (or a loop that cannot be made a wire) is recorded, not raised: a refused attempt may penetrate
+// the object within the synthesis' tolerance.
+PlannerRunsResult planner_runs(const PipelineState& state,
+                               const std::function<PlanTools()>& make_tools,
                                const PlanOptions& options, const std::string& configuration,
                                const std::string& verdict, json& details) {
   PlannerRunsResult r;
@@ -305,10 +311,8 @@ PlannerRunsResult planner_runs(const PipelineState& state, const std::vector<Gri
   r.max_states = options.max_states;
   PlanBody body;
   body.surface = state.mesh;
-  PlanTools tools;
-  tools.boxes = gripper_obstacles(*state.gripper, poses);
   try {
-    const PlanReport report = plan_escapes(body, tools, options);
+    const PlanReport report = plan_escapes(body, make_tools(), options);
     r.runs = options.runs;
     r.escapes = report.escapes;
     r.failed = report.failed;
@@ -321,30 +325,26 @@ PlannerRunsResult planner_runs(const PipelineState& state, const std::vector<Gri
   return r;
 }
 
-void planner_stage(PipelineState& state, int, json& result) {
-  const SuitePlannerOptions& o = suite_of(state).planner;
-  if (!runs_on_synthesis(state, o.scenes, "planner")) return;
+// The synthesis' configuration, its opened control and a sample of the refused attempts.
+void plan_synthesis(const PipelineState& state, const SuitePlannerOptions& o,
+                    const PlanOptions& options, const PlanOptions& quick, PlannerStageResult& p,
+                    json& details) {
   const SceneSynthesis& s = *state.synthesis;
   const EscapeConfiguration c = escape_configuration(s);
-  PlannerStageResult p;
-  p.planner = o.planner;
-  json details = json::array();
-  if (c.poses.empty()) {
-    result["planner"] = to_json(p);
-    return;
-  }
-  PlanOptions options;
-  options.planner = planner_kind_from_string(o.planner);
-  options.runs = o.runs;
-  options.time_limit = o.time;
-  options.max_states = o.states;
-  options.seed = state.scene.seed;
-  p.configurations.push_back(planner_runs(state, c.poses, options,
+  if (c.poses.empty()) return;
+  const auto grippers = [&](const std::vector<GripperPose>& poses) {
+    return [&state, poses] {
+      PlanTools tools;
+      tools.boxes = gripper_obstacles(*state.gripper, poses);
+      return tools;
+    };
+  };
+  p.configurations.push_back(planner_runs(state, grippers(c.poses), options,
                                           c.certified ? "certified cage" : "last verified attempt",
                                           to_string(c.certificate->verdict), details));
   if (o.control)
-    p.configurations.push_back(planner_runs(state, released(*state.gripper, c.poses), options,
-                                            "opened control", "opened", details));
+    p.configurations.push_back(planner_runs(state, grippers(released(*state.gripper, c.poses)),
+                                            options, "opened control", "opened", details));
   // The refused attempts, evenly spaced among them (the tested one left out).
   std::vector<std::size_t> refused;
   const auto& attempts = s.synthesis.result.attempts;
@@ -353,16 +353,60 @@ void planner_stage(PipelineState& state, int, json& result) {
         static_cast<int>(i) != c.attempt)
       refused.push_back(i);
   const std::size_t sample = std::min<std::size_t>(refused.size(), o.undecided);
+  for (std::size_t k = 0; k < sample; ++k) {
+    const std::size_t i = refused[k * refused.size() / sample];
+    p.configurations.push_back(planner_runs(state, grippers(attempts[i].poses), quick,
+                                            "attempt " + std::to_string(i),
+                                            to_string(Verdict::kUndecided), details));
+  }
+}
+
+// The loops stage's surface loops as wires: a verified loop with the full budget, its opened
+// control (half of it left out) and the best candidate of a feature without one (undecided) with
+// the undecided budget.
+void plan_loops(const PipelineState& state, const SuitePlannerOptions& o,
+                const PlanOptions& options, const PlanOptions& quick, PlannerStageResult& p,
+                json& details) {
+  for (std::size_t i = 0; i < state.loops.size(); ++i) {
+    const FeatureLoop& l = state.loops[i];
+    if (l.loop.tools.empty()) continue;
+    const FeatureIndex& f = state.feature_of_loop[i];
+    const std::string name = "loop around " + to_string(f.kind) + " " + std::to_string(f.index);
+    const auto wire = [&state](const Loop& loop) {
+      return [&state, loop] {
+        PlanTools tools;
+        tools.wires = wire_tools(loop, state.mesh).wires;
+        return tools;
+      };
+    };
+    const bool caged = l.found && l.certificate.verdict == Verdict::kCaged;
+    p.configurations.push_back(planner_runs(state, wire(l.loop), caged ? options : quick, name,
+                                            to_string(l.certificate.verdict), details));
+    if (caged && o.control)
+      p.configurations.push_back(planner_runs(state, wire(opened_loop(l.loop)), quick,
+                                              "opened " + name, "opened", details));
+  }
+}
+
+void planner_stage(PipelineState& state, int, json& result) {
+  const SuitePlannerOptions& o = suite_of(state).planner;
+  if (!o.loops && !runs_on_synthesis(state, o.scenes, "planner")) return;
+  if (!stage_runs_on(o.scenes, state.scene.name)) return;
+  PlanOptions options;
+  options.planner = planner_kind_from_string(o.planner);
+  options.runs = o.runs;
+  options.time_limit = o.time;
+  options.max_states = o.states;
+  options.seed = state.scene.seed;
   PlanOptions quick = options;
   quick.runs = o.undecided_runs;
   quick.time_limit = o.undecided_time;
   quick.max_states = o.undecided_states;
-  for (std::size_t k = 0; k < sample; ++k) {
-    const std::size_t i = refused[k * refused.size() / sample];
-    p.configurations.push_back(planner_runs(state, attempts[i].poses, quick,
-                                            "attempt " + std::to_string(i),
-                                            to_string(Verdict::kUndecided), details));
-  }
+  PlannerStageResult p;
+  p.planner = o.planner;
+  json details = json::array();
+  if (state.synthesis) plan_synthesis(state, o, options, quick, p, details);
+  if (o.loops) plan_loops(state, o, options, quick, p, details);
   result["planner"] = merge_details(to_json(p), {{"configurations", details}});
 }
 

@@ -454,7 +454,7 @@ Suite load_suite(const std::string& path) {
   if (f.has("planner")) {
     const Field p = f.member("planner");
     p.require_object({"planner", "runs", "time", "states", "control", "undecided", "undecided_runs",
-                      "undecided_time", "undecided_states", "scenes"});
+                      "undecided_time", "undecided_states", "loops", "scenes"});
     auto states = [](const Field& field) {
       return static_cast<std::uint64_t>(field.integer_in(0, std::int64_t(1) << 50));
     };
@@ -471,6 +471,7 @@ Suite load_suite(const std::string& path) {
     if (p.has("undecided_runs")) o.undecided_runs = count(p.member("undecided_runs"));
     if (p.has("undecided_time")) o.undecided_time = p.member("undecided_time").positive();
     if (p.has("undecided_states")) o.undecided_states = states(p.member("undecided_states"));
+    if (p.has("loops")) o.loops = p.member("loops").boolean();
     if (p.has("scenes")) o.scenes = scene_names(p.member("scenes"));
   }
   return suite;

@@ -199,12 +199,11 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
     const std::string& model = s.scene;
     if (s.planner)
       for (const PlannerRunsResult& c : s.planner->configurations) {
-        planning.rows.push_back({model, c.configuration, c.verdict,
-                                 c.refused.empty() ? value_cell(c.runs) : "refused: start collides",
-                                 value_cell(c.escapes), value_cell(c.failed),
-                                 c.escapes ? value_cell(c.median_escape_s) : kNoValue,
-                                 value_cell(c.time_limit),
-                                 c.max_states ? value_cell(c.max_states) : kNoValue});
+        planning.rows.push_back(
+            {model, c.configuration, c.verdict, c.refused.empty() ? value_cell(c.runs) : "refused",
+             value_cell(c.escapes), value_cell(c.failed),
+             c.escapes ? value_cell(c.median_escape_s) : kNoValue, value_cell(c.time_limit),
+             c.max_states ? value_cell(c.max_states) : kNoValue});
         if (!c.refused.empty()) continue;
         const std::string group = c.verdict == "opened"  ? "opened controls"
                                   : c.verdict == "caged" ? "certified cages"
@@ -214,8 +213,9 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
         a.escaping += c.escapes > 0;
         a.runs += c.runs;
         a.escapes += c.escapes;
+        // The escape stage's trials ran on the synthesis' configuration and its control.
         const bool tested =
-            c.configuration != "opened control" && !c.configuration.starts_with("attempt ");
+            c.configuration == "certified cage" || c.configuration == "last verified attempt";
         const std::optional<EscapeTrialsResult>* trials = !s.escape ? nullptr
                                                           : tested  ? &s.escape->rigid
                                                           : c.configuration == "opened control"

@@ -105,9 +105,9 @@ Geometry triangle_hierarchy(const std::vector<fcl::Vector3d>& vertices,
   return model;
 }
 
-// Every wire capsule as an octagonal prism around it (circumscribed, and longer by the radius at
-// each end, so that it holds the capsule), all in one hierarchy: one query for the whole wire
-// instead of one per segment.
+// Every wire capsule as an octagonal prism around its segment's cylinder (circumscribed), all in
+// one hierarchy: one query for the whole wire instead of one per segment. The capsules' round
+// ends are left to the neighbouring prisms (at the wire's two open ends they are left out).
 Piece wire_piece(const std::vector<Capsule>& wires) {
   constexpr int kSides = 8;
   const double kPi = 3.14159265358979323846;
@@ -119,8 +119,7 @@ Piece wire_piece(const std::vector<Capsule>& wires) {
     const Capsule& c = wires[i];
     check_capsule(c, "wire piece " + std::to_string(i));
     const Eigen::Matrix3d frame = z_to(c.b - c.a);
-    const Vec3 axis = frame.col(2);
-    const Vec3 ends[2] = {c.a - c.radius * axis, c.b + c.radius * axis};
+    const Vec3 ends[2] = {c.a, c.b};
     const std::size_t first = vertices.size();
     for (const Vec3& end : ends)
       for (int k = 0; k < kSides; ++k) {
@@ -138,7 +137,7 @@ Piece wire_piece(const std::vector<Capsule>& wires) {
       triangles.emplace_back(at(0, 0), at(0, k + 1), at(0, k));
       triangles.emplace_back(at(1, 0), at(1, k), at(1, k + 1));
     }
-    bounds.push_back({0.5 * (c.a + c.b), 0.5 * (c.b - c.a).norm() + 2 * c.radius});
+    bounds.push_back({0.5 * (c.a + c.b), 0.5 * (c.b - c.a).norm() + widen * c.radius});
   }
   Piece piece;
   piece.geometry = triangle_hierarchy(vertices, triangles);

@@ -37,9 +37,9 @@ struct PlanBody {
 };
 
 // The fixed tools: solid boxes (gripper links, caging boxes) and wires (capsules along the tool
-// curves of a loop). The wire's capsules are checked as one tool, each held in an octagonal
-// prism around it (circumscribed, longer by the radius at each end): slightly fatter than the
-// capsules, so that one query covers the whole wire.
+// curves of a loop). The wire is checked as one tool: each segment an octagonal prism around its
+// cylinder (circumscribed, up to 8% wider than the capsule; the round ends left to the
+// neighbouring segments), so that one query covers the whole wire.
 struct PlanTools {
   std::vector<OrientedBox> boxes;
   std::vector<Capsule> wires;

@@ -9,6 +9,10 @@
 namespace cagebench {
 namespace {
 
+// How far (in wire radii) every segment of the wire starts from the surface: more than the
+// octagonal prism the collision world checks (1 / cos(pi / 8) = 1.08 radii).
+constexpr double kClearRadii = 1.25;
+
 Vec3 face_normal(const SurfaceMesh& mesh, int face) {
   const auto& f = mesh.faces[face];
   const Vec3 n =
@@ -29,13 +33,15 @@ WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius)
   const double size = (high - low).norm();
   WireTools result;
   result.radius = radius > 0 ? radius : size / 200;
-  const double clear = 2 * result.radius;
   const double on_surface = 1e-9 * size;
+  const double near = kClearRadii * result.radius;
   const SurfaceQueries surface(object);
 
-  // Moves p out to `clear` from the surface when it is nearer; refuses a point inside.
-  auto placed = [&](const Vec3& p) {
-    const SurfaceQueries::Nearest nearest = surface.nearest(p);
+  // p moved out to `clear` from the surface when it is nearer (away from its nearest surface
+  // point, again from the new one, which at a sharp vertex is another face); refuses a point
+  // inside.
+  auto placed = [&](Vec3 p, double clear) {
+    SurfaceQueries::Nearest nearest = surface.nearest(p);
     if (nearest.distance > on_surface && surface.contains(p)) {
       char text[160];
       std::snprintf(text, sizeof text,
@@ -44,42 +50,73 @@ WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius)
                     p.x(), p.y(), p.z());
       throw InputError(text);
     }
-    if (nearest.distance >= clear) return p;
-    const Vec3 out = nearest.distance > on_surface ? Vec3((p - nearest.point).normalized())
-                                                   : face_normal(object, nearest.triangle);
-    const Vec3 moved = nearest.point + clear * out;
-    result.largest_offset = std::max(result.largest_offset, (moved - p).norm());
-    return moved;
+    for (int step = 0; step < 16 && nearest.distance < 0.999 * clear; ++step) {
+      const Vec3 out = nearest.distance > on_surface ? Vec3((p - nearest.point).normalized())
+                                                     : face_normal(object, nearest.triangle);
+      p = nearest.point + clear * out;
+      nearest = surface.nearest(p);
+    }
+    return p;
   };
 
   for (const Polyline& tool : loop.tools) {
     if (tool.size() < 2) continue;
-    Polyline points;
-    for (const Vec3& p : tool) points.push_back(placed(p));
-    // Subdivide the segments that still come nearer than the radius (a concave stretch).
-    for (int round = 0; round < 6; ++round) {
-      Polyline refined = {points.front()};
-      bool changed = false;
+    // Each loop point is moved out to its own clearance, twice the radius at first. Where a
+    // segment still comes too near (a concave stretch), its ends go out farther and it is split.
+    Polyline points = tool;
+    std::vector<double> clear(points.size(), 2 * result.radius);
+    Polyline wire;
+    for (int round = 0;; ++round) {
+      wire.clear();
+      for (std::size_t i = 0; i < points.size(); ++i) wire.push_back(placed(points[i], clear[i]));
+      Polyline split = {points.front()};
+      std::vector<double> split_clear = {clear.front()};
+      bool near_surface = false;
       for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-        if (surface.segment_distance(points[i], points[i + 1]) <= result.radius) {
-          refined.push_back(placed(0.5 * (points[i] + points[i + 1])));
-          changed = true;
+        if (surface.segment_distance(wire[i], wire[i + 1]) <= near) {
+          near_surface = true;
+          split_clear.back() = std::min(1.5 * split_clear.back(), 8 * result.radius);
+          split.push_back(0.5 * (points[i] + points[i + 1]));
+          split_clear.push_back(std::min(1.5 * clear[i + 1], 8 * result.radius));
+          split.push_back(points[i + 1]);
+          split_clear.push_back(std::min(1.5 * clear[i + 1], 8 * result.radius));
+        } else {
+          split.push_back(points[i + 1]);
+          split_clear.push_back(clear[i + 1]);
         }
-        refined.push_back(points[i + 1]);
       }
-      points = refined;
-      if (!changed) break;
-    }
-    for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-      if (surface.segment_distance(points[i], points[i + 1]) <= result.radius)
+      if (!near_surface) break;
+      if (round == 8)
         throw InputError(
             "the loop's wire cannot be placed clear of the object's surface; give a smaller "
             "--wire-radius");
-      result.wires.push_back({points[i], points[i + 1], result.radius});
+      points = split;
+      clear = split_clear;
     }
+    for (std::size_t i = 0; i < points.size(); ++i)
+      result.largest_offset = std::max(result.largest_offset, (wire[i] - points[i]).norm());
+    for (std::size_t i = 0; i + 1 < wire.size(); ++i)
+      result.wires.push_back({wire[i], wire[i + 1], result.radius});
   }
   if (result.wires.empty()) throw InputError("the loop has no tool segment to make a wire of");
   return result;
+}
+
+Loop opened_loop(const Loop& loop, double fraction) {
+  Loop opened;
+  for (const Polyline& tool : loop.tools) {
+    double length = 0;
+    for (std::size_t i = 0; i + 1 < tool.size(); ++i) length += (tool[i + 1] - tool[i]).norm();
+    Polyline kept;
+    double along = 0;
+    for (std::size_t i = 0; i < tool.size(); ++i) {
+      if (i > 0) along += (tool[i] - tool[i - 1]).norm();
+      if (kept.size() >= 2 && along > (1 - fraction) * length) break;
+      kept.push_back(tool[i]);
+    }
+    opened.tools.push_back(kept);
+  }
+  return opened;
 }
 
 }  // namespace cagebench

@@ -17,9 +17,15 @@ struct WireTools {
 
 // The tool curves of `loop` as wires of `radius` (0: the object's bounding-box diagonal / 200). A
 // loop on the surface (Algorithm 3's loops lie on it) or nearer to it than twice the radius is
-// moved out along the surface normal to twice the radius, segments subdivided where needed, so that
-// the wire starts clear of `object`. Throws InputError when a loop point lies inside the object
-// (the loop passes through it), for a loop without tool segments, or when no clear wire results.
+// moved out along the surface normal to twice the radius; where a segment still comes within 1.25
+// radii (a concave stretch), its ends go out farther (up to 8 radii) and it is split, so that
+// every segment starts more than 1.25 radii from `object`. Throws InputError when a loop point lies
+// inside the object (the loop passes through it), for a loop without tool segments, or when no
+// clear wire results.
 WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius = 0);
+
+// The loop with the last `fraction` of each tool curve's length left out: an opened loop, the
+// control of a loop's planning. A curve keeps at least its first two points.
+Loop opened_loop(const Loop& loop, double fraction = 0.5);
 
 }  // namespace cagebench

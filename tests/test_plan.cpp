@@ -3,6 +3,7 @@
 // seed, and refusals of bad input (library and command line).
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/certificate/surface_loops.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/plan/escape_planner.hpp"
 #include "cagebench/plan/wires.hpp"
@@ -213,6 +214,17 @@ TEST(WireTools, ALoopOnTheSurfaceIsMovedOutToStartClear) {
   EXPECT_GT(world.clearance(Motion::Identity()), 0.0005);
   // A loop through the solid is refused.
   EXPECT_THROW(wire_tools(ring_around_bar(kBarRadius / 2, 0), dumbbell(), 0.001), InputError);
+}
+
+TEST(WireTools, AnOpenedLoopLeavesOutHalfAndLetsTheBarOut) {
+  const Loop closed = ring_around_bar(0.02, 0);
+  const Loop opened = opened_loop(closed);
+  ASSERT_EQ(opened.tools.size(), 1u);
+  EXPECT_NEAR(
+      closed_length(opened.tools[0]) - (opened.tools[0].back() - opened.tools[0].front()).norm(),
+      0.5 * 2 * kPi * 0.02, 2 * kPi * 0.02 / 96 + 1e-4);
+  // The half left out is a gap of 40 mm, wider than the 16 mm bar.
+  EXPECT_EQ(plan_escapes(surface_body(), wires_of(opened), quick(2, 10)).escapes, 2);
 }
 
 using testing::run_cagebench;

@@ -615,7 +615,7 @@ TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
   ASSERT_EQ(tables[4].rows.size(), 4u);
   EXPECT_EQ(tables[4].rows[1], (std::vector<std::string>{"toy", "opened control", "opened", "20",
                                                          "19", "0", "0.25", "10", "1000000"}));
-  EXPECT_EQ(tables[4].rows[3][3], "refused: start collides");
+  EXPECT_EQ(tables[4].rows[3][3], "refused");
   EXPECT_EQ(tables[5].title, "Planner and trials");
   ASSERT_EQ(tables[5].rows.size(), 3u);
   // The certified cage against the escape stage's rigid trials (0/8), the control against the
