@@ -9,6 +9,8 @@
 #include "cagebench/mesh/io.hpp"
 #include "cli_runner.hpp"
 
+#include "revolved_mesh.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -30,29 +32,12 @@ SurfaceMesh append(SurfaceMesh a, const SurfaceMesh& b) {
   return a;
 }
 
-// A closed outward UV sphere.
+// A closed outward UV sphere: `rings` rings evenly spaced in the polar angle.
 SurfaceMesh sphere(const Vec3& centre, double radius, int rings = 24, int segments = 48) {
-  SurfaceMesh m;
-  m.vertices.push_back(centre + Vec3(0, 0, -radius));
-  for (int i = 1; i < rings; ++i) {
-    const double polar = kPi * i / rings;
-    for (int j = 0; j < segments; ++j) {
-      const double a = 2 * kPi * j / segments;
-      m.vertices.push_back(centre + radius * Vec3(std::sin(polar) * std::cos(a),
-                                                  std::sin(polar) * std::sin(a), -std::cos(polar)));
-    }
-  }
-  m.vertices.push_back(centre + Vec3(0, 0, radius));
-  const int top = static_cast<int>(m.vertices.size()) - 1;
-  auto ring = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
-  for (int j = 0; j < segments; ++j) m.faces.push_back({0, ring(1, j + 1), ring(1, j)});
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      m.faces.push_back({ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)});
-      m.faces.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
-    }
-  for (int j = 0; j < segments; ++j)
-    m.faces.push_back({top, ring(rings - 1, j), ring(rings - 1, j + 1)});
+  SurfaceMesh m = test_meshes::revolve(
+      [radius](double z) { return std::sqrt(std::max(0.0, radius * radius - z * z)); }, -radius,
+      radius, rings, segments);
+  for (Vec3& v : m.vertices) v += centre;
   return m;
 }
 
