@@ -361,16 +361,23 @@ void plan_synthesis(const PipelineState& state, const SuitePlannerOptions& o,
   }
 }
 
-// The loops stage's surface loops as wires: a verified loop with the full budget, its opened
-// control (half of it left out) and the best candidate of a feature without one (undecided) with
-// the undecided budget.
+// The loops stage's surface loops as wires, one per feature kind: the loop the tables show (the
+// first verified one of necks, of double forks; else the first candidate). A verified loop runs
+// with the full budget, with its opened control (half of it left out); a candidate (undecided)
+// with the undecided budget.
 void plan_loops(const PipelineState& state, const SuitePlannerOptions& o,
                 const PlanOptions& options, const PlanOptions& quick, PlannerStageResult& p,
                 json& details) {
-  for (std::size_t i = 0; i < state.loops.size(); ++i) {
-    const FeatureLoop& l = state.loops[i];
-    if (l.loop.tools.empty()) continue;
-    const FeatureIndex& f = state.feature_of_loop[i];
+  for (const FeatureKind kind : {FeatureKind::kNeck, FeatureKind::kDoubleFork}) {
+    std::optional<std::size_t> shown;
+    for (std::size_t i = 0; i < state.loops.size(); ++i) {
+      if (state.feature_of_loop[i].kind != kind || state.loops[i].loop.tools.empty()) continue;
+      if (!shown || (state.loops[i].found && !state.loops[*shown].found)) shown = i;
+      if (state.loops[*shown].found) break;
+    }
+    if (!shown) continue;
+    const FeatureLoop& l = state.loops[*shown];
+    const FeatureIndex& f = state.feature_of_loop[*shown];
     const std::string name = "loop around " + to_string(f.kind) + " " + std::to_string(f.index);
     const auto wire = [&state](const Loop& loop) {
       return [&state, loop] {

@@ -116,8 +116,9 @@ struct SuitePlannerOptions {
   int undecided_runs = 4;
   double undecided_time = 2;
   std::uint64_t undecided_states = 0;
-  // Also plan against the loops stage's surface loops (as wires; verified ones with the runs above,
-  // their opened controls (half left out) and best candidates with the undecided runs).
+  // Also plan against the loops stage's surface loops as wires: per feature kind the loop the
+  // tables show, with the runs above when verified (its opened control, half left out, and an
+  // unverified candidate with the undecided runs).
   bool loops = false;
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
 };
