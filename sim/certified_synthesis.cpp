@@ -228,7 +228,7 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
     return std::tie(std::get<0>(x), std::get<1>(x)) < std::tie(std::get<0>(y), std::get<1>(y));
   });
   std::mt19937_64 rng(options.seed);
-  for (std::size_t site = 0; site < keyed.size(); ++site) {
+  for (std::size_t site = 0; site < keyed.size() && !s.result.stopped; ++site) {
     const std::size_t i = std::get<2>(keyed[site]);
     s.site_feature.push_back(edge_feature[i]);
     if (cage_around_edge(world, edges[i].first, edges[i].second, site, verifiers[edge_feature[i]],
@@ -267,7 +267,11 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
   CertifiedSynthesis all;
   if (features.empty()) return all;
   const SurfaceGraph graph(object_mesh);
-  for (std::size_t k = 0; k < features.size(); ++k) {
+  for (std::size_t k = 0; k < features.size() && !all.result.stopped; ++k) {
+    if (options.stop && options.stop()) {
+      all.result.stopped = true;
+      break;
+    }
     const CagingFeature& f = features[k];
     // The surface loop grows around the middle of the feature's narrowest cageable edge, where
     // the gripper is likeliest to close tightly (as in the region-based order).
@@ -302,6 +306,7 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
     all.certificates.insert(all.certificates.end(), one.certificates.begin(),
                             one.certificates.end());
     all.site_feature.insert(all.site_feature.end(), one.site_feature.size(), k);
+    all.result.stopped = one.result.stopped;
     if (one.result.caged) {
       all.result.caged = true;
       all.result.poses = one.result.poses;

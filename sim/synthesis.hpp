@@ -32,6 +32,9 @@ struct SynthesisOptions {
   double max_penetration = 1e-3;  // a final configuration penetrating deeper is refused
   double min_hand_angle = 0.75 * 3.14159265358979323846;  // two hands: angle between V1s
   bool paper_gap = false;  // certify gaps by the paper's epsilon' < epsilon (CertificateOptions)
+  // Asked before each attempt; true ends the search there (a time budget, an interruption). None:
+  // the search runs until a cage is found or every site is tried.
+  std::function<bool()> stop;
 };
 
 // Why an attempt ended.
@@ -60,6 +63,7 @@ struct SynthesisResult {
   std::vector<GripperPose> poses;  // the caging configuration, one pose per hand
   Loop loop;                       // its caging loop
   std::vector<Attempt> attempts;   // every attempt, in order
+  bool stopped = false;            // options.stop ended the search before a cage was found
 };
 
 // The edges G_c of Algorithm 5 as point pairs: the edges of p for a neck (p_prime empty);

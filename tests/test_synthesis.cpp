@@ -150,6 +150,37 @@ TEST(Synthesis, RefusedLoopsUseAllTriesPerEdge) {
   }
 }
 
+// A stop condition that turns true after its 5th question ends the search there: the attempts
+// made before it are kept, and the result says it was stopped; without one, all 12 are made.
+TEST(Synthesis, StopConditionEndsTheSearchBetweenAttempts) {
+  cagebench::GripperWorld world(spool(0.015, 0.08), pr2());
+  cagebench::SynthesisOptions options;
+  options.tries_per_edge = 6;
+  int asked = 0;
+  options.stop = [&asked] { return ++asked > 5; };
+  const auto refuse = [](const cagebench::Loop&) { return false; };
+  const cagebench::SynthesisResult r =
+      cagebench::region_based_synthesis(world, kNeckPath, {}, refuse, options);
+  EXPECT_FALSE(r.caged);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(r.attempts.size(), 5u);
+  EXPECT_EQ(asked, 6);  // asked once more after the search was stopped: never again
+  asked = 0;
+  cagebench::Polyline ring;
+  for (int k = 0; k < 12; ++k)
+    ring.emplace_back(0.015 * std::cos(2 * M_PI * k / 12), 0.015 * std::sin(2 * M_PI * k / 12),
+                      0.01);
+  const cagebench::SynthesisResult l =
+      cagebench::loop_based_synthesis(world, ring, refuse, options);
+  EXPECT_TRUE(l.stopped);
+  EXPECT_EQ(l.attempts.size(), 5u);
+  options.stop = nullptr;
+  const cagebench::SynthesisResult all =
+      cagebench::region_based_synthesis(world, kNeckPath, {}, refuse, options);
+  EXPECT_FALSE(all.stopped);
+  EXPECT_EQ(all.attempts.size(), 12u);
+}
+
 TEST(Synthesis, TwoHandsApproachInOpposition) {
   const double neck = 0.06;
   cagebench::GripperWorld world(spool(neck, 0.15), pr2());
