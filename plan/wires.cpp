@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 namespace cagebench {
 namespace {
@@ -13,6 +14,11 @@ namespace {
 // octagonal prism the collision world checks (1 / cos(pi / 8) = 1.08 radii).
 constexpr double kClearRadii = 1.25;
 
+// With the default radius, a wire that cannot be placed clear is tried this many times more, each
+// half as thick (a thin part of the object can leave too little room): a thinner wire is a smaller
+// obstacle around the same loop, so an escape is no harder to find.
+constexpr int kThinnerWires = 3;
+
 Vec3 face_normal(const SurfaceMesh& mesh, int face) {
   const auto& f = mesh.faces[face];
   const Vec3 n =
@@ -20,22 +26,14 @@ Vec3 face_normal(const SurfaceMesh& mesh, int face) {
   return n.norm() > 0 ? Vec3(n.normalized()) : Vec3::UnitZ();
 }
 
-}  // namespace
-
-WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius) {
-  if (object.vertices.empty() || object.faces.empty())
-    throw InputError("the loop's wire needs the object's surface");
-  Vec3 low = object.vertices.front(), high = low;
-  for (const Vec3& v : object.vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
-  const double size = (high - low).norm();
+// The loop's wire of `radius`, placed as wire_tools says; none when some segment cannot be
+// placed clear of the surface. `size` is the object's bounding-box diagonal.
+std::optional<WireTools> placed_wire(const Loop& loop, const SurfaceMesh& object,
+                                     const SurfaceQueries& surface, double size, double radius) {
   WireTools result;
-  result.radius = radius > 0 ? radius : size / 200;
+  result.radius = radius;
   const double on_surface = 1e-9 * size;
   const double near = kClearRadii * result.radius;
-  const SurfaceQueries surface(object);
 
   // p moved out to `clear` from the surface when it is nearer (away from its nearest surface
   // point, again from the new one, which at a sharp vertex is another face); refuses a point
@@ -86,20 +84,54 @@ WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius)
         }
       }
       if (!near_surface) break;
-      if (round == 8)
-        throw InputError(
-            "the loop's wire cannot be placed clear of the object's surface; give a smaller "
-            "--wire-radius");
+      if (round == 8) return std::nullopt;
       points = split;
       clear = split_clear;
     }
+    // A point moved out of a narrow gap may have landed inside another part of the object (its
+    // segments are then clear of the surface but inside): no wire at this radius.
+    for (const Vec3& p : wire)
+      if (surface.contains(p)) return std::nullopt;
     for (std::size_t i = 0; i < points.size(); ++i)
       result.largest_offset = std::max(result.largest_offset, (wire[i] - points[i]).norm());
     for (std::size_t i = 0; i + 1 < wire.size(); ++i)
       result.wires.push_back({wire[i], wire[i + 1], result.radius});
   }
-  if (result.wires.empty()) throw InputError("the loop has no tool segment to make a wire of");
   return result;
+}
+
+}  // namespace
+
+WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius) {
+  if (object.vertices.empty() || object.faces.empty())
+    throw InputError("the loop's wire needs the object's surface");
+  Vec3 low = object.vertices.front(), high = low;
+  for (const Vec3& v : object.vertices) {
+    low = low.cwiseMin(v);
+    high = high.cwiseMax(v);
+  }
+  const double size = (high - low).norm();
+  const SurfaceQueries surface(object);
+  const double first = radius > 0 ? radius : size / 200;
+  const int tries = radius > 0 ? 1 : 1 + kThinnerWires;
+  double r = first;
+  for (int k = 0; k < tries; ++k, r /= 2)
+    if (std::optional<WireTools> wire = placed_wire(loop, object, surface, size, r)) {
+      if (wire->wires.empty()) throw InputError("the loop has no tool segment to make a wire of");
+      return *wire;
+    }
+  char text[200];
+  if (tries > 1)
+    std::snprintf(text, sizeof text,
+                  "the loop's wire cannot be placed clear of the object's surface (radius %.3g mm "
+                  "down to %.3g mm); give a smaller --wire-radius",
+                  first * 1000, r * 2 * 1000);
+  else
+    std::snprintf(text, sizeof text,
+                  "the loop's wire cannot be placed clear of the object's surface (radius %.3g "
+                  "mm); give a smaller --wire-radius",
+                  first * 1000);
+  throw InputError(text);
 }
 
 Loop opened_loop(const Loop& loop, double fraction) {

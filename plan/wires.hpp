@@ -19,9 +19,10 @@ struct WireTools {
 // loop on the surface (Algorithm 3's loops lie on it) or nearer to it than twice the radius is
 // moved out along the surface normal to twice the radius; where a segment still comes within 1.25
 // radii (a concave stretch), its ends go out farther (up to 8 radii) and it is split, so that
-// every segment starts more than 1.25 radii from `object`. Throws InputError when a loop point lies
-// inside the object (the loop passes through it), for a loop without tool segments, or when no
-// clear wire results.
+// every segment starts more than 1.25 radii from `object`. With the default radius, a wire that
+// cannot be placed so is tried again at 1/2, 1/4 and 1/8 of it (`radius` of the result says which).
+// Throws InputError when a loop point lies inside the object (the loop passes through it), for a
+// loop without tool segments, or when no clear wire results.
 WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius = 0);
 
 // The loop with the last `fraction` of each tool curve's length left out: an opened loop, the

@@ -4,6 +4,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/certificate/surface_loops.hpp"
+#include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/plan/escape_planner.hpp"
 #include "cagebench/plan/wires.hpp"
@@ -214,6 +215,51 @@ TEST(WireTools, ALoopOnTheSurfaceIsMovedOutToStartClear) {
   EXPECT_GT(world.clearance(Motion::Identity()), 0.0005);
   // A loop through the solid is refused.
   EXPECT_THROW(wire_tools(ring_around_bar(kBarRadius / 2, 0), dumbbell(), 0.001), InputError);
+}
+
+// Two 10 cm cubes 2.5 mm apart, as one object.
+SurfaceMesh two_cubes(double gap) {
+  SurfaceMesh mesh;
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const double x0 : {0.0, 0.1 + gap}) {
+    const int first = static_cast<int>(mesh.vertices.size());
+    for (int k = 0; k < 8; ++k)
+      mesh.vertices.emplace_back(x0 + 0.1 * (k & 1), 0.1 * ((k >> 1) & 1), 0.1 * ((k >> 2) & 1));
+    for (const auto& f : faces) mesh.faces.push_back({first + f[0], first + f[1], first + f[2]});
+  }
+  return mesh;
+}
+
+// A loop around the first cube runs through the gap, too narrow for the default wire (the
+// diagonal / 200 = 1.2 mm, placed 2.4 mm out): the wire is made thinner until it fits, and
+// every point of it lies outside both cubes; a radius asked for is not thinned.
+TEST(WireTools, AWireThatDoesNotFitAGapIsMadeThinner) {
+  const double gap = 0.0025;
+  const SurfaceMesh cubes = two_cubes(gap);
+  Polyline square;
+  const Vec3 corners[5] = {
+      {0, 0, 0.05}, {0.1, 0, 0.05}, {0.1, 0.1, 0.05}, {0, 0.1, 0.05}, {0, 0, 0.05}};
+  for (int side = 0; side < 4; ++side)
+    for (int k = 0; k < 20; ++k)
+      square.push_back(corners[side] + (corners[side + 1] - corners[side]) * (k / 20.0));
+  square.push_back(square.front());
+  const Loop loop{{square}};
+  const double diagonal = std::sqrt(std::pow(0.2 + gap, 2) + 2 * 0.01);
+  const WireTools wires = wire_tools(loop, cubes);
+  EXPECT_LT(wires.radius, diagonal / 200 * 0.75);
+  EXPECT_GE(wires.radius, diagonal / 200 / 8 * 0.99);
+  PlanBody body;
+  body.surface = cubes;
+  PlanTools tools;
+  tools.wires = wires.wires;
+  EXPECT_FALSE(CollisionWorld(body, tools).start_problem().has_value());
+  const SurfaceQueries surface(cubes);
+  for (const Capsule& c : wires.wires) {
+    EXPECT_FALSE(surface.contains(c.a));
+    EXPECT_GT(surface.segment_distance(c.a, c.b), wires.radius);
+  }
+  EXPECT_THROW(wire_tools(loop, cubes, diagonal / 200), InputError);
 }
 
 TEST(WireTools, AnOpenedLoopLeavesOutHalfAndLetsTheBarOut) {
