@@ -295,15 +295,13 @@ void escape_stage(PipelineState& state, int, json& result) {
   result["escape"] = merge_details(to_json(e), reports);
 }
 
-// Planner runs on the grippers at `poses`, summarised; a start in collision is recorded, not
-// raised (a refused attempt may penetrate the object within the synthesis' tolerance).
 // Planner runs on the object among the tools `make_tools` gives, summarised; a start in collision
 // (or a loop that cannot be made a wire) is recorded, not raised: a refused attempt may penetrate
 // the object within the synthesis' tolerance.
 PlannerRunsResult planner_runs(const PipelineState& state,
                                const std::function<PlanTools()>& make_tools,
                                const PlanOptions& options, const std::string& configuration,
-                               const std::string& verdict, json& details) {
+                               std::optional<Verdict> verdict, json& details) {
   PlannerRunsResult r;
   r.configuration = configuration;
   r.verdict = verdict;
@@ -341,10 +339,10 @@ void plan_synthesis(const PipelineState& state, const SuitePlannerOptions& o,
   };
   p.configurations.push_back(planner_runs(state, grippers(c.poses), options,
                                           c.certified ? "certified cage" : "last verified attempt",
-                                          to_string(c.certificate->verdict), details));
+                                          c.certificate->verdict, details));
   if (o.control)
     p.configurations.push_back(planner_runs(state, grippers(released(*state.gripper, c.poses)),
-                                            options, "opened control", "opened", details));
+                                            options, "opened control", std::nullopt, details));
   // The refused attempts, evenly spaced among them (the tested one left out).
   std::vector<std::size_t> refused;
   const auto& attempts = s.synthesis.result.attempts;
@@ -356,8 +354,8 @@ void plan_synthesis(const PipelineState& state, const SuitePlannerOptions& o,
   for (std::size_t k = 0; k < sample; ++k) {
     const std::size_t i = refused[k * refused.size() / sample];
     p.configurations.push_back(planner_runs(state, grippers(attempts[i].poses), quick,
-                                            "attempt " + std::to_string(i),
-                                            to_string(Verdict::kUndecided), details));
+                                            "attempt " + std::to_string(i), Verdict::kUndecided,
+                                            details));
   }
 }
 
@@ -388,10 +386,10 @@ void plan_loops(const PipelineState& state, const SuitePlannerOptions& o,
     };
     const bool caged = l.found && l.certificate.verdict == Verdict::kCaged;
     p.configurations.push_back(planner_runs(state, wire(l.loop), caged ? options : quick, name,
-                                            to_string(l.certificate.verdict), details));
+                                            l.certificate.verdict, details));
     if (caged && o.control)
       p.configurations.push_back(planner_runs(state, wire(opened_loop(l.loop)), quick,
-                                              "opened " + name, "opened", details));
+                                              "opened " + name, std::nullopt, details));
   }
 }
 

@@ -17,6 +17,9 @@ namespace {
 
 constexpr std::int64_t kLargestInteger = std::numeric_limits<std::int64_t>::max();
 
+// A planner configuration's "verdict" for an opened control, which the certificate did not judge.
+const char* const kOpenedVerdict = "opened";
+
 // A non-negative integer: a count, an index or a seed.
 std::size_t read_count(const JsonField& field) {
   return static_cast<std::size_t>(field.integer_in(0, kLargestInteger));
@@ -332,7 +335,7 @@ json to_json(const PlannerStageResult& p) {
   json configurations = json::array();
   for (const PlannerRunsResult& c : p.configurations) {
     json j = {{"configuration", c.configuration},
-              {"verdict", c.verdict},
+              {"verdict", c.verdict ? to_string(*c.verdict) : kOpenedVerdict},
               {"runs", c.runs},
               {"escapes", c.escapes},
               {"failed", c.failed},
@@ -351,7 +354,10 @@ PlannerStageResult planner_stage_from_json(const JsonField& f) {
   for (const JsonField& c : f.member("configurations").elements()) {
     PlannerRunsResult r;
     r.configuration = c.member("configuration").string();
-    r.verdict = c.member("verdict").string();
+    std::vector<std::string> verdicts = verdict_names();
+    verdicts.push_back(kOpenedVerdict);
+    const std::string verdict = c.member("verdict").one_of(verdicts);
+    if (verdict != kOpenedVerdict) r.verdict = verdict_from_string(verdict);
     r.runs = read_int(c.member("runs"));
     r.escapes = read_int(c.member("escapes"));
     r.failed = read_int(c.member("failed"));

@@ -143,8 +143,8 @@ struct PlannerRunsResult {
   // "certified cage", "last verified attempt", "opened control" or "attempt N" (a refused
   // attempt, N its index among the synthesis attempts).
   std::string configuration;
-  // The certificate's verdict ("caged", "undecided"), "opened" for the control.
-  std::string verdict;
+  // The certificate's verdict; none for an opened control (JSON: "opened").
+  std::optional<Verdict> verdict;
   int runs = 0;
   int escapes = 0;
   int failed = 0;

@@ -165,6 +165,82 @@ std::string table_file_name(const std::string& title) {
 
 }  // namespace
 
+std::string to_string(ConfigurationGroup group) {
+  switch (group) {
+    case ConfigurationGroup::kCertified:
+      return "certified cages";
+    case ConfigurationGroup::kControl:
+      return "opened controls";
+    case ConfigurationGroup::kUndecided:
+      return "undecided configurations";
+  }
+  return "?";
+}
+
+std::vector<PlannerAgreement> planner_agreement(const std::vector<SceneResult>& scenes) {
+  std::vector<PlannerAgreement> groups;
+  for (const ConfigurationGroup g : {ConfigurationGroup::kCertified, ConfigurationGroup::kControl,
+                                     ConfigurationGroup::kUndecided})
+    groups.push_back(PlannerAgreement{g});
+  std::vector<bool> seen(groups.size(), false);
+  for (const SceneResult& s : scenes) {
+    if (!s.planner) continue;
+    for (const PlannerRunsResult& c : s.planner->configurations) {
+      if (!c.refused.empty()) continue;
+      const ConfigurationGroup group = !c.verdict ? ConfigurationGroup::kControl
+                                       : *c.verdict == Verdict::kCaged
+                                           ? ConfigurationGroup::kCertified
+                                           : ConfigurationGroup::kUndecided;
+      const auto index = static_cast<std::size_t>(group);
+      seen[index] = true;
+      PlannerAgreement& a = groups[index];
+      ++a.configurations;
+      a.escaping += c.escapes > 0;
+      a.runs += c.runs;
+      a.escapes += c.escapes;
+      // The escape stage's trials ran on the synthesis' configuration and its control.
+      const bool tested =
+          c.configuration == "certified cage" || c.configuration == "last verified attempt";
+      const std::optional<EscapeTrialsResult>* trials = !s.escape ? nullptr
+                                                        : tested  ? &s.escape->rigid
+                                                        : c.configuration == "opened control"
+                                                            ? &s.escape->control_rigid
+                                                            : nullptr;
+      if (trials && *trials) {
+        a.trials = a.trials.value_or(0) + (*trials)->trials;
+        a.trial_escapes += (*trials)->escapes;
+      }
+    }
+  }
+  std::vector<PlannerAgreement> present;
+  for (std::size_t i = 0; i < groups.size(); ++i)
+    if (seen[i]) present.push_back(groups[i]);
+  return present;
+}
+
+Table agreement_table(const std::vector<std::pair<std::string, std::vector<SceneResult>>>& suites) {
+  Table table{"Planner agreement",
+              {"suite", "configurations", "count", "with an escape found", "share escaping",
+               "planner escapes", "rigid trial escapes"},
+              {}};
+  std::vector<SceneResult> all;
+  const auto add_rows = [&table](const std::string& suite,
+                                 const std::vector<PlannerAgreement>& groups) {
+    for (const PlannerAgreement& a : groups)
+      table.rows.push_back(
+          {suite, to_string(a.group), value_cell(a.configurations), value_cell(a.escaping),
+           value_cell(static_cast<double>(a.escaping) / a.configurations),
+           value_cell(a.escapes) + "/" + value_cell(a.runs),
+           a.trials ? value_cell(a.trial_escapes) + "/" + value_cell(*a.trials) : kNoValue});
+  };
+  for (const auto& [suite, scenes] : suites) {
+    add_rows(suite, planner_agreement(scenes));
+    all.insert(all.end(), scenes.begin(), scenes.end());
+  }
+  if (suites.size() > 1) add_rows("all", planner_agreement(all));
+  return table;
+}
+
 std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
   Table necks{
       "Necks",
@@ -189,43 +265,15 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                  {"model", "configuration", "verdict", "runs", "escapes", "failed runs",
                   "median time to escape s", "budget s", "budget states"},
                  {}};
-  // Planner and Bullet trials on the same configurations, summed over the suite's scenes.
-  struct Agreement {
-    int configurations = 0, escaping = 0, runs = 0, escapes = 0, trials = 0, trial_escapes = 0;
-    bool has_trials = false;
-  };
-  std::map<std::string, Agreement> agreement;
   for (const SceneResult& s : scenes) {
     const std::string& model = s.scene;
     if (s.planner)
       for (const PlannerRunsResult& c : s.planner->configurations) {
         planning.rows.push_back(
-            {model, c.configuration, c.verdict, c.refused.empty() ? value_cell(c.runs) : "refused",
-             value_cell(c.escapes), value_cell(c.failed),
-             c.escapes ? value_cell(c.median_escape_s) : kNoValue, value_cell(c.time_limit),
-             c.max_states ? value_cell(c.max_states) : kNoValue});
-        if (!c.refused.empty()) continue;
-        const std::string group = c.verdict == "opened"  ? "opened controls"
-                                  : c.verdict == "caged" ? "certified cages"
-                                                         : "undecided configurations";
-        Agreement& a = agreement[group];
-        ++a.configurations;
-        a.escaping += c.escapes > 0;
-        a.runs += c.runs;
-        a.escapes += c.escapes;
-        // The escape stage's trials ran on the synthesis' configuration and its control.
-        const bool tested =
-            c.configuration == "certified cage" || c.configuration == "last verified attempt";
-        const std::optional<EscapeTrialsResult>* trials = !s.escape ? nullptr
-                                                          : tested  ? &s.escape->rigid
-                                                          : c.configuration == "opened control"
-                                                              ? &s.escape->control_rigid
-                                                              : nullptr;
-        if (trials && *trials) {
-          a.has_trials = true;
-          a.trials += (*trials)->trials;
-          a.trial_escapes += (*trials)->escapes;
-        }
+            {model, c.configuration, c.verdict ? to_string(*c.verdict) : "opened",
+             c.refused.empty() ? value_cell(c.runs) : "refused", value_cell(c.escapes),
+             value_cell(c.failed), c.escapes ? value_cell(c.median_escape_s) : kNoValue,
+             value_cell(c.time_limit), c.max_states ? value_cell(c.max_states) : kNoValue});
       }
     if (refused(s)) {  // a row in the necks table, the one table that lists every scene
       std::vector<std::string> row(necks.columns.size(), kNoValue);
@@ -285,15 +333,11 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
       "Planner and trials",
       {"configurations", "count", "with an escape found", "planner escapes", "rigid trial escapes"},
       {}};
-  for (const char* group : {"certified cages", "opened controls", "undecided configurations"}) {
-    const auto it = agreement.find(group);
-    if (it == agreement.end()) continue;
-    const Agreement& a = it->second;
+  for (const PlannerAgreement& a : planner_agreement(scenes))
     agree.rows.push_back(
-        {group, value_cell(a.configurations), value_cell(a.escaping),
+        {to_string(a.group), value_cell(a.configurations), value_cell(a.escaping),
          value_cell(a.escapes) + "/" + value_cell(a.runs),
-         a.has_trials ? value_cell(a.trial_escapes) + "/" + value_cell(a.trials) : kNoValue});
-  }
+         a.trials ? value_cell(a.trial_escapes) + "/" + value_cell(*a.trials) : kNoValue});
   std::vector<Table> tables;
   for (Table* t : {&necks, &forks, &synthesis, &escape, &planning, &agree})
     if (!t->rows.empty()) tables.push_back(*t);
@@ -364,14 +408,19 @@ SuiteRunCounts run_suite(const Suite& suite, const std::map<std::string, StageFu
           static_cast<int>(std::count(refused.begin(), refused.end(), 1))};
 }
 
-std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  // Each scene's file as read: the document (results.json holds it as it is) and its typed part.
-  struct SceneFile {
-    json document;
-    SceneResult result;
-  };
+namespace {
+
+// Each scene's file as read: the document (results.json holds it as it is) and its typed part.
+struct SceneFile {
+  json document;
+  SceneResult result;
+};
+
+// The complete scene files under each dir/scenes, keyed by scene index and name (a later
+// directory's file for the same scene wins); the suite name of the first one read.
+std::map<std::pair<std::size_t, std::string>, SceneFile> read_scene_files(
+    const std::vector<std::string>& dirs, std::string& suite_name) {
   std::map<std::pair<std::size_t, std::string>, SceneFile> by_scene;
-  std::string suite_name;
   for (const auto& dir : dirs) {
     const fs::path scenes_dir = fs::path(dir) / "scenes";
     std::error_code ec;
@@ -390,6 +439,22 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
       by_scene[key] = {std::move(document), std::move(result)};
     }
   }
+  return by_scene;
+}
+
+}  // namespace
+
+std::pair<std::string, std::vector<SceneResult>> read_scene_results(const std::string& dir) {
+  std::string suite_name;
+  std::vector<SceneResult> scenes;
+  for (auto& [key, scene] : read_scene_files({dir}, suite_name))
+    scenes.push_back(std::move(scene.result));
+  return {suite_name, std::move(scenes)};
+}
+
+std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  std::string suite_name;
+  auto by_scene = read_scene_files(dirs, suite_name);
   std::vector<SceneResult> scenes;
   std::vector<json> documents;
   for (auto& [key, scene] : by_scene) {

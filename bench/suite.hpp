@@ -11,7 +11,9 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cagebench::cli {
@@ -63,6 +65,34 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
 // the order given: necks, double forks, cage synthesis (PR2), escape trials; a table without rows
 // is left out. Cells with nothing to show (no loop, not caged, trials not run) are "-".
 std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes);
+
+// How a planned configuration was judged: certified caged, the opened control of a cage, or
+// anything else the planner ran on (a refused synthesis attempt, an unverified loop).
+enum class ConfigurationGroup { kCertified, kControl, kUndecided };
+
+std::string to_string(ConfigurationGroup group);  // "certified cages", ...
+
+// Planner runs and Bullet rigid trials on the configurations of one group, summed over scenes.
+struct PlannerAgreement {
+  ConfigurationGroup group;
+  int configurations = 0;
+  int escaping = 0;  // configurations with at least one escape found by the planner
+  int runs = 0, escapes = 0;
+  std::optional<int> trials;  // rigid trials on the same configurations; none when none ran
+  int trial_escapes = 0;
+};
+
+// The groups that occur among the scenes' planner results (refused configurations left out), in
+// the order certified, control, undecided.
+std::vector<PlannerAgreement> planner_agreement(const std::vector<SceneResult>& scenes);
+
+// The planner agreement over several suites (name, scenes): a row per suite and group, then, with
+// more than one suite, the groups over all of them (a scene in two suites counts in both).
+Table agreement_table(const std::vector<std::pair<std::string, std::vector<SceneResult>>>& suites);
+
+// The complete scene results under dir/scenes, in scene order, and the suite's name (empty when
+// there are none). InputError when dir has no scenes/ folder or a file lacks a key the tables read.
+std::pair<std::string, std::vector<SceneResult>> read_scene_results(const std::string& dir);
 
 // The ratios of every timing and the changes of every verdict between two result folders, as
 // readable text.

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -565,6 +566,35 @@ TEST(StageResults, CompareRefusesResultsFilesOfTheWrongShape) {
   fs::remove_all(dir);
 }
 
+// `table --agreement` over the committed suites' results: no certified cage of any suite let the
+// planner out, and the table is written with --out; folders without planner results: exit 2.
+TEST(StageResults, AgreementOverTheCommittedSuitesFindsNoEscapeFromACertifiedCage) {
+  const std::string results = std::string(CAGEBENCH_SOURCE_DIR) + "/results";
+  const std::string dir = testing::fresh_temp_dir("agreement");
+  const auto r = testing::run_cagebench("table --agreement " + results + "/default " + results +
+                                        "/paper " + results + "/wild --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_file(dir + "/agreement.csv");
+  int certified_rows = 0;
+  std::istringstream lines(csv);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(",certified cages,") == std::string::npos) continue;
+    ++certified_rows;
+    // suite, group, count, with an escape found, ...
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    ASSERT_GE(cells.size(), 6u) << line;
+    EXPECT_EQ(cells[3], "0") << line;
+    EXPECT_EQ(cells[5].substr(0, 2), "0/") << line;
+  }
+  EXPECT_EQ(certified_rows, 4) << csv;  // default, paper, wild and all
+  fs::create_directories(dir + "/empty/scenes");
+  expect_one_line_naming(testing::run_cagebench("table --agreement " + dir + "/empty"),
+                         dir + "/empty");
+  fs::remove_all(dir);
+}
+
 // Neck files of the wrong shape given to `verify --neck` and `escape --neck`: exit 2, one line.
 TEST(StageResults, VerifyAndEscapeRefuseNeckFilesOfTheWrongShape) {
   const std::string dir = testing::fresh_temp_dir("neck_files");
@@ -601,10 +631,11 @@ TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
   SceneResult s = full_scene();
   PlannerStageResult p;
   p.planner = "rrtconnect";
-  p.configurations.push_back({"certified cage", "caged", 20, 0, 0, 0, 10, 0, ""});
-  p.configurations.push_back({"opened control", "opened", 20, 19, 0, 0.25, 10, 1000000, ""});
-  p.configurations.push_back({"attempt 3", "undecided", 4, 1, 0, 1.5, 2, 0, ""});
-  p.configurations.push_back({"attempt 9", "undecided", 0, 0, 0, 0, 2, 0, "start collides"});
+  p.configurations.push_back({"certified cage", Verdict::kCaged, 20, 0, 0, 0, 10, 0, ""});
+  p.configurations.push_back({"opened control", std::nullopt, 20, 19, 0, 0.25, 10, 1000000, ""});
+  p.configurations.push_back({"attempt 3", Verdict::kUndecided, 4, 1, 0, 1.5, 2, 0, ""});
+  p.configurations.push_back(
+      {"attempt 9", Verdict::kUndecided, 0, 0, 0, 0, 2, 0, "start collides"});
   s.planner = p;
   // The JSON reads back to the same JSON.
   const json j = to_json(p);
@@ -626,6 +657,40 @@ TEST(StageResults, PlannerTablesPutThePlannerNextToTheTrials) {
             (std::vector<std::string>{"opened controls", "1", "1", "19/20", "8/8"}));
   EXPECT_EQ(tables[5].rows[2],
             (std::vector<std::string>{"undecided configurations", "1", "1", "1/4", "-"}));
+}
+
+// Two suites: rows per suite and group, then the sums over both; a suite without an undecided
+// configuration has no such row; the share escaping is escaping configurations / configurations.
+TEST(StageResults, AgreementTableSumsThePlannerOverSuites) {
+  SceneResult a = full_scene();
+  PlannerStageResult p;
+  p.planner = "rrtconnect";
+  p.configurations.push_back({"certified cage", Verdict::kCaged, 20, 0, 0, 0, 10, 0, ""});
+  p.configurations.push_back({"opened control", std::nullopt, 20, 19, 0, 0.25, 10, 0, ""});
+  p.configurations.push_back({"attempt 3", Verdict::kUndecided, 4, 1, 0, 1.5, 2, 0, ""});
+  p.configurations.push_back({"attempt 5", Verdict::kUndecided, 4, 0, 0, 0, 2, 0, ""});
+  a.planner = p;
+  SceneResult b = full_scene();
+  b.escape.reset();
+  PlannerStageResult q;
+  q.planner = "rrtconnect";
+  q.configurations.push_back({"loop around neck 0", Verdict::kCaged, 20, 0, 0, 0, 10, 0, ""});
+  q.configurations.push_back({"opened loop around neck 0", std::nullopt, 4, 3, 0, 0.1, 10, 0, ""});
+  b.planner = q;
+  const Table t = agreement_table({{"one", {a}}, {"two", {b}}});
+  EXPECT_EQ(t.title, "Planner agreement");
+  ASSERT_EQ(t.rows.size(), 3u + 2u + 3u);
+  EXPECT_EQ(t.rows[0],
+            (std::vector<std::string>{"one", "certified cages", "1", "0", "0", "0/20", "0/8"}));
+  EXPECT_EQ(t.rows[2], (std::vector<std::string>{"one", "undecided configurations", "2", "1", "0.5",
+                                                 "1/8", "-"}));
+  // The second suite ran no Bullet trials.
+  EXPECT_EQ(t.rows[4],
+            (std::vector<std::string>{"two", "opened controls", "1", "1", "1", "3/4", "-"}));
+  EXPECT_EQ(t.rows[5],
+            (std::vector<std::string>{"all", "certified cages", "2", "0", "0", "0/40", "0/8"}));
+  EXPECT_EQ(t.rows[6],
+            (std::vector<std::string>{"all", "opened controls", "2", "2", "1", "22/24", "8/8"}));
 }
 
 }  // namespace
