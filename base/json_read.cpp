@@ -7,17 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace cagebench {
 
 namespace {
-
-std::string number_text(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 std::string quoted_list(const std::vector<std::string>& items, bool quote) {
   std::string list;
@@ -37,6 +30,10 @@ void JsonField::fail(const std::string& problem) const {
 
 void JsonField::fail_at(const std::string& key, const std::string& problem) const {
   throw InputError(file_ + ": " + child_path(key) + ": " + problem);
+}
+
+std::string JsonField::got() const {
+  return given_value_text(value_->dump());
 }
 
 std::string JsonField::child_path(const std::string& key) const {
@@ -119,19 +116,17 @@ double JsonField::number() const {
 }
 
 double JsonField::positive() const {
-  if (!value_->is_number()) fail("expected a positive number");
+  const std::string expected = "expected a positive number, got " + got();
+  if (!value_->is_number()) fail(expected);
   const double x = value_->get<double>();
-  if (!(x > 0) || !std::isfinite(x)) fail("expected a positive number");
+  if (!(x > 0) || !std::isfinite(x)) fail(expected);
   return x;
 }
 
-double JsonField::number_in(double lower, double upper) const {
-  const std::string expected =
-      "expected a number from " + number_text(lower) + " to " + number_text(upper);
-  if (!value_->is_number()) fail(expected);
-  const double x = value_->get<double>();
-  if (!(x >= lower && x <= upper)) fail(expected);
-  return x;
+double JsonField::number_in(const NumberRange& range) const {
+  if (!value_->is_number() || !range.contains(value_->get<double>()))
+    fail(range.refusal(value_->dump()));
+  return value_->get<double>();
 }
 
 std::vector<double> JsonField::numbers(std::size_t count) const {
@@ -152,8 +147,8 @@ std::int64_t JsonField::integer() const {
 }
 
 std::int64_t JsonField::integer_in(std::int64_t lower, std::int64_t upper) const {
-  const std::string expected =
-      "expected an integer from " + std::to_string(lower) + " to " + std::to_string(upper);
+  const std::string expected = "expected an integer from " + std::to_string(lower) + " to " +
+                               std::to_string(upper) + ", got " + got();
   if (!value_->is_number_integer()) fail(expected);
   if (value_->is_number_unsigned()) {
     const std::uint64_t u = value_->get<std::uint64_t>();

@@ -4,7 +4,10 @@
 // is an InputError "FILE: FIELD: problem", e.g. "scenes/x.json: object.scale: expected a positive
 // number" (just "FILE: problem" for the whole document). No read touches a missing key or
 // element: a missing key is "FILE: FIELD: missing". Numbers must be finite (a file with a number
-// too large for a double, such as 1e400, is already refused by read_json_file).
+// too large for a double, such as 1e400, is already refused by read_json_file); a refused value
+// is quoted ("got -2"), shortened.
+
+#include "cagebench/base/number_range.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -57,10 +60,10 @@ class JsonField {
 
   // A finite number.
   double number() const;
-  // A finite number greater than 0 ("expected a positive number").
+  // A finite number greater than 0 ("expected a positive number, got VALUE").
   double positive() const;
-  // A finite number in [lower, upper] ("expected a number from LOWER to UPPER").
-  double number_in(double lower, double upper) const;
+  // A number in `range` ("expected a number in (0, 1e6], got VALUE").
+  double number_in(const NumberRange& range) const;
   // `count` finite numbers in an array ("expected COUNT numbers"; an element names itself).
   std::vector<double> numbers(std::size_t count) const;
   template <std::size_t N>
@@ -72,7 +75,7 @@ class JsonField {
   }
   // An integer (no fraction, no exponent) that fits in 64 signed bits.
   std::int64_t integer() const;
-  // An integer in [lower, upper] ("expected an integer from LOWER to UPPER").
+  // An integer in [lower, upper] ("expected an integer from LOWER to UPPER, got VALUE").
   std::int64_t integer_in(std::int64_t lower, std::int64_t upper) const;
   bool boolean() const;
   std::string string() const;
@@ -82,6 +85,7 @@ class JsonField {
 
  private:
   std::string child_path(const std::string& key) const;
+  std::string got() const;  // the value as the file writes it, shortened
 
   const nlohmann::json* value_;
   std::string file_;
