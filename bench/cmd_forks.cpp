@@ -62,14 +62,14 @@ const CommandRegistration registration{Command{
       app.add_option("OBJECT", o->object, "Mesh file, or scene file (.json)")->required();
       app.add_option("--d", o->d,
                      "Report every fork of diameter D (d > D), largest first; without it, the "
-                     "fork with the largest d")
-          ->check(CLI::NonNegativeNumber);
+                     "fork with the largest d (mesh units; 0: every fork)")
+          ->check(number_in(kLengthOrZero));
       app.add_option("--max-forks", o->max_forks, "With --d: report at most this many (default 10)")
-          ->check(CLI::PositiveNumber);
+          ->transform(integer_in(kCountRange));
       app.add_option("--min-edge-length", o->min_edge_length,
                      "Skeleton resolution: shortest skeleton edge while contracting (mesh units; "
-                     "default 0.002 of the bounding-box diagonal)")
-          ->check(CLI::NonNegativeNumber);
+                     "0 = default: 0.002 of the bounding-box diagonal)")
+          ->check(number_in(kLengthOrZero));
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_option("--out", o->out, "Also write the JSON report to this file");

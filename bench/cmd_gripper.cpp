@@ -10,6 +10,7 @@
 
 #include <iomanip>
 #include <iostream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -35,25 +36,33 @@ const CommandRegistration registration{Command{
       auto o = std::make_shared<Options>();
       app.add_option("DESCRIPTION", o->file,
                      "Gripper description (JSON, robots/README.md); default: the PR2 gripper");
-      auto* phi = app.add_option("--phi", o->phi, "Finger angle in radians (default: fully open)");
-      app.add_option("--gap", o->gap, "Fingertip gap in metres instead of an angle")->excludes(phi);
+      auto* phi = app.add_option("--phi", o->phi,
+                                 "Finger angle in radians, within the gripper's finger range "
+                                 "(default: fully open)")
+                      ->check(number_in(closed_range(-std::numbers::pi, std::numbers::pi)));
+      app.add_option("--gap", o->gap,
+                     "Fingertip gap in metres instead of an angle, within the gripper's gap "
+                     "range")
+          ->check(number_in(kLengthOrZero))
+          ->excludes(phi);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
         const std::string path = o->file.empty() ? default_gripper_path() : o->file;
         const GripperModel model = load_gripper(path);
         double angle = model.phi_max;
         if (o->phi) {
-          if (*o->phi < model.phi_min || *o->phi > model.phi_max)
-            throw InputError("--phi " + std::to_string(*o->phi) + " is outside the finger range [" +
-                             std::to_string(model.phi_min) + ", " + std::to_string(model.phi_max) +
-                             "]");
+          const NumberRange finger_range = closed_range(model.phi_min, model.phi_max);
+          if (!finger_range.contains(*o->phi))
+            throw InputError("--phi: " + finger_range.refusal(number_text(*o->phi)) +
+                             " (the finger range of " + model.name + ")");
           angle = *o->phi;
         }
         if (o->gap) {
-          const double lo = gap(model, model.phi_min), hi = gap(model, model.phi_max);
-          if (*o->gap < lo || *o->gap > hi)
-            throw InputError("--gap " + std::to_string(*o->gap) + " is outside the gap range [" +
-                             std::to_string(lo) + ", " + std::to_string(hi) + "]");
+          const NumberRange gap_range =
+              closed_range(gap(model, model.phi_min), gap(model, model.phi_max));
+          if (!gap_range.contains(*o->gap))
+            throw InputError("--gap: " + gap_range.refusal(number_text(*o->gap)) +
+                             " (the gap range of " + model.name + ")");
           angle = phi_for_gap(model, *o->gap);
         }
         const GripperPose pose{Eigen::Isometry3d::Identity(), angle};

@@ -121,13 +121,13 @@ const CommandRegistration registration{Command{
       app.add_option("--repair-tolerance", o->tolerance,
                      "With --repair: the farthest the repair may move the surface, as a fraction "
                      "of the bounding-box diagonal (default 0.01)")
-          ->check(CLI::Range(1e-9, 0.5));
+          ->check(number_in(kRepairToleranceRange));
       app.add_flag("--keep-largest", o->keep_largest,
                    "With --repair: keep only the largest component");
       app.add_option(
              "--merge-tolerance", o->merge_tolerance,
              "With --repair: merge vertices closer than this (mesh units; default 0 = identical)")
-          ->check(CLI::NonNegativeNumber);
+          ->check(number_in(kLengthOrZero));
       app.add_option("--out", o->out,
                      "With --repair: write the repaired mesh here (.off, .obj, .stl)");
       return [o]() {

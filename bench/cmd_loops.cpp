@@ -56,8 +56,9 @@ const CommandRegistration registration{Command{
                      "necks, forks, both, or auto (necks; double forks when there is no neck, or "
                      "as the scene says)")
           ->check(CLI::IsMember({"auto", "necks", "forks", "both"}));
-      app.add_option("--d", o->d, "Smallest neck d (metres); default: the neck detector's")
-          ->check(CLI::NonNegativeNumber);
+      app.add_option("--d", o->d,
+                     "Smallest neck d (metres; 0: every neck); default: the neck detector's")
+          ->check(number_in(kLengthOrZero));
       app.add_flag("--no-shorten", o->no_shorten, "Keep the grown loop as it is");
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");

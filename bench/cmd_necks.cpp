@@ -99,14 +99,15 @@ const CommandRegistration registration{Command{
       app.add_option(
              "--d", o->d,
              "Smallest neck parameter d to report: the wide parts' inscribed radius (object "
-             "units; default: a quarter of the largest inscribed ball's radius)")
-          ->check(CLI::NonNegativeNumber);
+             "units; 0: every neck; default: a quarter of the largest inscribed ball's radius)")
+          ->check(number_in(kLengthOrZero));
       app.add_option("--cell-size", o->cell_size,
                      "Tetrahedron size (object units; default: bounding box diagonal / 70)")
-          ->check(CLI::PositiveNumber);
+          ->check(number_in(kPositiveLength));
       app.add_option("--min-persistence", o->min_persistence,
-                     "Smallest (birth - merge level) / birth of a reported neck (default 0.2)")
-          ->check(CLI::Range(0.0, 1.0));
+                     "Smallest (birth - merge level) / birth of a reported neck (default 0.2; 0: "
+                     "every neck)")
+          ->check(number_in(closed_range(0, 1)));
       add_repair_options(app, o->repair);
       app.add_option("--tetgen", o->tetgen,
                      "Also write the tetrahedral mesh as STEM.node and STEM.ele (TetGen format)");

@@ -63,7 +63,8 @@ const CommandRegistration registration{Command{
       app.add_option("--param", o->params, "Recipe parameter KEY=VALUE in metres (repeatable)")
           ->allow_extra_args(false);
       app.add_option("--resolution", o->resolution,
-                     "Segments around a full turn (8..1024; default 0 = the recipe's own, 64)");
+                     "Segments around a full turn (default 0 = the recipe's own, 64)")
+          ->transform(integer_in({8, 1024, 0}));
       app.add_option("--out", o->out, "Write the mesh here (.off, .obj, .stl)");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       app.add_flag("--list", o->list, "List the recipes and their default parameters");

@@ -72,15 +72,19 @@ const CommandRegistration registration{Command{
       auto o = std::make_shared<Options>();
       app.add_option("MESH_OR_SCENE", o->object, "Mesh file or scene file (*.json)")->required();
       app.add_option("--out", o->out, "PNG file to write")->required();
-      app.add_option("--width", o->render.width, "Image width in pixels (16..8192)")
+      app.add_option("--width", o->render.width, "Image width in pixels (default 1024)")
+          ->transform(integer_in({16, 8192, std::nullopt}))
           ->default_val(1024);
-      app.add_option("--height", o->render.height, "Image height in pixels (16..8192)")
+      app.add_option("--height", o->render.height, "Image height in pixels (default 768)")
+          ->transform(integer_in({16, 8192, std::nullopt}))
           ->default_val(768);
       app.add_option("--views", o->render.views,
                      "Views tiled in the image: 1 oblique, 2 + front, 3 + top, 4 + side")
+          ->transform(integer_in({1, 4, std::nullopt}))
           ->default_val(1);
       app.add_option("--supersample", o->render.supersample,
-                     "Samples per pixel along each axis, for smooth edges (1..4)")
+                     "Samples per pixel along each axis, for smooth edges (default 2)")
+          ->transform(integer_in({1, 4, std::nullopt}))
           ->default_val(2);
       app.add_option("--up", o->up, "The object's up axis: x, y, z, -x, -y or -z")
           ->default_val("z");
@@ -100,7 +104,7 @@ const CommandRegistration registration{Command{
           ->check(CLI::IsMember(synthesis_method_names()))
           ->default_val("region");
       app.add_option("--seed", o->seed, "With --grippers: synthesis seed (default: the scene's)")
-          ->check(CLI::NonNegativeNumber);
+          ->transform(integer_in(kSeedRange));
       auto* escape_path = app.add_option(
           "--escape-path", o->escape_path,
           "Plan JSON (`plan --json` or a plan report): draw the object ghosted along an escape "
@@ -108,7 +112,7 @@ const CommandRegistration registration{Command{
       app.add_option("--escape-run", o->escape_run,
                      "With --escape-path: the run whose path is drawn (0 = the first; default: "
                      "the first run that escaped)")
-          ->check(CLI::Range(0, 1000000))
+          ->transform(integer_in(kIndexRange))
           ->needs(escape_path);
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");

@@ -8,9 +8,43 @@
 #include "cagebench/bench/suite.hpp"
 
 #include <iostream>
+#include <optional>
+#include <string_view>
 
 namespace cagebench::cli::suite_command {
 namespace {
+
+// The most shards a suite is split into.
+constexpr std::uint64_t kMostShards = 100000;
+
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+
+// "K/N" with decimal K and N, 0 <= K < N <= kMostShards; nothing for anything else.
+std::optional<Shard> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  const auto k = parse_integer(std::string_view(text).substr(0, slash));
+  const auto n = parse_integer(std::string_view(text).substr(slash + 1));
+  if (!k || !n || k->negative || n->negative || n->magnitude > kMostShards ||
+      k->magnitude >= n->magnitude)
+    return std::nullopt;
+  return Shard{static_cast<int>(k->magnitude), static_cast<int>(n->magnitude)};
+}
+
+// --shard's check: "--shard: expected K/N with 0 <= K < N <= 100000 (e.g. 0/4), got 0/1x".
+CLI::Validator shard_syntax() {
+  return CLI::Validator(
+      [](std::string& value) {
+        return parse_shard(value)
+                   ? std::string()
+                   : "expected K/N with 0 <= K < N <= " + std::to_string(kMostShards) +
+                         " (e.g. 0/4), got " + given_value_text(value);
+      },
+      "");
+}
 
 const CommandRegistration registration{Command{
     "suite",
@@ -29,27 +63,25 @@ const CommandRegistration registration{Command{
       auto o = std::make_shared<Options>();
       app.add_option("SUITE", o->suite, "Suite file (scenes/README.md)")->required();
       app.add_option("--out", o->out, "Result folder (e.g. results/default)")->required();
-      app.add_option("--jobs", o->jobs, "Scenes run in parallel (default: the core count)")
-          ->check(CLI::PositiveNumber);
+      app.add_option("--jobs", o->jobs, "Scenes run in parallel (0 = default: the core count)")
+          ->transform(integer_in({0, 1024, std::nullopt}));
       app.add_option("--shard", o->shard,
-                     "K/N: run scenes K, K+N, K+2N, ... (0 <= K < N); merge shards with "
-                     "`cagebench table`");
+                     "K/N: run scenes K, K+N, K+2N, ... (0 <= K < N <= 100000); merge shards "
+                     "with `cagebench table`")
+          ->check(shard_syntax())
+          ->type_name("K/N");
       app.add_flag("--resume", o->resume,
                    "Keep complete results of an earlier run with the same suite, scene and mesh "
                    "files; remove temporary files a killed run left");
-      app.add_option("--repeat", o->repeat, "Timed work is repeated R times; timings are medians")
-          ->check(CLI::PositiveNumber);
+      app.add_option("--repeat", o->repeat,
+                     "Timed work is repeated R times; timings are medians (default 1)")
+          ->transform(integer_in({1, 1000, std::nullopt}));
       app.add_flag("--quiet", o->quiet, "No progress output");
       return [o]() {
         SuiteRunOptions options;
-        const auto slash = o->shard.find('/');
-        try {
-          if (slash == std::string::npos) throw std::invalid_argument("no slash");
-          options.shard_index = std::stoi(o->shard.substr(0, slash));
-          options.shard_count = std::stoi(o->shard.substr(slash + 1));
-        } catch (const std::exception&) {
-          throw InputError("--shard: expected K/N, e.g. 0/4, got '" + o->shard + "'");
-        }
+        const Shard shard = *parse_shard(o->shard);  // checked while parsing
+        options.shard_index = shard.index;
+        options.shard_count = shard.count;
         options.out_dir = o->out;
         options.jobs = o->jobs;
         options.resume = o->resume;

@@ -87,11 +87,11 @@ const CommandRegistration registration{Command{
       app.add_option("--method", o->method, "region (Algorithms 5, 6) or loop (Algorithm 4)")
           ->check(CLI::IsMember(synthesis_method_names()));
       app.add_option("--hands", o->hands, "1 or 2 grippers (default: the scene's)")
-          ->check(CLI::IsMember({1, 2}));
+          ->transform(integer_in({1, 2, std::nullopt}));
       app.add_option("--seed", o->seed, "Random seed (default: the scene's)")
-          ->check(CLI::NonNegativeNumber);
+          ->transform(integer_in(kSeedRange));
       app.add_option("--tries", o->tries, "Approach directions per edge (default 50)")
-          ->check(CLI::PositiveNumber);
+          ->transform(integer_in(kCountRange));
       app.add_flag("--paper-gap", o->paper_gap,
                    "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
                    "form (every gap point closer than epsilon to the tools; docs/conditions.md)");

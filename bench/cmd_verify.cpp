@@ -86,14 +86,18 @@ const CommandRegistration registration{Command{
           app.add_option("--fork", o->fork, "Double fork JSON (as `cagebench forks` prints)");
       neck->excludes(fork);
       fork->excludes(neck);
-      app.add_option("--index", o->index, "Entry of the necks/forks list to use (default 0)");
-      app.add_option("--loop-index", o->loop_index, "Entry of a loops list to use (default 0)");
+      app.add_option("--index", o->index,
+                     "Entry of the necks/forks list to use (default 0 = the first)")
+          ->transform(integer_in(kIndexRange));
+      app.add_option("--loop-index", o->loop_index,
+                     "Entry of a loops list to use (default 0 = the first)")
+          ->transform(integer_in(kIndexRange));
       app.add_option("--augmentation", o->augmentation,
                      "p_aug construction tried first: scaled-hull (Algorithm 7) or radial")
           ->check(CLI::IsMember({"scaled-hull", "radial"}));
       app.add_option("--reach-tolerance", o->reach_tolerance,
-                     "Bound rho(l) to within this (metres; default 1e-3 diam(S(l)))")
-          ->check(CLI::NonNegativeNumber);
+                     "Bound rho(l) to within this (metres; 0 = default: 1e-3 diam(S(l)))")
+          ->check(number_in(kLengthOrZero));
       app.add_flag("--paper-gap", o->paper_gap,
                    "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
                    "form (every gap point closer than epsilon to the tools; docs/conditions.md)");

@@ -2,6 +2,7 @@
 // The subcommand registry of the cagebench program. Each cmd_*.cpp registers one subcommand with
 // a static CommandRegistration; main() builds the CLI from the registry.
 
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
@@ -12,6 +13,7 @@
 #include <cstdio>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,43 @@ struct CommandRegistration {
   explicit CommandRegistration(Command command) { registry().push_back(std::move(command)); }
 };
 
+// Numeric options: every one is checked by number_in (->check) or integer_in (->transform), which
+// refuse NaN, infinities, text that is not a decimal number and values out of range with one line
+// "--opt: expected a number in (0, 1e6], got nan", before the command does any work. --help
+// shows the range after the type ("FLOAT:(0, 1e6]"), docs/cli.md lists every range.
+
+// Counts of trials, runs, tries; indices into a file's lists; seeds.
+inline const IntegerRange kCountRange{1, 100000, std::nullopt};
+inline const IntegerRange kIndexRange{0, 1000000, std::nullopt};
+inline const IntegerRange kSeedRange{0, kLargestSeed, std::nullopt};
+
+// A real-valued option's check: a finite decimal number in `range`.
+inline CLI::Validator number_in(const NumberRange& range) {
+  return CLI::Validator(
+      [range](std::string& value) {
+        const std::optional<double> x = parse_real(value);
+        return x && range.contains(*x) ? std::string() : range.refusal(value);
+      },
+      range.text());
+}
+
+// An integer option's check, given with ->transform (which may rewrite the value; ->check may
+// not): a decimal integer in `range`, handed on in plain decimal (the parser itself would read
+// "010" as octal and clamp what does not fit).
+inline CLI::Validator integer_in(const IntegerRange& range) {
+  return CLI::Validator(
+      [range](std::string& value) {
+        const std::optional<ParsedInteger> n = parse_integer(value);
+        if (!n || !range.contains(n->negative, n->magnitude)) return range.refusal(value);
+        value = (n->negative ? "-" : "") + std::to_string(n->magnitude);
+        return std::string();
+      },
+      range.text());
+}
+
+// --repair-tolerance, of every command that repairs.
+inline constexpr NumberRange kRepairToleranceRange = closed_range(1e-9, 0.5);
+
 // Adds --repair and --repair-tolerance, which fill `request`.
 inline void add_repair_options(CLI::App& app, RepairRequest& request) {
   app.add_flag("--repair", request.repair,
@@ -51,7 +90,7 @@ inline void add_repair_options(CLI::App& app, RepairRequest& request) {
   app.add_option("--repair-tolerance", request.tolerance,
                  "With --repair: the farthest the repair may move the surface, as a fraction of "
                  "the bounding-box diagonal (default 0.01)")
-      ->check(CLI::Range(1e-9, 0.5));
+      ->check(number_in(kRepairToleranceRange));
 }
 
 // The scene synthesis `escape` and `plan` run on a scene before testing its cage.
@@ -69,12 +108,21 @@ inline void add_scene_synthesis_options(CLI::App& app, SceneSynthesisRequest& re
       ->check(CLI::IsMember(synthesis_method_names()));
   app.add_option("--hands", request.hands,
                  "Scene synthesis: 1 or 2 grippers (default: the scene's)")
-      ->check(CLI::IsMember({1, 2}));
+      ->transform(integer_in({1, 2, std::nullopt}));
   app.add_option("--synth-seed", request.seed,
                  "Scene synthesis: random seed (default: the scene's)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--tries", request.tries_per_edge, "Scene synthesis: approach directions per edge")
-      ->check(CLI::PositiveNumber);
+      ->transform(integer_in(kSeedRange));
+  app.add_option("--tries", request.tries_per_edge,
+                 "Scene synthesis: approach directions per edge (default 50)")
+      ->transform(integer_in(kCountRange));
+}
+
+// True when the command line gave any of the scene synthesis options (which only a scene uses:
+// `escape` and `plan` refuse them beside given tools rather than ignore them).
+inline bool scene_synthesis_options_given(const CLI::App& app) {
+  for (const char* name : {"--method", "--hands", "--synth-seed", "--tries"})
+    if (app.count(name) > 0) return true;
+  return false;
 }
 
 // The synthesis options `request` asks for.

@@ -5,32 +5,9 @@
 #include "cagebench/bench/command.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <iostream>
 #include <map>
-#include <regex>
 #include <string>
-
-namespace {
-
-// The option parser's message with its long numbers (a range's limits written out in full, such
-// as the largest double) shortened to 6 significant digits.
-std::string shortened_numbers(const std::string& message) {
-  static const std::regex long_number(R"([0-9]{13,}(\.[0-9]+)?|[0-9]+\.[0-9]{7,})");
-  std::string out;
-  auto at = message.cbegin();
-  for (std::sregex_iterator it(message.begin(), message.end(), long_number), end; it != end; ++it) {
-    out.append(at, (*it)[0].first);
-    char number[32];
-    std::snprintf(number, sizeof number, "%.6g", std::stod(it->str()));
-    out += number;
-    at = (*it)[0].second;
-  }
-  out.append(at, message.cend());
-  return out;
-}
-
-}  // namespace
 
 namespace cagebench::cli {
 std::vector<Command>& registry() {
@@ -61,7 +38,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "cagebench: " << cagebench::printable_text(shortened_numbers(e.what()))
+    std::cerr << "cagebench: " << cagebench::printable_text(e.what())
               << " (--help lists the options)\n";
     return kExitBadInput;
   }
