@@ -24,6 +24,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 namespace cagebench::cli::escape_command {
@@ -62,6 +63,11 @@ void print_report(const std::string& title, const TimedEscapeReport& run) {
     if (t.escaped)
       std::printf("  escape: seed %llu at %.3g s\n", (unsigned long long)t.seed, t.sim_time);
 }
+
+// The time step Bullet is run at, at most (the trials' contact handling needs it).
+constexpr double kLargestTimeStep = 1.0 / 480.0;
+// A trial seed is mixed to any 64-bit value (`--replay` takes what a report prints).
+const IntegerRange kTrialSeedRange{0, std::numeric_limits<std::uint64_t>::max(), std::nullopt};
 
 struct Options {
   std::string object, boxes, open_boxes, loop, neck, fork, grippers, gripper;
@@ -188,7 +194,6 @@ int run_scene(const Options& o, const ObjectInput& object) {
 int run_files(const Options& o, const ObjectInput& object) {
   EscapeSetup setup;
   setup.object = object.mesh;
-  setup.tets = object_tets(object.mesh, o.cell_size);
   std::optional<GripperModel> model;
   std::vector<GripperPose> poses;
   if (!o.grippers.empty()) {
@@ -205,6 +210,11 @@ int run_files(const Options& o, const ObjectInput& object) {
   else
     throw InputError("escape: give the caging loop with --loop");
   setup.features = kept_features_from_files(o.neck, o.fork);
+  const std::vector<OrientedBox> open_boxes =
+      o.open_boxes.empty() ? std::vector<OrientedBox>{}
+                           : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
+  // Every file read and checked: now the work.
+  setup.tets = object_tets(object.mesh, o.cell_size);
   if (o.e.deformable && setup.features.empty())
     std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
   if (o.replay) return print_replay(o, setup);
@@ -214,9 +224,8 @@ int run_files(const Options& o, const ObjectInput& object) {
   std::optional<TimedEscapeReport> control;
   if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper)) {
     EscapeSetup open_setup = setup;
-    open_setup.obstacles = o.open_gripper
-                               ? gripper_obstacles(*model, opened(*model, poses))
-                               : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
+    open_setup.obstacles =
+        o.open_gripper ? gripper_obstacles(*model, opened(*model, poses)) : open_boxes;
     control = run_timed_escape_trials(open_setup, o.e);
     j["opened"] = to_json(*control);
   }
@@ -250,7 +259,9 @@ const CommandRegistration registration{Command{
       app.add_option("--loop", o->loop,
                      "The caging loop (JSON of a loop, or a report with loops); default with one "
                      "gripper: its caging loop");
-      app.add_option("--loop-index", o->loop_index, "Which loop of a report with several");
+      app.add_option("--loop-index", o->loop_index,
+                     "Which loop of a report with several (default 0 = the first)")
+          ->transform(integer_in(kIndexRange));
       app.add_option("--neck", o->neck, "Neck JSON: the feature a deformable object keeps");
       app.add_option("--fork", o->fork, "Double fork JSON: the feature a deformable object keeps");
       app.add_option("--open-boxes", o->open_boxes,
@@ -261,36 +272,60 @@ const CommandRegistration registration{Command{
                    "Scene control: open every gripper where it is (default: the first opened, "
                    "the others let go)");
       add_scene_synthesis_options(app, o->synthesis);
-      app.add_option("--trials", o->e.trials, "Number of trials")->check(CLI::PositiveNumber);
+      app.add_option("--trials", o->e.trials, "Number of trials (default 16)")
+          ->transform(integer_in(kCountRange));
       app.add_option("--seed", o->seed,
                      "Global trial seed (trial i uses a seed mixed from it and i); default: the "
-                     "scene's seed, else 1");
-      app.add_option("--replay", o->replay, "Run only the trial with this trial seed");
+                     "scene's seed, else 1")
+          ->transform(integer_in(kSeedRange));
+      app.add_option("--replay", o->replay,
+                     "Run only the trial with this trial seed (as a report prints it)")
+          ->transform(integer_in(kTrialSeedRange));
       app.add_flag("--deformable", o->e.deformable, "Soft body from the tetrahedral mesh");
-      app.add_option("--sim-time", o->e.sim_time, "Simulated seconds per trial")
-          ->check(CLI::PositiveNumber);
-      app.add_option("--dt", o->e.dt, "Time step (at most 1/480 s)")->check(CLI::PositiveNumber);
-      app.add_option("--iterations", o->e.solver_iterations, "Solver iterations");
+      app.add_option("--sim-time", o->e.sim_time, "Simulated seconds per trial (default 2)")
+          ->check(number_in(above_up_to(0, 3600)));
+      app.add_option("--dt", o->e.dt, "Time step (s; default and at most 1/480)")
+          ->check(number_in(above_up_to(0, kLargestTimeStep)));
+      app.add_option("--iterations", o->e.solver_iterations, "Solver iterations (default 30)")
+          ->transform(integer_in({1, 10000, std::nullopt}));
       app.add_option("--threshold", o->e.escape_threshold,
-                     "Escape distance from the loop (m; default twice the object's size)");
-      app.add_option("--density", o->e.density, "kg/m^3")->check(CLI::PositiveNumber);
-      app.add_option("--force", o->e.force, "Largest push (N; default 3 m g)");
-      app.add_option("--torque", o->e.torque, "Largest torque (N m; default from the inertia)");
-      app.add_option("--stiffness", o->e.stiffness, "Soft material link stiffness (0, 1]");
+                     "Escape distance from the loop (m; 0 = default: twice the object's size)")
+          ->check(number_in(kLengthOrZero));
+      app.add_option("--density", o->e.density, "kg/m^3 (default 500)")
+          ->check(number_in(above_up_to(0, 1e5)));
+      app.add_option("--force", o->e.force, "Largest push (N; 0 = default: 3 m g)")
+          ->check(number_in(closed_range(0, 1e6)));
+      app.add_option("--torque", o->e.torque, "Largest torque (N m; 0 = default: from the inertia)")
+          ->check(number_in(closed_range(0, 1e6)));
+      app.add_option("--stiffness", o->e.stiffness, "Soft material link stiffness (default 0.05)")
+          ->check(number_in(above_up_to(0, 1)));
       app.add_option("--feature-stiffness", o->e.feature_stiffness,
-                     "Link stiffness inside the kept feature (0, 1]");
+                     "Link stiffness inside the kept feature (default 1)")
+          ->check(number_in(above_up_to(0, 1)));
       app.add_flag(
           "--soft-wide-parts", [o](std::int64_t) { o->e.keep_wide_parts = false; },
           "Control: do not keep the neck's wide parts (outside the deformation class)");
       app.add_option(
-          "--cell-size", o->cell_size,
-          "Tetrahedral mesh cell size (m; 0 = default: 2/70 of the bounding-box diagonal, "
-          "rigid and deformable, as in the suite)");
+             "--cell-size", o->cell_size,
+             "Tetrahedral mesh cell size (m; 0 = default: 2/70 of the bounding-box diagonal, "
+             "rigid and deformable, as in the suite)")
+          ->check(number_in(kLengthOrZero));
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
-      return [o]() {
-        const ObjectInput object = load_object_argument(o->object, o->repair);
+      return [o, &app]() {
         const bool files = !o->boxes.empty() || !o->grippers.empty();
+        if (!files) {
+          for (const char* name : {"--neck", "--fork", "--loop", "--loop-index", "--open-boxes"})
+            if (app.count(name) > 0)
+              throw InputError(std::string("escape: ") + name +
+                               " is for tools given with --boxes or --grippers; a scene's "
+                               "cage, loop and kept feature come from its synthesis");
+        } else if (scene_synthesis_options_given(app)) {
+          throw InputError(
+              "escape: --method, --hands, --synth-seed and --tries synthesise a scene's cage; "
+              "not with --boxes or --grippers");
+        }
+        const ObjectInput object = load_object_argument(o->object, o->repair);
         if (!files && !object.scene)
           throw InputError("escape: give a scene, or the caging tools with --boxes or --grippers");
         o->e.seed = o->seed ? *o->seed : (files || !object.scene ? 1 : object.scene->seed);

@@ -209,11 +209,13 @@ const CommandRegistration registration{Command{
                      "curves made wires (its gaps stay open)")
           ->excludes(boxes)
           ->excludes(grippers);
-      app.add_option("--loop-index", o->loop_index, "Which loop of a report with several");
+      app.add_option("--loop-index", o->loop_index,
+                     "Which loop of a report with several (default 0 = the first)")
+          ->transform(integer_in(kIndexRange));
       app.add_option("--wire-radius", o->wire_radius,
                      "With --loop: the wire's radius (m; 0 = default: the object's bounding-box "
                      "diagonal / 200)")
-          ->check(CLI::NonNegativeNumber);
+          ->check(number_in(kLengthOrZero));
       app.add_option("--gripper", o->gripper, "Gripper description (default: the PR2 gripper)");
       app.add_flag("--open-gripper", o->open_gripper,
                    "Control: plan again with every gripper opened to its widest (phi max)")
@@ -228,27 +230,39 @@ const CommandRegistration registration{Command{
                      "rrtconnect (default), bitrrt, kpiece, prm (OMPL's LazyPRM) or bitstar")
           ->check(CLI::IsMember(planner_names()));
       app.add_option("--time", o->p.time_limit, "Planning time per run (s, default 10)")
-          ->check(CLI::Range(1e-3, 3600.0));
+          ->check(number_in(closed_range(1e-3, 3600)));
       app.add_option("--states", o->p.max_states,
                      "A run also stops after this many collision queries (default 0: no bound); "
                      "a run stopped by it ends alike on every machine")
-          ->check(CLI::Range(std::uint64_t(0), std::uint64_t(1) << 50));
+          ->transform(integer_in({0, std::uint64_t(1) << 50, std::nullopt}));
       app.add_option("--runs", o->p.runs, "Independent runs, run in parallel (default 20)")
-          ->check(CLI::Range(1, 100000));
+          ->transform(integer_in(kCountRange));
       app.add_option("--seed", o->seed,
                      "Seed (run i uses a seed mixed from it and i); default: the scene's seed, "
-                     "else 1");
+                     "else 1")
+          ->transform(integer_in(kSeedRange));
       app.add_option("--step", o->p.step,
                      "Longest move of any object point between checked poses (m; 0 = default: "
                      "half the thinnest tool, at most the object's radius / 20)")
-          ->check(CLI::NonNegativeNumber);
+          ->check(number_in(kLengthOrZero));
       add_scene_synthesis_options(app, o->synthesis);
       add_repair_options(app, o->repair);
       app.add_flag("--quiet", o->quiet, "No progress output");
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
-      return [o]() {
-        const ObjectInput object = load_object_argument(o->object, o->repair);
+      return [o, &app]() {
         const bool files = !o->boxes.empty() || !o->grippers.empty() || !o->loop.empty();
+        if (!files) {
+          for (const char* name : {"--neck", "--fork", "--loop-index"})
+            if (app.count(name) > 0)
+              throw InputError(std::string("plan: ") + name +
+                               " is for tools given with --boxes, --grippers or --loop; a "
+                               "scene's cage and kept feature come from its synthesis");
+        } else if (scene_synthesis_options_given(app)) {
+          throw InputError(
+              "plan: --method, --hands, --synth-seed and --tries synthesise a scene's cage; not "
+              "with --boxes, --grippers or --loop");
+        }
+        const ObjectInput object = load_object_argument(o->object, o->repair);
         if (!files && !object.scene)
           throw InputError(
               "plan: give a scene, or the caging tools with --boxes, --grippers or --loop");
