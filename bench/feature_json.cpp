@@ -95,10 +95,10 @@ Neck neck_from_json(const JsonField& j) {
   j.require_object();
   Neck neck;
   neck.path = read_polyline(j.member("path"), 2);
-  neck.d = j.member("d").number();
-  neck.epsilon = j.member("epsilon").number();
+  neck.d = j.member("d").number_in(kPositiveLength);
+  neck.epsilon = j.member("epsilon").number_in(kLengthOrZero);
   if (const auto persistence = j.optional_member("persistence"))
-    neck.persistence = persistence->number();
+    neck.persistence = persistence->number_in(kLengthOrZero);
   return neck;
 }
 
@@ -111,8 +111,9 @@ DoubleFork fork_from_json(const JsonField& j) {
   DoubleFork fork;
   fork.p = read_polyline(j.member("p"), 2);
   fork.p_prime = read_polyline(j.member("p_prime"), 2);
-  fork.d = j.member("d").number();
-  if (const auto epsilon = j.optional_member("epsilon")) fork.epsilon = epsilon->number();
+  fork.d = j.member("d").number_in(kLengthOrZero);
+  if (const auto epsilon = j.optional_member("epsilon"))
+    fork.epsilon = epsilon->number_in(kLengthOrZero);
   if (const auto central = j.optional_member("central")) fork.central = read_polyline(*central);
   return fork;
 }

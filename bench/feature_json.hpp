@@ -32,7 +32,9 @@ nlohmann::json to_json(const Loop& loop);
 // Readers accept the object itself, or a command's report holding a list ("necks", "forks",
 // "loops") from which entry `index` is taken. They throw InputError "FILE: FIELD: problem"
 // (base/json_read.hpp), `file` being the file the document was read from, e.g.
-// "necks.json: necks[0].path: missing".
+// "necks.json: necks[0].path: missing". Lengths are checked against base/number_range.hpp's
+// ranges: a neck's d in (0, 1e6], its epsilon and persistence and a fork's d and epsilon in
+// [0, 1e6] ("necks.json: necks[0].d: expected a number in (0, 1e6], got -1.0").
 Neck neck_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
 DoubleFork fork_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);
 Loop loop_from_json(const nlohmann::json& j, const std::string& file, std::size_t index = 0);

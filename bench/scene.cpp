@@ -30,6 +30,11 @@ constexpr const char* kPackagedPrefix = "packaged:";
 
 using Field = JsonField;
 
+// A scene's "scale" (a mesh in micrometres to metres, or the other way), and the seconds a suite
+// simulates or plans per trial or run.
+constexpr NumberRange kPositiveScale = above_up_to(0, 1e6);
+constexpr NumberRange kDurationRange = above_up_to(0, 3600);
+
 std::string resolve_mesh(const Field& field, const std::string& spec, const fs::path& base_dir) {
   if (spec.rfind(kPackagedPrefix, 0) == 0) {
     const std::string name = spec.substr(std::string(kPackagedPrefix).size());
@@ -76,7 +81,7 @@ SceneFit parse_fit(const Field& f) {
     f.fail("give exactly one of \"height\" and \"diagonal\"");
   SceneFit fit;
   fit.measure = f.has("height") ? FitMeasure::kHeight : FitMeasure::kDiagonal;
-  fit.size = f.member(f.has("height") ? "height" : "diagonal").positive();
+  fit.size = f.member(f.has("height") ? "height" : "diagonal").number_in(kPositiveLength);
   return fit;
 }
 
@@ -87,7 +92,7 @@ void parse_object_options(const Field& f, SceneObject& object) {
       if (f.has(key))
         f.member("fit").fail(std::string("\"fit\" and \"") + key +
                              "\" exclude each other (fit sets the size)");
-  if (f.has("scale")) object.scale = f.member("scale").positive();
+  if (f.has("scale")) object.scale = f.member("scale").number_in(kPositiveScale);
   if (f.has("units")) {
     std::vector<std::string> names;
     for (const auto& [name, _] : kUnits) names.push_back(name);
@@ -99,9 +104,9 @@ void parse_object_options(const Field& f, SceneObject& object) {
   if (f.has("wrap")) {
     const Field wrap = f.member("wrap");
     wrap.require_object({"alpha", "offset"});
-    object.wrap_alpha = wrap.member("alpha").positive();
-    object.wrap_offset =
-        wrap.has("offset") ? wrap.member("offset").positive() : object.wrap_alpha / 30;
+    object.wrap_alpha = wrap.member("alpha").number_in(kPositiveLength);
+    object.wrap_offset = wrap.has("offset") ? wrap.member("offset").number_in(kPositiveLength)
+                                            : object.wrap_alpha / 30;
     for (const char* key : {"repair", "repair_tolerance"})
       if (f.has(key)) f.member(key).fail("not with \"wrap\" (the wrap makes the surface solid)");
   }
@@ -116,9 +121,7 @@ void parse_object_options(const Field& f, SceneObject& object) {
   }
   if (f.has("repair_tolerance")) {
     const Field tolerance = f.member("repair_tolerance");
-    const double t = tolerance.number();
-    if (!(t > 0 && t < 1)) tolerance.fail("expected a number between 0 and 1 (exclusive)");
-    object.intake.repair_tolerance = t;
+    object.intake.repair_tolerance = tolerance.number_in({0, 1, true, true});
   }
   if (f.has("align")) object.align = f.member("align").one_of({"none", "base", "center"});
   if (f.has("pose")) {
@@ -187,8 +190,8 @@ SceneFeatures parse_features(const Field& f) {
       flag = true;
     }
   }
-  if (f.has("d")) features.d = f.member("d").positive();
-  if (f.has("cell_size")) features.cell_size = f.member("cell_size").positive();
+  if (f.has("d")) features.d = f.member("d").number_in(kPositiveLength);
+  if (f.has("cell_size")) features.cell_size = f.member("cell_size").number_in(kPositiveLength);
   return features;
 }
 
@@ -231,10 +234,8 @@ void parse_scene_settings(const Field& f, Scene& scene) {
   if (f.has("grippers")) scene.grippers = parse_grippers(f.member("grippers"));
   if (f.has("features")) scene.features = parse_features(f.member("features"));
   if (f.has("seed")) {
-    const Field seed = f.member("seed");
-    const std::int64_t s = seed.integer();
-    if (s < 0) seed.fail("expected a non-negative integer");
-    scene.seed = static_cast<std::uint64_t>(s);
+    scene.seed = static_cast<std::uint64_t>(
+        f.member("seed").integer_in(0, static_cast<std::int64_t>(kLargestSeed)));
   }
 }
 
@@ -446,9 +447,10 @@ Suite load_suite(const std::string& path) {
       const Field n = e.member("deformable_trials");
       suite.escape.deformable_trials = n.integer() == 0 ? 0 : count(n);
     }
-    if (e.has("cell_size")) suite.escape.cell_size = e.member("cell_size").positive();
+    if (e.has("cell_size"))
+      suite.escape.cell_size = e.member("cell_size").number_in(kPositiveLength);
     if (e.has("control")) suite.escape.control = e.member("control").boolean();
-    if (e.has("sim_time")) suite.escape.sim_time = e.member("sim_time").positive();
+    if (e.has("sim_time")) suite.escape.sim_time = e.member("sim_time").number_in(kDurationRange);
     if (e.has("scenes")) suite.escape.scenes = scene_names(e.member("scenes"));
   }
   if (f.has("planner")) {
@@ -461,7 +463,7 @@ Suite load_suite(const std::string& path) {
     SuitePlannerOptions& o = suite.planner;
     if (p.has("planner")) o.planner = p.member("planner").one_of(planner_names());
     if (p.has("runs")) o.runs = count(p.member("runs"));
-    if (p.has("time")) o.time = p.member("time").positive();
+    if (p.has("time")) o.time = p.member("time").number_in(kDurationRange);
     if (p.has("states")) o.states = states(p.member("states"));
     if (p.has("control")) o.control = p.member("control").boolean();
     if (p.has("undecided")) {
@@ -469,7 +471,8 @@ Suite load_suite(const std::string& path) {
       o.undecided = n.integer() == 0 ? 0 : count(n);
     }
     if (p.has("undecided_runs")) o.undecided_runs = count(p.member("undecided_runs"));
-    if (p.has("undecided_time")) o.undecided_time = p.member("undecided_time").positive();
+    if (p.has("undecided_time"))
+      o.undecided_time = p.member("undecided_time").number_in(kDurationRange);
     if (p.has("undecided_states")) o.undecided_states = states(p.member("undecided_states"));
     if (p.has("loops")) o.loops = p.member("loops").boolean();
     if (p.has("scenes")) o.scenes = scene_names(p.member("scenes"));

@@ -35,10 +35,8 @@ std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const G
   std::vector<GripperPose> poses;
   for (const JsonField& g : list.elements()) {
     GripperPose pose;
-    const JsonField phi = g.member("phi");
-    pose.phi = phi.number();
-    if (pose.phi < model.phi_min || pose.phi > model.phi_max)
-      phi.fail("outside the finger range of " + model.name);
+    // Within the gripper's finger range ("expected a number in [0, 0.548], got 2.0").
+    pose.phi = g.member("phi").number_in(closed_range(model.phi_min, model.phi_max));
     const JsonField palm = g.member("palm");
     pose.palm.translation() = read_vec3(palm.member("position"));
     if (const auto rotation = palm.optional_member("rotation"))
