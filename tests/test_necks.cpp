@@ -430,7 +430,14 @@ TEST(NeckFiles, MistakesNameTheField) {
   EXPECT_EQ(error_of(R"({"necks": 5})"), "necks.json: necks: expected an array");
   EXPECT_EQ(error_of(R"([1])"), "necks.json: expected an object");
   EXPECT_EQ(error_of(R"({"path": [[0, 0, 0], [1, 0, 0]], "d": "wide", "epsilon": 0})"),
-            "necks.json: d: expected a number");
+            "necks.json: d: expected a number in (0, 1e6], got \"wide\"");
+  // Lengths out of range are refused, not certified.
+  EXPECT_EQ(error_of(R"({"path": [[0, 0, 0], [1, 0, 0]], "d": -1, "epsilon": -2})"),
+            "necks.json: d: expected a number in (0, 1e6], got -1");
+  EXPECT_EQ(error_of(R"({"path": [[0, 0, 0], [1, 0, 0]], "d": 1, "epsilon": -2})"),
+            "necks.json: epsilon: expected a number in [0, 1e6], got -2");
+  EXPECT_EQ(error_of(R"({"necks": [{"path": [[0, 0, 0], [1, 0, 0]], "d": 1e300, "epsilon": 0}]})"),
+            "necks.json: necks[0].d: expected a number in (0, 1e6], got 1e+300");
   EXPECT_EQ(error_of(R"({"path": [[0, 0, 0], [1, 0]], "d": 1, "epsilon": 0})"),
             "necks.json: path[1]: expected 3 numbers");
   EXPECT_EQ(error_of(R"({"path": [[0, 0, 0]], "d": 1, "epsilon": 0})"),

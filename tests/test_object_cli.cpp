@@ -74,8 +74,10 @@ TEST(ObjectCommand, BadInputIsOneLineAndExitTwo) {
       {"object dumbbell --param r", "--param r: expected KEY=VALUE"},
       {"object dumbbell --param q=1", "dumbbell: unknown parameter 'q'"},
       {"object dumbbell --param r=0.07", "dumbbell: r must be smaller than R"},
-      {"object dumbbell --resolution 2", "resolution must be 0 (default) or between 8 and 1024"},
-      {"object " + shell_quote(scene), scene + ": object.scale: expected a positive number"},
+      {"object dumbbell --resolution 2",
+       "--resolution: expected 0 or an integer in [8, 1024], got 2"},
+      {"object " + shell_quote(scene),
+       scene + ": object.scale: expected a number in (0, 1e6], got 0"},
       {"object dumbbell --out " + shell_quote(dir + "/d.xyz"), ""},
   };
   for (const auto& [args, message] : cases) {

@@ -265,12 +265,13 @@ TEST(PlanCli, BadInputExitsTwoWithOneLine) {
   }
   const auto r = run_cagebench("plan " + shell_quote(mesh) + " --boxes " + shell_quote(colliding));
   EXPECT_NE(r.err.find("start pose is in collision"), std::string::npos) << r.err;
-  // A range's limit (the largest double) is shortened, not written out in 309 digits.
+  // An option's range is written short (not the largest double in 309 digits).
   const auto step = run_cagebench("plan " + shell_quote(mesh) + " --boxes " +
                                   shell_quote(colliding) + " --step -1");
   EXPECT_EQ(step.exit_code, 2);
   EXPECT_LT(step.err.size(), 120u) << step.err;
-  EXPECT_NE(step.err.find("1.79769e+308"), std::string::npos) << step.err;
+  EXPECT_NE(step.err.find("--step: expected a number in [0, 1e6], got -1"), std::string::npos)
+      << step.err;
 }
 
 }  // namespace

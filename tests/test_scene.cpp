@@ -448,7 +448,7 @@ TEST(SceneFiles, SuiteObjectMistakesNameTheExactField) {
       {R"({"objects": [{"glob": "models/*.obj", "fit": {"height": 1}, "scale": 2}]})",
        "objects[0].fit: \"fit\" and \"scale\" exclude each other"},
       {R"({"objects": [{"glob": "models/*.obj", "seed": -1}]})",
-       "objects[0].seed: expected a non-negative integer"},
+       "objects[0].seed: expected an integer from 0 to 9223372036854775807"},
       {R"({"objects": [{"glob": "models/a/*"}]})",
        "objects[0]: scene name \"b\" (b.off) already used by objects[0] (b.obj)"},
       {R"({"objects": [{"glob": "models/**/*.off"}]})",
@@ -468,17 +468,17 @@ TEST(SceneFiles, SuiteObjectMistakesNameTheExactField) {
 TEST(SceneFiles, MistakesNameTheExactField) {
   const std::vector<BadScene> cases{
       {R"({"object": {"recipe": "dumbbell", "scale": -1}})",
-       "object.scale: expected a positive number"},
+       "object.scale: expected a number in (0, 1e6]"},
       {R"({"object": {"recipe": "dumbbell", "scale": "big"}})",
-       "object.scale: expected a positive number"},
+       "object.scale: expected a number in (0, 1e6]"},
       {R"({"object": {"recipe": "dumbbell", "scale": "x"}})",
-       "object.scale: expected a positive number"},
+       "object.scale: expected a number in (0, 1e6]"},
       {R"({"object": {"recipe": "dumbbell", "scale": 1e400}})",
        "not valid JSON (number overflow parsing '1e400')"},
       {R"({"object": {"recipe": "dumbbell", "pose": {"translation": [0, 0, -1e400]}}})",
        "not valid JSON (number overflow parsing '-1e400')"},
       {R"({"object": {"recipe": "dumbbell"}, "seed": 18446744073709551615})",
-       "seed: expected an integer below 2^63"},
+       "seed: expected an integer from 0 to 9223372036854775807"},
       {R"({"object": {"recipe": "dumbbell", "resolution": 2.5}})",
        "object.resolution: expected an integer"},
       {R"({"object": {"recipe": "dumbbell", "scal": 1}})", "object.scal: unknown key"},
@@ -522,14 +522,14 @@ TEST(SceneFiles, MistakesNameTheExactField) {
       {R"({"object": {"recipe": "dumbbell"}, "features": {"find": ["necks", "necks"]}})",
        "features.find[1]: \"necks\" listed twice"},
       {R"({"object": {"recipe": "dumbbell"}, "features": {"d": 0}})",
-       "features.d: expected a positive number"},
+       "features.d: expected a number in (0, 1e6]"},
       {R"({"object": {"recipe": "dumbbell"}, "seed": 1.5})", "seed: expected an integer"},
       {R"({"object": {"recipe": "dumbbell"}, "seed": -1})",
-       "seed: expected a non-negative integer"},
+       "seed: expected an integer from 0 to 9223372036854775807"},
       {R"({"object": {"recipe": "dumbbell", "wrap": {"offset": 0.001}}})",
        "object.wrap.alpha: missing"},
       {R"({"object": {"recipe": "dumbbell", "wrap": {"alpha": -1}}})",
-       "object.wrap.alpha: expected a positive number"},
+       "object.wrap.alpha: expected a number in (0, 1e6]"},
       {R"({"object": {"recipe": "dumbbell", "fit": {"height": 0.3}, "scale": 2}})",
        "object.fit: \"fit\" and \"scale\" exclude each other (fit sets the size)"},
       {R"({"object": {"recipe": "dumbbell", "units": "cm", "fit": {"height": 0.3}}})",
@@ -541,7 +541,7 @@ TEST(SceneFiles, MistakesNameTheExactField) {
       {R"({"object": {"recipe": "dumbbell", "fit": {"width": 1}}})",
        "object.fit.width: unknown key"},
       {R"({"object": {"recipe": "dumbbell", "fit": {"height": 0}}})",
-       "object.fit.height: expected a positive number"},
+       "object.fit.height: expected a number in (0, 1e6]"},
       {R"({"object": {"recipe": "dumbbell", "units": "ft"}})",
        "object.units: expected one of \"m\", \"cm\", \"mm\", \"in\""},
       {R"({"object": {"recipe": "dumbbell", "repair": false}})",
@@ -551,9 +551,9 @@ TEST(SceneFiles, MistakesNameTheExactField) {
       {R"({"object": {"mesh": "m.off", "repair": 1}})",
        "object.repair: expected \"auto\", true or false"},
       {R"({"object": {"mesh": "m.off", "repair_tolerance": 1}})",
-       "object.repair_tolerance: expected a number between 0 and 1 (exclusive)"},
+       "object.repair_tolerance: expected a number in (0, 1)"},
       {R"({"object": {"mesh": "m.off", "repair_tolerance": 0}})",
-       "object.repair_tolerance: expected a number between 0 and 1 (exclusive)"},
+       "object.repair_tolerance: expected a number in (0, 1)"},
       {R"({"object": {"mesh": "m.off", "wrap": {"alpha": 0.01}, "repair": true}})",
        "object.repair: not with \"wrap\" (the wrap makes the surface solid)"},
       {R"([1, 2])", "expected an object"},
@@ -574,7 +574,7 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
   dir.write("ok.json", R"({"object": {"recipe": "torus"}})");
   const std::vector<BadScene> cases{
       {R"({"scenes": ["ok.json", {"name": "b", "object": {"recipe": "mug"}}, {"object": {"recipe": "torus", "scale": 0}}]})",
-       "scenes[2].object.scale: expected a positive number"},
+       "scenes[2].object.scale: expected a number in (0, 1e6]"},
       {R"({"scenes": ["missing.json"]})", "scenes[0]: file not found"},
       {R"({"scenes": [3]})", "scenes[0]: expected a scene file name or an inline scene object"},
       {R"({"scenes": []})", "scenes: expected a non-empty array"},
@@ -600,9 +600,9 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
   const std::string broken =
       dir.write("broken.json", R"({"object": {"recipe": "torus", "scale": -2}})");
   const std::string suite = dir.write("uses_broken.suite.json", R"({"scenes": ["broken.json"]})");
-  EXPECT_EQ(
-      input_error([&] { load_suite(suite); }),
-      fs::path(broken).lexically_normal().string() + ": object.scale: expected a positive number");
+  EXPECT_EQ(input_error([&] { load_suite(suite); }),
+            fs::path(broken).lexically_normal().string() +
+                ": object.scale: expected a number in (0, 1e6], got -2");
 }
 
 // The examples in scenes/README.md are valid files.
