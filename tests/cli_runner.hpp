@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,8 +36,9 @@ inline std::string shell_quote(const std::string& s) {
 }
 
 // Runs `cagebench <args>` (args already shell-quoted where needed) with a time limit in seconds.
+// Safe to call from several threads at once.
 inline CliResult run_cagebench(const std::string& args, int timeout_seconds = 120) {
-  static int counter = 0;
+  static std::atomic<int> counter{0};
   const std::string err_path =
       std::filesystem::temp_directory_path() /
       ("cagebench_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
