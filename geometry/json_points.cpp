@@ -2,8 +2,22 @@
 
 namespace cagebench {
 
+namespace {
+
+// `count` numbers in [-1e6, 1e6] ("expected COUNT numbers"; an element names itself).
+std::vector<double> bounded_numbers(const JsonField& field, std::size_t count) {
+  if (!field.is_array() || field.require_array() != count)
+    field.fail("expected " + std::to_string(count) + " numbers");
+  const NumberRange coordinate = closed_range(-kLargestLength, kLargestLength);
+  std::vector<double> v;
+  for (std::size_t i = 0; i < count; ++i) v.push_back(field.element(i).number_in(coordinate));
+  return v;
+}
+
+}  // namespace
+
 Vec3 read_vec3(const JsonField& field) {
-  const auto v = field.numbers<3>();
+  const std::vector<double> v = bounded_numbers(field, 3);
   return {v[0], v[1], v[2]};
 }
 
@@ -25,7 +39,7 @@ Eigen::Matrix3d read_rotation_rows(const JsonField& field) {
 }
 
 Eigen::Quaterniond read_quaternion(const JsonField& field) {
-  const auto q = field.numbers<4>();
+  const std::vector<double> q = bounded_numbers(field, 4);
   const Eigen::Quaterniond quaternion(q[0], q[1], q[2], q[3]);
   if (!(quaternion.norm() > 1e-9)) field.fail("expected a non-zero quaternion");
   return quaternion.normalized();

@@ -1,6 +1,7 @@
 #pragma once
 // Reading points, point lists and rotations from JSON fields (base/json_read.hpp), with the same
-// "FILE: FIELD: expected ..." errors.
+// "FILE: FIELD: expected ..." errors. Every coordinate and component is a number in [-1e6, 1e6]
+// ("path[1][2]: expected a number in [-1e6, 1e6], got 1e+300").
 
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/geometry/types.hpp"

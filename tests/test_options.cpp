@@ -501,6 +501,8 @@ TEST_F(NumericOptions, NumbersInFilesAreCheckedTheSameWay) {
       write("planner.suite.json", R"({"scenes": ["good.json"], "planner": {"time": -1}})");
   const std::string poses =
       write("poses.json", R"({"grippers": [{"phi": 2, "palm": {"position": [0, 0, 0.1]}}]})");
+  const std::string far_loop =
+      write("far_loop.json", R"({"points": [[0, 0, 1e300], [0, 1, 0], [1, 0, 0]]})");
   const std::string out = dir + "/results";
   const std::vector<std::pair<std::string, std::string>> cases{
       {"verify --mesh " + shell_quote(mesh) + " --loop " + shell_quote(loops) + " --neck " +
@@ -524,6 +526,9 @@ TEST_F(NumericOptions, NumbersInFilesAreCheckedTheSameWay) {
        suite + ": escape.sim_time: expected a number in (0, 3600], got 1e+308"},
       {"suite " + shell_quote(planner_suite) + " --out " + shell_quote(out),
        planner_suite + ": planner.time: expected a number in (0, 3600], got -1"},
+      {"verify --mesh " + shell_quote(mesh) + " --loop " + shell_quote(far_loop) + " --neck " +
+           shell_quote(loops),
+       far_loop + ": points[0][2]: expected a number in [-1e6, 1e6], got 1e+300"},
       {"escape " + shell_quote(mesh) + " --grippers " + shell_quote(poses),
        poses + ": grippers[0].phi: expected a number in [0, 0.548], got 2"},
   };
