@@ -180,8 +180,11 @@ std::string to_string(ConfigurationGroup group) {
 std::vector<PlannerAgreement> planner_agreement(const std::vector<SceneResult>& scenes) {
   std::vector<PlannerAgreement> groups;
   for (const ConfigurationGroup g : {ConfigurationGroup::kCertified, ConfigurationGroup::kControl,
-                                     ConfigurationGroup::kUndecided})
-    groups.push_back(PlannerAgreement{g});
+                                     ConfigurationGroup::kUndecided}) {
+    PlannerAgreement a;
+    a.group = g;
+    groups.push_back(a);
+  }
   std::vector<bool> seen(groups.size(), false);
   for (const SceneResult& s : scenes) {
     if (!s.planner) continue;

@@ -74,7 +74,7 @@ std::string to_string(ConfigurationGroup group);  // "certified cages", ...
 
 // Planner runs and Bullet rigid trials on the configurations of one group, summed over scenes.
 struct PlannerAgreement {
-  ConfigurationGroup group;
+  ConfigurationGroup group = ConfigurationGroup::kCertified;
   int configurations = 0;
   int escaping = 0;  // configurations with at least one escape found by the planner
   int runs = 0, escapes = 0;
