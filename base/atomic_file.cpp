@@ -1,6 +1,7 @@
 #include "cagebench/base/atomic_file.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/input_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -114,6 +115,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 }
 
 std::string read_file(const std::string& path) {
+  regular_file_size(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;

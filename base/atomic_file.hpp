@@ -15,7 +15,8 @@ namespace cagebench {
 // when the folder cannot be written. The temporary file is `path` + ".tmp." + the process id.
 void write_file_atomic(const std::string& path, const std::string& content);
 
-// Reads a whole file. Throws InputError when it cannot be opened.
+// Reads a whole file. Throws InputError when it is not a regular file (regular_file_size) or
+// cannot be opened.
 std::string read_file(const std::string& path);
 
 // True when `file_name` (no folder) is the name of a temporary file of write_file_atomic:

@@ -2,6 +2,7 @@
 
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/input_file.hpp"
 #include "cagebench/base/printable.hpp"
 
 #include <assimp/postprocess.h>
@@ -592,17 +593,13 @@ void validate_mesh(const SurfaceMesh& mesh, const std::string& what) {
 }
 
 SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info_out) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
-  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
+  const std::uintmax_t size = regular_file_size(path);
   const std::string ext = lower_extension(path);
   const auto format = known_formats().find(ext);
   if (format == known_formats().end())
     throw InputError(path + ": unknown mesh format '." + printable_text(ext, 40) +
                      "' (known: .off .obj .stl .ply .gltf .glb .dae; point clouds .xyz .pts .ply "
                      ".pcd)");
-  const std::uintmax_t size = fs::file_size(path, ec);
   if (size == 0) throw InputError(path + ": empty file");
 
   MeshReadInfo info;

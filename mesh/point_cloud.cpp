@@ -1,6 +1,7 @@
 #include "cagebench/mesh/point_cloud.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/input_file.hpp"
 #include "cagebench/base/printable.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
@@ -272,12 +273,7 @@ struct PlyElement {
 };
 
 std::uintmax_t file_size_of(const std::string& path, const std::string& name) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(name + ": no such file");
-  if (!fs::is_regular_file(path, ec)) throw InputError(name + ": not a regular file");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw InputError(name + ": cannot read its size");
+  const std::uintmax_t size = regular_file_size(path, name);
   if (size == 0) throw InputError(name + ": empty file");
   return size;
 }
@@ -930,6 +926,11 @@ std::string number(double value) {
 
 bool is_point_cloud_file(const std::string& path) {
   const std::string ext = lower_extension(path);
+  try {
+    regular_file_size(path);  // never open a FIFO or a device: read_mesh reports them
+  } catch (const InputError&) {
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   if (ext == "xyz" || ext == "pts" || ext == "pcd") return true;

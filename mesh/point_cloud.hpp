@@ -21,7 +21,7 @@ constexpr std::size_t kMinCloudPoints = 100;
 
 // True when `path` holds a point cloud: a .xyz, .pts or .pcd file, or a .ply file whose header
 // declares vertices and no faces (only the header is read). False for other files and for files
-// that cannot be opened (read_mesh then reports them).
+// that cannot be opened or are not regular files (read_mesh then reports them).
 bool is_point_cloud_file(const std::string& path);
 
 // Reads a point cloud: .xyz/.pts ("x y z" or "x y z nx ny nz" per line, separated by blanks or

@@ -15,6 +15,9 @@ set(test_point_cloud_LIBS cagebench_core)
 set(test_sim_world_LIBS cagebench_sim)
 set(test_suite_LIBS cagebench_base)
 set(test_safe_writing_LIBS cagebench_base)
+set(test_long_loops_LIBS cagebench_core)
+set(test_regular_files_LIBS cagebench_mesh)
+set(test_mesh_limits_LIBS cagebench_mesh)
 
 # Tests whose fixtures compute a shared reference once (SetUpTestSuite) run as one process, so
 # that the reference is computed once and not once per test.
