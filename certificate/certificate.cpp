@@ -3,6 +3,7 @@
 #include "cagebench/base/error.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/certificate/loop_reach.hpp"
 #include "cagebench/geometry/linking.hpp"
 
 #include <algorithm>
@@ -51,15 +52,27 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
     const Polyline& tool = loop.tools[t];
     if (tool.empty()) continue;
     bool meets = false;
-    double clearance = std::numeric_limits<double>::infinity();
-    double previous = std::numeric_limits<double>::infinity();
+    const double infinity = std::numeric_limits<double>::infinity();
+    double clearance = infinity;
+    double previous = infinity;  // the previous segment's distance (infinity: not computed)
+    double lower = -infinity;    // a lower bound on the distance of the vertex tool[i]
     for (std::size_t i = 0; i == 0 || i + 1 < tool.size(); ++i) {
       const Vec3& a = tool[i];
       const Vec3& b = tool[std::min(i + 1, tool.size() - 1)];
+      // The distance is 1-Lipschitz: a segment whose start is farther than its length plus the
+      // clearance so far (and a margin for rounding) neither meets the surface nor lowers the
+      // clearance, and needs no query (long loops skip most of theirs).
+      const double length = (b - a).norm();
+      if (lower - length > clearance + 1e-9 * (a.cwiseAbs().maxCoeff() + length)) {
+        lower -= length;
+        previous = infinity;
+        continue;
+      }
       // The vertex shared with the previous segment bounds this one's distance.
       const double hint = i == 0 ? previous : previous + (tool[i] - tool[i - 1]).norm();
       const double distance = object.segment_distance(a, b, hint);
       previous = distance;
+      lower = distance;
       if (distance == 0 && object.segment_meets_surface(a, b)) meets = true;
       clearance = std::min(clearance, distance);
     }
@@ -243,7 +256,7 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
     theorem_2 = c.diam_S < c.d;
     const double tolerance =
         options.reach_tolerance > 0 ? options.reach_tolerance : 1e-3 * c.diam_S;
-    const ReachBound bound = facts.hull->reach_bound(facts.gamma, tolerance, c.d);
+    const ReachBound bound = loop_reach_bound(loop, *facts.hull, tolerance, c.d);
     c.reach_checked = true;
     c.rho = bound.upper;
     c.rho_lower = bound.lower;

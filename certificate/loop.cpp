@@ -30,21 +30,28 @@ Polyline loop_points(const Loop& loop) {
   return points;
 }
 
+namespace {
+
+// Appends the segments of positive length of one tool curve; returns how many.
+std::size_t append_segments(const Polyline& tool, std::vector<Segment>& segments) {
+  const std::size_t before = segments.size();
+  for (std::size_t i = 0; i + 1 < tool.size(); ++i)
+    if (tool[i] != tool[i + 1]) segments.push_back({tool[i], tool[i + 1]});
+  return segments.size() - before;
+}
+
+}  // namespace
+
 std::vector<Segment> tool_segments(const Loop& loop) {
   std::vector<Segment> segments;
-  for (const Polyline& tool : loop.tools)
-    for (std::size_t i = 0; i + 1 < tool.size(); ++i)
-      if (tool[i] != tool[i + 1]) segments.push_back({tool[i], tool[i + 1]});
+  for (const Polyline& tool : loop.tools) append_segments(tool, segments);
   return segments;
 }
 
 std::vector<Segment> gamma_segments(const Loop& loop) {
   std::vector<Segment> gamma;
-  for (const Polyline& tool : loop.tools) {
-    const std::vector<Segment> own = tool_segments(Loop{{tool}});
-    if (own.empty() && !tool.empty()) gamma.push_back({tool[0], tool[0]});
-    gamma.insert(gamma.end(), own.begin(), own.end());
-  }
+  for (const Polyline& tool : loop.tools)
+    if (append_segments(tool, gamma) == 0 && !tool.empty()) gamma.push_back({tool[0], tool[0]});
   return gamma;
 }
 

@@ -5,6 +5,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
+#include <CGAL/Mpzf.h>
 #include <CGAL/Projection_traits_xy_3.h>
 #include <CGAL/Projection_traits_xz_3.h>
 #include <CGAL/Projection_traits_yz_3.h>
@@ -251,13 +252,165 @@ bool LoopHull::meets_polyline(const Polyline& path) const {
   return false;
 }
 
-double LoopHull::diameter() const {
-  const auto& v = impl_->vertices;
+namespace {
+
+// The largest squared distance between two of `points`, the same value as comparing every pair,
+// in about O(n log n) for points in convex position: a median-split tree of boxes, and a branch
+// and bound over pairs of its nodes that drops a pair whose boxes cannot hold a farther pair.
+class FarthestPair {
+ public:
+  explicit FarthestPair(const std::vector<Vec3>& points) : points_(points) {
+    order_.resize(points.size());
+    std::iota(order_.begin(), order_.end(), 0);
+    if (!points.empty()) build(0, points.size());
+  }
+
+  double squared_diameter() {
+    if (points_.size() < 2) return 0;
+    // A good first pair: two sweeps to the farthest point from the last one.
+    std::size_t from = 0;
+    for (int sweep = 0; sweep < 3; ++sweep) {
+      std::size_t to = from;
+      for (std::size_t i = 0; i < points_.size(); ++i) {
+        const double d = (points_[i] - points_[from]).squaredNorm();
+        if (d > best_) best_ = d, to = i;
+      }
+      from = to;
+    }
+    search(0, 0);
+    return best_;
+  }
+
+ private:
+  struct Node {
+    Vec3 lo, hi;
+    std::size_t begin, end;  // range in order_
+    int left = -1, right = -1;
+  };
+  static constexpr std::size_t kLeaf = 8;
+
+  int build(std::size_t begin, std::size_t end) {
+    Node node{Vec3::Constant(std::numeric_limits<double>::infinity()),
+              Vec3::Constant(-std::numeric_limits<double>::infinity()), begin, end};
+    for (std::size_t i = begin; i < end; ++i) {
+      node.lo = node.lo.cwiseMin(points_[order_[i]]);
+      node.hi = node.hi.cwiseMax(points_[order_[i]]);
+    }
+    const int index = static_cast<int>(nodes_.size());
+    nodes_.push_back(node);
+    if (end - begin > kLeaf) {
+      int axis = 0;
+      (node.hi - node.lo).maxCoeff(&axis);
+      const std::size_t middle = begin + (end - begin) / 2;
+      std::nth_element(
+          order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
+          [&](std::size_t a, std::size_t b) { return points_[a][axis] < points_[b][axis]; });
+      const int left = build(begin, middle);
+      const int right = build(middle, end);
+      nodes_[index].left = left;
+      nodes_[index].right = right;
+    }
+    return index;
+  }
+
+  // An upper bound on the squared distance of a point of box a to a point of box b, raised
+  // above the rounding of any pair's computed squared distance.
+  double bound(const Node& a, const Node& b) const {
+    const Vec3 span = (a.hi - b.lo).cwiseAbs().cwiseMax((b.hi - a.lo).cwiseAbs());
+    return span.squaredNorm() * (1 + 1e-12);
+  }
+
+  void search(int a, int b) {
+    const Node& x = nodes_[a];
+    const Node& y = nodes_[b];
+    if (bound(x, y) <= best_) return;
+    if (x.left < 0 && y.left < 0) {
+      for (std::size_t i = x.begin; i < x.end; ++i)
+        for (std::size_t j = a == b ? i + 1 : y.begin; j < y.end; ++j)
+          best_ = std::max(best_, (points_[order_[i]] - points_[order_[j]]).squaredNorm());
+      return;
+    }
+    if (a == b) {
+      search(x.left, x.left);
+      search(x.right, x.right);
+      search(x.left, x.right);
+      return;
+    }
+    // Split the larger node, the nearer-looking half of the other pair first.
+    const bool split_x = y.left < 0 || (x.left >= 0 && x.end - x.begin >= y.end - y.begin);
+    const int keep = split_x ? b : a;
+    const int first = split_x ? x.left : y.left, second = split_x ? x.right : y.right;
+    const bool swap = bound(nodes_[second], nodes_[keep]) > bound(nodes_[first], nodes_[keep]);
+    search(swap ? second : first, keep);
+    search(swap ? first : second, keep);
+  }
+
+  const std::vector<Vec3>& points_;
+  std::vector<std::size_t> order_;
+  std::vector<Node> nodes_;
+  double best_ = 0;
+};
+
+// Exact sign of the 2D cross product of (p1 - p0) and (q1 - q0) in coordinates (u, w) of
+// double inputs: the floating-point value when it exceeds a bound on its rounding error (each
+// difference rounded once, then two products and a difference; 1e-14 is many times the worst
+// case), otherwise recomputed exactly with CGAL::Mpzf.
+int sign_cross(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1, int u, int w) {
+  const double a = p1[u] - p0[u], b = p1[w] - p0[w], c = q1[u] - q0[u], d = q1[w] - q0[w];
+  const double cross = a * d - b * c;
+  const double magnitude = std::abs(a * d) + std::abs(b * c);
+  if (magnitude > 1e-280) {
+    if (cross > 1e-14 * magnitude) return 1;
+    if (cross < -1e-14 * magnitude) return -1;
+  }
+  using M = CGAL::Mpzf;
+  const M exact =
+      (M(p1[u]) - M(p0[u])) * (M(q1[w]) - M(q0[w])) - (M(p1[w]) - M(p0[w])) * (M(q1[u]) - M(q0[u]));
+  return static_cast<int>(CGAL::sign(exact));
+}
+
+// The largest squared distance between two corners of a convex polygon (corners in order,
+// no three collinear, all in one plane), the same value as comparing every pair: the farthest
+// pair is antipodal (it has parallel supporting lines), and rotating calipers list every
+// antipodal pair in O(h). Antipodality is affine, so it is decided exactly in the coordinates
+// (u, w) of a projection in which the polygon does not collapse.
+double polygon_squared_diameter(const std::vector<Vec3>& p, int u, int w) {
+  const std::size_t n = p.size();
   double best = 0;
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (std::size_t j = i + 1; j < v.size(); ++j)
-      best = std::max(best, (v[i] - v[j]).squaredNorm());
-  return std::sqrt(best);
+  const auto consider = [&](std::size_t a, std::size_t b) {
+    best = std::max(best, (p[a % n] - p[b % n]).squaredNorm());
+  };
+  // The sign of the turn from edge i to edge j is the same for counter-clockwise and clockwise
+  // polygons once multiplied by the polygon's own orientation.
+  const int orientation = sign_cross(p[0], p[1], p[1], p[2], u, w);
+  std::size_t j = 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Advance j while edge j still moves away from edge i's line (at most 3n steps in all).
+    int turn = 0;
+    for (std::size_t steps = 0; steps < 2 * n; ++steps) {
+      turn = orientation * sign_cross(p[i], p[(i + 1) % n], p[j % n], p[(j + 1) % n], u, w);
+      if (turn <= 0) break;
+      ++j;
+    }
+    consider(i, j);
+    consider(i + 1, j);
+    if (turn == 0) {  // edge j parallel to edge i: its other end is antipodal too
+      consider(i, j + 1);
+      consider(i + 1, j + 1);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double LoopHull::diameter() const {
+  const Impl& h = *impl_;
+  if (h.dimension == 2 && h.vertices.size() >= 3) {
+    const int u = h.drop_axis == 0 ? 1 : 0, w = h.drop_axis == 2 ? 1 : 2;
+    return std::sqrt(polygon_squared_diameter(h.vertices, u, w));
+  }
+  return std::sqrt(FarthestPair(h.vertices).squared_diameter());
 }
 
 Vec3 LoopHull::centroid() const {
@@ -463,12 +616,15 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
   for (std::uint32_t i = 0; i < gamma.size(); ++i) candidates.push_back(i);
   ReachBound result;
   result.lower = -1;
+  std::size_t evaluations = 0;
   std::vector<double> distances;
   auto visit = [&](const Vec3& centre, double cell_half, std::size_t first, std::size_t end) {
     const Vec3 p = world(centre);
     const double r = cell_half * diag_factor;
+    evaluations += thickness == 0 ? h.normals.size() : edge_normals.size();
     const double outside = outside_of(centre, p);
     if (outside > r + slack) return;  // the cell cannot meet S(l) (or its projection)
+    evaluations += end - first;
     distances.clear();
     double dist = std::numeric_limits<double>::infinity();
     for (std::size_t k = first; k < end; ++k) {
@@ -497,8 +653,11 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
   Vec3 start = 0.5 * (lo + hi);
   if (dim == 2) start.z() = 0;
   visit(start, half, 0, gamma.size());
-  // Corners always lie in S(l): they seed the lower bound.
-  for (const Vec3& x : h.vertices) {
+  // Corners always lie in S(l): they seed the lower bound (every corner, or evenly spread ones
+  // when corners times segments pass 1e8, so that seeding stays bounded too).
+  const std::size_t stride = std::max<std::size_t>(1, h.vertices.size() * gamma.size() / 100000000);
+  for (std::size_t i = 0; i < h.vertices.size(); i += stride) {
+    const Vec3& x = h.vertices[i];
     const double dist = distance_to_segments(x, gamma);
     if (dist > result.lower) {
       result.lower = dist;
@@ -506,8 +665,11 @@ ReachBound LoopHull::reach_bound(const std::vector<Segment>& gamma, double toler
     }
   }
   const double tol = std::max(tolerance, 1e-12 * half);
-  constexpr std::size_t kMaxSamples = 500000;  // the bound stays sound if refinement stops early
-  while (!queue.empty() && result.samples < kMaxSamples) {
+  // The bound stays sound if refinement stops early: at most this many cells, and this many
+  // distance and plane evaluations, so that a loop of any length ends.
+  constexpr std::size_t kMaxSamples = 500000;
+  constexpr std::size_t kMaxEvaluations = 1000000000;
+  while (!queue.empty() && result.samples < kMaxSamples && evaluations < kMaxEvaluations) {
     const Cell cell = queue.top();
     // In a thin hull the upper bound exceeds a cell's by the thickness and the lower bound is
     // the distance less the thickness.

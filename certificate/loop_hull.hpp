@@ -50,7 +50,8 @@ class LoopHull {
   // Exact: does the polyline meet S(l) anywhere?
   bool meets_polyline(const Polyline& path) const;
 
-  // diam(S(l)): the largest distance between two hull corners.
+  // diam(S(l)): the largest distance between two hull corners (the value comparing every pair
+  // gives, found by branch and bound over a tree of boxes: about O(h log h) for h corners).
   double diameter() const;
 
   // The mean of the hull's corners.
@@ -77,7 +78,10 @@ class LoopHull {
   // dist <= dist(c) + r there. Cells that cannot meet S(l) are dropped; refinement stops when the
   // bound is within `tolerance` of the best point found, or as soon as the question "is rho(l)
   // below `decide`?" is settled: the upper bound falls below it or a point of S(l) reaches it
-  // (the bounds stay sound, only less tight). `gamma` must not be empty.
+  // (the bounds stay sound, only less tight). Refinement also stops after 500,000 cells or
+  // 1e9 distance and plane evaluations (the bound then sound but looser), so its work is
+  // bounded for any loop; loop_reach_bound (certificate/loop_reach.hpp) keeps long loops
+  // within that. `gamma` must not be empty.
   ReachBound reach_bound(const std::vector<Segment>& gamma, double tolerance,
                          double decide = -1) const;
 

@@ -1,6 +1,7 @@
 // Certificates and linking numbers: one certificate for a 100-segment loop and a 100-segment
-// neck path on the procedural dumbbell (surface queries prebuilt), the linking number of
-// 100 x 100 segments, and of two 10k-segment polylines. Medians are reported.
+// neck path on the procedural dumbbell (surface queries prebuilt), certificates for loops of 1e3
+// to 1e5 points, the linking number of 100 x 100 segments, and of two 10k-segment polylines.
+// Medians are reported.
 
 #include "cagebench/certificate/certificate.hpp"
 #include "cagebench/certificate/loop.hpp"
@@ -71,6 +72,28 @@ void BM_CertificateNeck100x100(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CertificateNeck100x100)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The whole certificate against the loop's length: a circle of radius 0.03 about the bar, of
+// state.range(0) points (1e3, 1e4, 1e5); near-linear growth (diam(S(l)) by branch and bound, the
+// reach on a simplified loop above 2048 segments).
+void BM_VerifyNeckLoopLength(benchmark::State& state) {
+  const cagebench::SurfaceQueries queries(scene().mesh);
+  const cagebench::Loop loop =
+      cagebench::plain_loop(circle(scene().middle, 0.03, static_cast<int>(state.range(0))));
+  const cagebench::Neck neck = neck_path(40, 0.05, 0.015);
+  for (auto _ : state) {
+    const cagebench::Certificate c = cagebench::verify_neck(queries, loop, neck);
+    if (!c.caged()) state.SkipWithError("expected a cage");
+    benchmark::DoNotOptimize(c);
+  }
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_VerifyNeckLoopLength)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity();
 
 void BM_LinkingNumber100x100(benchmark::State& state) {
   const Polyline a = circle(Vec3::Zero(), 1, 100);
