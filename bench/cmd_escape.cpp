@@ -80,6 +80,7 @@ struct Options {
 TetMesh object_tets(const SurfaceMesh& mesh, double cell_size) {
   TetOptions tet_options;
   tet_options.cell_size = cell_size > 0 ? cell_size : deformable_cell_size(mesh);
+  if (cell_size > 0) tet_options.cell_size_name = "--cell-size";
   const TetMesh tets = tetrahedralize(mesh, tet_options);
   return TetMesh{tets.vertices, tets.tets, {}, {}};
 }

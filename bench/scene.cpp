@@ -592,7 +592,7 @@ SceneObjectMesh scene_object(const Scene& scene) {
   result.intake.deviation.hausdorff *= factor;
   if (o.wrap_alpha > 0) {
     try {
-      mesh = alpha_wrap(mesh, o.wrap_alpha, o.wrap_offset);
+      mesh = alpha_wrap(mesh, o.wrap_alpha, o.wrap_offset, "wrap.alpha");
     } catch (const InputError& e) {
       throw InputError(where + e.what());
     }

@@ -5,6 +5,8 @@
 #include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
+#include "cagebench/mesh/io.hpp"
+#include "cagebench/mesh/meshing_scale.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
@@ -16,6 +18,7 @@
 #include <CGAL/make_mesh_3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <map>
 #include <numeric>
@@ -133,7 +136,53 @@ TetMesh mesh_domain(const SurfaceMesh& surface, double cell_size, double facet_d
   return result;
 }
 
+double surface_area(const SurfaceMesh& surface) {
+  double area = 0;
+  for (const auto& f : surface.faces) {
+    const Vec3& a = surface.vertices[f[0]];
+    area += 0.5 * (surface.vertices[f[1]] - a).cross(surface.vertices[f[2]] - a).norm();
+  }
+  return area;
+}
+
+// A number for messages: 6 significant digits.
+std::string number(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// Throws InputError when meshing `surface` at `cell_size` would pass tetrahedra_limit().
+void require_within_limit(const SurfaceMesh& surface, double cell_size, const std::string& name) {
+  const double limit = tetrahedra_limit();
+  const double estimate = estimated_tetrahedra(surface, cell_size);
+  if (estimate <= limit) return;
+  // Each term of the estimate within half the limit keeps the sum within it.
+  const double volume = std::abs(signed_volume(surface)), area = surface_area(surface);
+  const double smallest =
+      std::max(std::cbrt(5 * volume / (limit / 2)), std::sqrt(2 * area / (limit / 2)));
+  const std::string why =
+      limit < kMaxTetrahedra
+          ? " (what CAGEBENCH_MAX_MEMORY=" + std::to_string(max_reader_memory()) +
+                " bytes holds at " + number(kTetMeshBytesPerTetrahedron) + " bytes each)"
+          : "";
+  throw InputError(name + " " + number(cell_size) + " implies about " + number(estimate) +
+                   " tetrahedra for this object, more than the limit of " + number(limit) + why +
+                   ": use a cell size of at least " + number(smallest));
+}
+
 }  // namespace
+
+double estimated_tetrahedra(const SurfaceMesh& surface, double cell_size) {
+  const double volume = std::abs(signed_volume(surface)), area = surface_area(surface);
+  return 5 * volume / (cell_size * cell_size * cell_size) + 2 * area / (cell_size * cell_size);
+}
+
+double tetrahedra_limit() {
+  return std::min(kMaxTetrahedra, std::floor(static_cast<double>(max_reader_memory()) /
+                                             kTetMeshBytesPerTetrahedron));
+}
 
 double default_cell_size(const SurfaceMesh& surface) {
   return bounding_box(surface).diagonal() / 70.0;
@@ -142,19 +191,29 @@ double default_cell_size(const SurfaceMesh& surface) {
 TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options) {
   if (surface.faces.empty()) throw InputError("tetrahedralize: the surface has no faces");
   const double cell_size = options.cell_size > 0 ? options.cell_size : default_cell_size(surface);
-  if (!(cell_size > 0)) throw InputError("tetrahedralize: the cell size must be positive");
+  if (!(cell_size > 0) || !std::isfinite(cell_size))
+    throw InputError("tetrahedralize: " + options.cell_size_name + " must be a positive number");
+  const double diagonal = bounding_box(surface).diagonal();
+  if (!(diagonal > 0) || !std::isfinite(diagonal))
+    throw InputError("tetrahedralize: the surface has no extent (all its vertices coincide)");
+  require_within_limit(surface, cell_size, options.cell_size_name);
+
+  const double scale = meshing_scale(diagonal);
+  SurfaceMesh scaled = surface;
+  for (Vec3& v : scaled.vertices) v *= scale;
+  const double scaled_cell = cell_size * scale;
   const double facet_distance =
-      options.facet_distance > 0 ? options.facet_distance : cell_size / 8.0;
+      (options.facet_distance > 0 ? options.facet_distance : cell_size / 8.0) * scale;
 
   // Mesh_3 seeds its surface from rays through the whole domain and can miss a small separate
   // component: separate components that do not nest are meshed one by one.
-  const std::vector<SurfaceMesh> parts = components(surface);
+  const std::vector<SurfaceMesh> parts = components(scaled);
   TetMesh result;
   if (parts.size() <= 1 || nested(parts)) {
-    result = mesh_domain(surface, cell_size, facet_distance, options.seed);
+    result = mesh_domain(scaled, scaled_cell, facet_distance, options.seed);
   } else {
     for (const SurfaceMesh& part : parts) {
-      const TetMesh piece = mesh_domain(part, cell_size, facet_distance, options.seed);
+      const TetMesh piece = mesh_domain(part, scaled_cell, facet_distance, options.seed);
       const int offset = static_cast<int>(result.vertices.size());
       result.vertices.insert(result.vertices.end(), piece.vertices.begin(), piece.vertices.end());
       result.on_boundary.insert(result.on_boundary.end(), piece.on_boundary.begin(),
@@ -167,6 +226,7 @@ TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options) {
   }
   if (result.tets.empty())
     throw InputError("tetrahedralize: the mesher produced no tetrahedra (is the surface closed?)");
+  for (Vec3& v : result.vertices) v /= scale;
   return result;
 }
 

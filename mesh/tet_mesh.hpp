@@ -33,6 +33,13 @@ std::vector<std::array<int, 3>> exposed_faces(const TetMesh& mesh);
 // use.
 SurfaceMesh boundary_surface(const TetMesh& mesh);
 
+// The most tetrahedra tetrahedralize builds: a cell size implying more is refused before
+// meshing. Meshing takes about kTetMeshBytesPerTetrahedron bytes per tetrahedron (1,000,000 take
+// about 450 MB and a minute or two), and fewer are allowed when CAGEBENCH_MAX_MEMORY
+// (max_reader_memory, mesh/io.hpp) holds less.
+constexpr double kMaxTetrahedra = 1'000'000;
+constexpr double kTetMeshBytesPerTetrahedron = 450;
+
 struct TetOptions {
   // Upper bound on the circumradius of the tetrahedra and on the surface facets' size (units of
   // the mesh). 0: default_cell_size of the surface.
@@ -41,7 +48,18 @@ struct TetOptions {
   double facet_distance = 0;
   // Seed of CGAL's random generators, so that the same input gives the same mesh.
   unsigned int seed = 0;
+  // What sets the cell size, for messages: an option ("--cell-size") or a scene's field.
+  std::string cell_size_name = "the cell size";
 };
+
+// The number of tetrahedra tetrahedralize makes of `surface` at `cell_size`, estimated before
+// meshing: 5 V / c^3 + 2 A / c^2 for the enclosed volume V and the area A (a cube meshed at 1/20
+// to 1/80 of its side gets 0.9 to 1.0 times that).
+double estimated_tetrahedra(const SurfaceMesh& surface, double cell_size);
+
+// The largest number of tetrahedra tetrahedralize accepts: kMaxTetrahedra, or fewer when
+// max_reader_memory() holds less than that many times kTetMeshBytesPerTetrahedron.
+double tetrahedra_limit();
 
 // The default cell size: 1/70 of the bounding box diagonal, which resolves parts down to about a
 // tenth of the object's size (the libcgal-demo bear gives about 13k vertices).
@@ -50,9 +68,13 @@ double default_cell_size(const SurfaceMesh& surface);
 // Tetrahedralises the solid bounded by `surface` (closed, outward, not self-intersecting; check
 // with require_solid_surface first) with CGAL Mesh_3: interior vertices, boundary vertices on the
 // surface, boundary facets within facet_distance of it. Separate components that do not nest are
-// meshed one at a time (the mesher might miss a small one otherwise). Deterministic for the same
-// input and options. Throws InputError for an empty surface or a non-positive cell size, and when
-// the mesher produces no tetrahedra.
+// meshed one at a time (the mesher might miss a small one otherwise). An object whose diagonal
+// lies outside [1/256, 256] is meshed scaled by a power of two (meshing_scale), so that one of
+// any size (1e-12 m or 1e6 m) is meshed like one of 1 m. Deterministic for the same input and
+// options. Throws InputError for an
+// empty surface or one without extent, a non-positive cell size, a cell size whose
+// estimated_tetrahedra passes tetrahedra_limit() (naming options.cell_size_name, the estimate, the
+// limit and the smallest cell size within it), and when the mesher produces no tetrahedra.
 TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options = {});
 
 // Writes the mesh in TetGen's format: `stem`.node (index, x, y, z, boundary marker) and
