@@ -7,6 +7,7 @@
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_features.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/analysis.hpp"
@@ -66,10 +67,11 @@ const CommandRegistration registration{Command{
         require_safe_output("--out", o->out, object_argument_files(o->object));
         const ObjectInput input = load_object_argument(o->object, o->repair);
         FeatureOptions fo;
-        if (o->features == "auto" && input.scene) {
-          fo.necks = input.scene->features.necks;
-          fo.forks = input.scene->features.forks;
-          if (input.scene->features.d) fo.neck.min_d = *input.scene->features.d;
+        if (input.scene) {
+          const FeatureOptions scene = scene_feature_options(*input.scene);
+          if (o->features == "auto") fo = scene;
+          fo.neck.min_d = scene.neck.min_d;
+          fo.neck.tet = scene.neck.tet;
         }
         if (o->features == "necks") fo.forks = false;
         if (o->features == "forks") fo.necks = false;

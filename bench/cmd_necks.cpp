@@ -5,6 +5,7 @@
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene_features.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/features/necks.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
@@ -117,10 +118,15 @@ const CommandRegistration registration{Command{
             require_safe_output("--tetgen", o->tetgen + extension,
                                 object_argument_files(o->object));
         const ObjectInput input = load_object_argument(o->object, o->repair);
-        NeckOptions options;
-        options.min_d = o->d;
+        // A scene's "features" as the suite reads them; the options given here override them.
+        NeckOptions options =
+            input.scene ? scene_feature_options(*input.scene).neck : NeckOptions{};
+        if (o->d >= 0) options.min_d = o->d;
+        if (o->cell_size > 0) {
+          options.tet.cell_size = o->cell_size;
+          options.tet.cell_size_name = "--cell-size";
+        }
         options.min_relative_persistence = o->min_persistence;
-        options.tet.cell_size = o->cell_size;
         StageTimes times;
         const NeckReport report = find_necks(input.mesh, options, times.listener());
         if (!o->tetgen.empty()) {

@@ -8,6 +8,7 @@
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/plan_json.hpp"
+#include "cagebench/bench/scene_features.hpp"
 #include "cagebench/bench/stage_results.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/mesh/check.hpp"
@@ -27,19 +28,8 @@ namespace cagebench::cli {
 namespace {
 
 using nlohmann::json;
-FeatureOptions feature_options(const Scene& scene) {
-  FeatureOptions o;
-  o.necks = scene.features.necks;
-  o.forks = scene.features.forks;
-  if (scene.features.d) {
-    o.neck.min_d = *scene.features.d;
-  }
-  if (scene.features.cell_size) o.neck.tet.cell_size = *scene.features.cell_size;
-  return o;
-}
-
 void features_stage(PipelineState& state, int repeat, json& result) {
-  const FeatureOptions options = feature_options(state.scene);
+  const FeatureOptions options = scene_feature_options(state.scene);
   std::vector<double> tet_ms, necks_ms, skeleton_ms, forks_ms;
   for (int r = 0; r < std::max(1, repeat); ++r) {
     StageTimes times;

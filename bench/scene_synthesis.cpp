@@ -3,6 +3,7 @@
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/names.hpp"
+#include "cagebench/bench/scene_features.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/sim/world.hpp"
 
@@ -16,10 +17,13 @@ const CagingFeature* SceneSynthesis::feature() const {
 }
 
 FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model) {
+  const FeatureOptions options = scene_feature_options(scene);
   FeatureSearch search;
-  search.necks = scene.features.necks;
-  search.forks = scene.features.forks;
-  if (scene.features.d) search.min_d = *scene.features.d;
+  search.necks = options.necks;
+  search.forks = options.forks;
+  search.min_d = options.neck.min_d;
+  search.cell_size = options.neck.tet.cell_size;
+  search.cell_size_name = options.neck.tet.cell_size_name;
   search.fork_min_d = closed_loop_diameter(model);
   return search;
 }

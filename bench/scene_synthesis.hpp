@@ -36,7 +36,8 @@ struct SceneSynthesis {
   const CagingFeature* feature() const;
 };
 
-// The feature search a scene asks for: its necks / forks switches and threshold d; forks wider
+// The feature search a scene asks for: its necks / forks switches, threshold d and cell size
+// (scene_feature_options); forks wider
 // than the gripper's closed loop (closed_loop_diameter), since narrower ones cannot be caged.
 FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model);
 

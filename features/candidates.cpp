@@ -54,6 +54,8 @@ std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
   if (search.necks) {
     NeckOptions options;
     options.min_d = search.min_d;
+    options.tet.cell_size = search.cell_size;
+    options.tet.cell_size_name = search.cell_size_name;
     analysis.necks = find_necks(object, options);
   }
   const bool found_necks = analysis.necks && !analysis.necks->necks.empty();

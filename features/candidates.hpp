@@ -5,6 +5,7 @@
 #include "cagebench/features/analysis.hpp"
 #include "cagebench/geometry/types.hpp"
 
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -21,9 +22,11 @@ double feature_d(const CagingFeature& feature);
 double feature_epsilon(const CagingFeature& feature);
 
 struct FeatureSearch {
-  bool necks = true;  // look for necks first
-  bool forks = true;  // then, when no neck was found, for double forks
-  double min_d = -1;  // necks: NeckOptions::min_d (negative: the detector's default)
+  bool necks = true;     // look for necks first
+  bool forks = true;     // then, when no neck was found, for double forks
+  double min_d = -1;     // necks: NeckOptions::min_d (negative: the detector's default)
+  double cell_size = 0;  // necks: NeckOptions::tet.cell_size (0: the detector's default)
+  std::string cell_size_name = "the cell size";  // its name in messages (TetOptions)
   // Double forks: every fork with d above this, one per central set, widest first, at most
   // max_forks of them (negative: only the fork with the largest d).
   double fork_min_d = -1;
