@@ -2,8 +2,11 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
+#include "cagebench/geometry/triangle_bvh.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 namespace cagebench {
 
@@ -76,13 +79,32 @@ double longest_gap(const Loop& loop) {
 double gap_reach(const Loop& loop) {
   constexpr int kSamples = 64;
   const std::vector<Segment> gamma = gamma_segments(loop);
+  const std::vector<Segment> gaps = gap_segments(loop);
+  // Many gaps and segments (a loop of many short tools): distances through a hierarchy over the
+  // segments (as degenerate triangles), so that the work stays near-linear.
+  std::optional<TriangleBvh> hierarchy;
+  if (static_cast<double>(gaps.size()) * (kSamples + 1) * static_cast<double>(gamma.size()) >
+      kGapReachDirectAbove) {
+    SurfaceMesh segments;
+    for (const Segment& s : gamma) {
+      const int first = static_cast<int>(segments.vertices.size());
+      segments.vertices.push_back(s.a);
+      segments.vertices.push_back(s.b);
+      segments.faces.push_back({first, first + 1, first + 1});
+    }
+    hierarchy.emplace(segments);
+  }
+  const auto distance = [&](const Vec3& p) {
+    return hierarchy ? std::sqrt(hierarchy->nearest(p).squared_distance)
+                     : distance_to_segments(p, gamma);
+  };
   double reach = 0;
-  for (const Segment& gap : gap_segments(loop)) {
+  for (const Segment& gap : gaps) {
     const double length = gap.length();
     double farthest = 0;
     for (int i = 0; i <= kSamples; ++i) {
       const double t = static_cast<double>(i) / kSamples;
-      farthest = std::max(farthest, distance_to_segments(gap.a + t * (gap.b - gap.a), gamma));
+      farthest = std::max(farthest, distance(gap.a + t * (gap.b - gap.a)));
     }
     // Half a sample spacing, and a margin for rounding in the distances.
     const double bound = std::min(length / 2, farthest + length / (2 * kSamples));

@@ -38,7 +38,10 @@ double longest_gap(const Loop& loop);
 // Gamma (0 for a plain loop). Every gap joins the ends of two tool curves, so it is never above
 // half the longest gap; where other tool curves pass near a gap it is smaller. The distance to
 // Gamma is 1-Lipschitz along a gap, so samples every h give the bound max + h / 2 (plus 1e-9 of
-// the gap for rounding).
+// the gap for rounding). When gaps times 65 samples times segments pass kGapReachDirectAbove,
+// the distances come from a bounding volume hierarchy over the segments (near-linear work for a
+// loop of many short tools) instead of comparing every segment.
+constexpr double kGapReachDirectAbove = 5e7;
 double gap_reach(const Loop& loop);
 
 // The length up to which a gap is rounding where one tool curve ends and the next begins, not

@@ -157,3 +157,30 @@ TEST(LongLoops, ALongLoopGetsTheVerdictOfAShortOneOfTheSameShape) {
 }
 
 }  // namespace
+
+namespace {
+
+// A loop of many short tools (1600 pieces of a circle, a gap after each): gap_reach through the
+// segment hierarchy equals the bound comparing every segment.
+TEST(LongLoops, GapReachOfManyToolsMatchesTheDirectBound) {
+  const Polyline points = circle(Vec3(0.1, 0.2, 0.3), 0.05, 4800);
+  Loop loop;
+  for (std::size_t i = 0; i + 2 < points.size(); i += 3)
+    loop.tools.push_back({points[i], points[i + 1]});  // then a gap to the next piece
+  const std::vector<cagebench::Segment> gamma = cagebench::gamma_segments(loop);
+  const std::vector<cagebench::Segment> gaps = cagebench::gap_segments(loop);
+  ASSERT_GT(65.0 * gaps.size() * gamma.size(), cagebench::kGapReachDirectAbove);
+  double direct = 0;
+  for (const cagebench::Segment& gap : gaps) {
+    double farthest = 0;
+    for (int i = 0; i <= 64; ++i)
+      farthest = std::max(
+          farthest, cagebench::distance_to_segments(gap.a + (i / 64.0) * (gap.b - gap.a), gamma));
+    direct = std::max(
+        direct, std::min(gap.length() / 2, farthest + gap.length() / 128) + 1e-9 * gap.length());
+  }
+  EXPECT_NEAR(cagebench::gap_reach(loop), direct, 1e-15);
+  EXPECT_GT(direct, 0);
+}
+
+}  // namespace
