@@ -54,7 +54,7 @@ struct TetOptions {
 
 // The number of tetrahedra tetrahedralize makes of `surface` at `cell_size`, estimated before
 // meshing: 5 V / c^3 + 2 A / c^2 for the enclosed volume V and the area A (a cube meshed at 1/20
-// to 1/80 of its side gets 0.9 to 1.0 times that).
+// to 1/80 of its side gets 0.83 to 0.86 times that).
 double estimated_tetrahedra(const SurfaceMesh& surface, double cell_size);
 
 // The largest number of tetrahedra tetrahedralize accepts: kMaxTetrahedra, or fewer when

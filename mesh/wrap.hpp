@@ -16,7 +16,7 @@ constexpr double kMaxWrapFaces = 400'000;
 constexpr double kWrapBytesPerFace = 2048;
 
 // The number of faces alpha_wrap makes of `mesh` at `alpha`, estimated before wrapping: 1.6 A /
-// alpha^2 for the mesh's area A (a box wrapped at 1/6 to 1/120 of its side gets 1.2 to 1.0
+// alpha^2 for the mesh's area A (a box wrapped at 1/15 to 1/120 of its side gets 1.3 to 0.9
 // times that; a mesh with inner faces gets fewer).
 double estimated_wrap_faces(const SurfaceMesh& mesh, double alpha);
 
