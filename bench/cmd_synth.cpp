@@ -48,6 +48,9 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
               << s.certificate.gap << ", epsilon " << s.certificate.epsilon;
     if (s.certificate.reach_checked) std::cout << ", rho(l) <= " << s.certificate.rho;
     std::cout << ", d " << s.certificate.d << '\n';
+  } else if (r.stopped) {
+    std::cout << "not caged: stopped at the time limit (" << scene.time_limit << " s) after "
+              << r.attempts.size() << " attempts, none certified\n";
   } else {
     std::cout << "not caged: " << r.attempts.size() << " attempts failed\n";
   }
@@ -79,6 +82,7 @@ const CommandRegistration registration{Command{
         int hands = 0;
         std::int64_t seed = -1;
         int tries = 50;
+        double time_limit = 10;
         bool json = false, paper_gap = false;
       };
       auto o = std::make_shared<Options>();
@@ -92,6 +96,10 @@ const CommandRegistration registration{Command{
           ->transform(integer_in(kSeedRange));
       app.add_option("--tries", o->tries, "Approach directions per edge (default 50)")
           ->transform(integer_in(kCountRange));
+      app.add_option("--time-limit", o->time_limit,
+                     "Seconds the search may take (feature detection not counted; default 10): it "
+                     "stops at the first attempt after them and says so")
+          ->check(number_in(kSynthesisTimeRange));
       app.add_flag("--paper-gap", o->paper_gap,
                    "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
                    "form (every gap point closer than epsilon to the tools; docs/conditions.md)");
@@ -107,6 +115,7 @@ const CommandRegistration registration{Command{
         options.seed = o->seed;
         options.tries_per_edge = o->tries;
         options.paper_gap = o->paper_gap;
+        options.time_limit = o->time_limit;
         const SceneSynthesis s = synthesize_scene(scene, object.mesh, model, options);
         if (o->json) {
           nlohmann::json j = to_json(model, s);

@@ -136,6 +136,7 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
     options.method = method;
     options.seed = static_cast<std::int64_t>(state.scene.seed) + k;
     options.tries_per_edge = o.tries_per_edge;
+    options.time_limit = o.time_limit;
     std::vector<double> ms;
     SceneSynthesis run;
     for (int r = 0; r < std::max(1, repeat); ++r) {
@@ -150,6 +151,7 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
     seed.caged = result.caged;
     seed.attempts = result.attempts.size();
     seed.timing_ms = median(ms);
+    seed.stopped = result.stopped;
     if (result.caged) {
       ++caged;
       cage_ms.push_back(median(ms));

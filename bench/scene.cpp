@@ -423,7 +423,7 @@ Suite load_suite(const std::string& path) {
   auto count = [](const Field& field) { return static_cast<int>(field.integer_in(1, 100000)); };
   if (f.has("synthesis")) {
     const Field s = f.member("synthesis");
-    s.require_object({"methods", "seeds", "tries", "scenes"});
+    s.require_object({"methods", "seeds", "tries", "time_limit", "scenes"});
     if (s.has("methods")) {
       suite.synthesis.methods.clear();
       for (const Field& item : s.member("methods").elements(true)) {
@@ -437,6 +437,8 @@ Suite load_suite(const std::string& path) {
     }
     if (s.has("seeds")) suite.synthesis.seeds = count(s.member("seeds"));
     if (s.has("tries")) suite.synthesis.tries_per_edge = count(s.member("tries"));
+    if (s.has("time_limit"))
+      suite.synthesis.time_limit = s.member("time_limit").number_in(kSynthesisTimeRange);
     if (s.has("scenes")) suite.synthesis.scenes = scene_names(s.member("scenes"));
   }
   if (f.has("escape")) {

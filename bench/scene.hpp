@@ -4,6 +4,7 @@
 // scenes and the stages to run on them.
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/mesh/intake.hpp"
 #include "cagebench/sim/certified_synthesis.hpp"
@@ -83,12 +84,16 @@ struct Scene {
 // The stages a suite may run, in their fixed order.
 const std::vector<std::string>& suite_stages();
 
+// Seconds a scene's synthesis may take (synth --time-limit, the suite's synthesis.time_limit).
+inline constexpr NumberRange kSynthesisTimeRange = above_up_to(0, 3600);
+
 // Options of a suite's "synthesis" stage (suite key "synthesis").
 struct SuiteSynthesisOptions {
   // The methods to run, each once ("region" and/or "loop" in the file); one table row each.
   std::vector<SynthesisMethod> methods{SynthesisMethod::kRegion};
   int seeds = 1;            // runs with seeds scene.seed, scene.seed + 1, ...: the success rate
   int tries_per_edge = 50;  // Algorithm 6
+  double time_limit = 10;   // seconds per synthesis run (per seed and method)
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
 };
 

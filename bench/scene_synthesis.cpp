@@ -38,6 +38,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
                               : (scene.grippers.empty() ? 1 : scene.grippers.front().hands);
   if (s.hands != 1 && s.hands != 2) throw InputError("synthesis: hands must be 1 or 2");
   s.seed = options.seed >= 0 ? static_cast<std::uint64_t>(options.seed) : scene.seed;
+  s.time_limit = options.time_limit;
   if (s.features.empty()) return s;
   SynthesisOptions synthesis;
   synthesis.seed = s.seed;
@@ -45,6 +46,8 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   synthesis.tries_per_edge = options.tries_per_edge;
   synthesis.paper_gap = options.paper_gap;
   const Stopwatch watch;
+  const double limit_ms = options.time_limit * 1000;
+  synthesis.stop = [&watch, limit_ms] { return watch.elapsed_ms() >= limit_ms; };
   GripperWorld world(mesh, model);
   const SurfaceQueries queries(mesh);
   s.synthesis = s.method == SynthesisMethod::kRegion
@@ -79,6 +82,8 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   j["feature"] = feature ? to_string(feature_kind(*feature)) : "none";
   if (feature) j["feature_value"] = std::visit([](const auto& f) { return to_json(f); }, *feature);
   j["caged"] = c.result.caged;
+  j["stopped"] = c.result.stopped;
+  j["time_limit"] = s.time_limit;
   const json result = to_json(model, c.result);
   j["poses"] = result["poses"];
   if (c.result.caged) {

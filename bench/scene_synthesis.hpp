@@ -22,6 +22,8 @@ struct SceneSynthesisOptions {
   std::int64_t seed = -1;   // negative: the scene's
   int tries_per_edge = 50;  // Algorithm 6
   bool paper_gap = false;   // gaps held to the paper's epsilon' < epsilon
+  double time_limit = 10;   // seconds of synthesis (feature detection not counted); the search
+                            // stops at the first attempt after it (SynthesisResult::stopped)
 };
 
 struct SceneSynthesis {
@@ -32,6 +34,7 @@ struct SceneSynthesis {
   std::uint64_t seed = 0;
   double features_ms = 0;   // feature detection
   double synthesis_ms = 0;  // approach, close and certify, every attempt
+  double time_limit = 0;    // the options' time limit (s)
   // The feature caged (when caged), else the first candidate; nullptr when there is none.
   const CagingFeature* feature() const;
 };
@@ -53,7 +56,8 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
 
 // {"method", "hands", "seed", "feature", "feature_value", "caged", "poses", "loop" and
 // "certificate" (when caged), "attempts" (each with its verdict and reasons when certified),
-// "candidates", "timing_ms": {"features", "synthesis"}}.
+// "candidates", "stopped" (true when the time limit ended the search), "time_limit",
+// "timing_ms": {"features", "synthesis"}}.
 nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s);
 
 }  // namespace cagebench

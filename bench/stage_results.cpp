@@ -206,6 +206,7 @@ json to_json(const SynthesisSeedResult& s) {
   json j = {
       {"seed", s.seed}, {"caged", s.caged}, {"attempts", s.attempts}, {"timing_ms", s.timing_ms}};
   if (s.caged) j["theorem"] = to_string(s.theorem);
+  if (s.stopped) j["stopped"] = true;
   return j;
 }
 
@@ -216,6 +217,7 @@ SynthesisSeedResult synthesis_seed_from_json(const JsonField& f) {
   s.attempts = read_count(f.member("attempts"));
   s.timing_ms = f.member("timing_ms").number();
   if (s.caged) s.theorem = read_theorem(f.member("theorem"));
+  if (const auto stopped = f.optional_member("stopped")) s.stopped = stopped->boolean();
   return s;
 }
 

@@ -84,6 +84,7 @@ struct SynthesisSeedResult {
   std::size_t attempts = 0;
   double timing_ms = 0;  // median over the repeats
   Theorem theorem;       // of the certified cage; written only when caged
+  bool stopped = false;  // the time limit ended the search; written only when true
 };
 
 // One synthesis method over the suite's seeds: the table's row.

@@ -101,6 +101,7 @@ TEST(SceneFiles, SuiteStageOptionsAreRead) {
   EXPECT_EQ(paper.synthesis.methods,
             (std::vector<SynthesisMethod>{SynthesisMethod::kRegion, SynthesisMethod::kLoop}));
   EXPECT_EQ(paper.synthesis.seeds, 3);
+  EXPECT_EQ(paper.synthesis.time_limit, 10);  // the default
   EXPECT_EQ(paper.synthesis.scenes,
             (std::vector<std::string>{"queen", "monitor_two_hands", "bear_synth"}));
   EXPECT_EQ(paper.escape.trials, 8);
@@ -587,6 +588,8 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
        "synthesis.methods[1]: expected one of \"region\", \"loop\""},
       {R"({"scenes": ["ok.json"], "synthesis": {"methods": ["loop", "loop"]}})",
        "synthesis.methods[1]: \"loop\" listed twice"},
+      {R"({"scenes": ["ok.json"], "synthesis": {"time_limit": 0}})",
+       "synthesis.time_limit: expected a number in (0, 3600], got 0"},
       {R"({"scenes": ["ok.json", {"name": "ok", "object": {"recipe": "mug"}}]})",
        "scenes[1]: scene name \"ok\" already used by scenes[0]"},
   };

@@ -160,6 +160,34 @@ TEST(SynthCommand, PaperGapHoldsTheCertificateToThePapersCondition) {
   EXPECT_LT(j["certificate"]["gap"].get<double>(), j["certificate"]["epsilon"].get<double>());
 }
 
+// The loop method on the two-hand monitor refuses every attempt (702 of them, about a second):
+// with a time limit of 1 ms the search stops after few or none (the surface loop it fits the
+// gripper to takes longer), says so, and exits 3 (no cage).
+TEST(SynthCommand, TheTimeLimitStopsTheSearchAndSaysSo) {
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/monitor_two_hands.json";
+  const testing::CliResult r =
+      testing::run_cagebench("synth " + scene + " --method loop --time-limit 0.001 --json");
+  ASSERT_EQ(r.exit_code, 3) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["caged"].get<bool>());
+  EXPECT_TRUE(j["stopped"].get<bool>());
+  EXPECT_EQ(j["time_limit"].get<double>(), 0.001);
+  EXPECT_LT(j["attempts"].size(), 702u);
+  const testing::CliResult text =
+      testing::run_cagebench("synth " + scene + " --method loop --time-limit 0.001");
+  EXPECT_EQ(text.exit_code, 3);
+  EXPECT_NE(text.out.find("not caged: stopped at the time limit (0.001 s) after "),
+            std::string::npos)
+      << text.out;
+  // Without a limit that ends it, the same search makes every attempt.
+  const testing::CliResult whole =
+      testing::run_cagebench("synth " + scene + " --method loop --json");
+  ASSERT_EQ(whole.exit_code, 3) << whole.err;
+  const nlohmann::json all = nlohmann::json::parse(whole.out);
+  EXPECT_FALSE(all["stopped"].get<bool>());
+  EXPECT_EQ(all["attempts"].size(), 702u);
+}
+
 TEST(SynthCommand, BadInputExitsTwo) {
   EXPECT_EQ(testing::run_cagebench("synth /nonexistent/scene.json").exit_code, 2);
   EXPECT_EQ(testing::run_cagebench("synth " + std::string(CAGEBENCH_SOURCE_DIR) +
