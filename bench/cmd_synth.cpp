@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 namespace cagebench::cli::synth_command {
@@ -59,13 +58,9 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
   std::cout << "attempts:";
   for (const auto& [outcome, n] : counts) std::cout << ' ' << outcome << " " << n << ';';
   std::cout << '\n';
-  std::map<std::string, int> reasons;
-  for (std::size_t i = 0; i < r.attempts.size(); ++i)
-    if (s.certificate_of[i] >= 0)
-      for (const std::string& why : s.certificates[s.certificate_of[i]].reasons)
-        ++reasons[std::regex_replace(why, std::regex("-?[0-9][0-9.e+-]*"), "#")];
+  const std::map<std::string, int> reasons = attempt_failure_reasons(s);
   if (!reasons.empty()) {
-    std::cout << "certificate refusals (# stands for the attempt's numbers):\n";
+    std::cout << "why attempts failed (# stands for the attempt's numbers):\n";
     for (const auto& [why, n] : reasons) std::cout << "  " << n << "x " << why << '\n';
   }
   std::cout << "time: features " << scene.features_ms << " ms, synthesis " << scene.synthesis_ms

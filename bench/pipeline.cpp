@@ -175,6 +175,7 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
   if (const CagingFeature* feature = primary.feature()) m.feature = feature_kind(*feature);
   m.seed = primary.seed;
   m.caged = result.caged;
+  if (!result.caged) m.failure_reason = main_failure_reason(primary.synthesis);
   const json full = to_json(*state.gripper, primary);
   details = {{"poses", full["poses"]}};
   if (result.caged) {

@@ -9,6 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <regex>
+
 namespace cagebench {
 
 const CagingFeature* SceneSynthesis::feature() const {
@@ -68,6 +71,43 @@ SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
   SceneSynthesis s = synthesize_features(scene, mesh, model, std::move(features), options);
   s.features_ms = features_ms;
   return s;
+}
+
+std::map<std::string, int> attempt_failure_reasons(const CertifiedSynthesis& s) {
+  // Numbers become "#", but not those naming a theorem ("Proposition 2").
+  static const std::regex label("(Theorem|Proposition|Corollary|Lemma|Definition) [0-9]+");
+  static const std::regex number("-?[0-9][0-9.e+-]*");
+  const auto grouped = [](const std::string& why) {
+    std::string result;
+    std::size_t at = 0;
+    for (std::sregex_iterator it(why.begin(), why.end(), label), end; it != end; ++it) {
+      const auto from = static_cast<std::size_t>(it->position());
+      result += std::regex_replace(why.substr(at, from - at), number, "#") + it->str();
+      at = from + static_cast<std::size_t>(it->length());
+    }
+    return result + std::regex_replace(why.substr(at), number, "#");
+  };
+  std::map<std::string, int> reasons;
+  const auto& attempts = s.result.attempts;
+  for (std::size_t i = 0; i < attempts.size(); ++i) {
+    if (attempts[i].outcome == AttemptOutcome::kCaged) continue;
+    const int k = i < s.certificate_of.size() ? s.certificate_of[i] : -1;
+    if (k >= 0 && !s.certificates[k].reasons.empty())
+      ++reasons[grouped(s.certificates[k].reasons.front())];
+    else
+      ++reasons[to_string(attempts[i].outcome)];
+  }
+  return reasons;
+}
+
+std::string main_failure_reason(const CertifiedSynthesis& s) {
+  const std::map<std::string, int> reasons = attempt_failure_reasons(s);
+  const auto most =
+      std::max_element(reasons.begin(), reasons.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  if (most == reasons.end()) return "";
+  return most->first + " (" + std::to_string(most->second) + " of " +
+         std::to_string(s.result.attempts.size()) + " attempts)";
 }
 
 nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,16 @@ SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
 SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
                                    const GripperModel& model, std::vector<CagingFeature> features,
                                    const SceneSynthesisOptions& options);
+
+// Why the attempts of a synthesis failed, counted: an attempt the verifier refused counts under
+// its certificate's first reason with every number replaced by "#" (so that alike refusals
+// group), any other failed attempt under its outcome ("no contact", ...). Caged attempts are not
+// counted.
+std::map<std::string, int> attempt_failure_reasons(const CertifiedSynthesis& s);
+
+// The most frequent of attempt_failure_reasons as "REASON (N of M attempts)"; empty when no
+// attempt failed.
+std::string main_failure_reason(const CertifiedSynthesis& s);
 
 // {"method", "hands", "seed", "feature", "feature_value", "caged", "poses", "loop" and
 // "certificate" (when caged), "attempts" (each with its verdict and reasons when certified),

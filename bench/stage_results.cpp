@@ -235,6 +235,7 @@ json to_json(const SynthesisMethodResult& m) {
             {"caged", m.caged}};
   if (m.certificate) j["certificate"] = to_json(*m.certificate);
   if (m.penetration_mm) j["penetration_mm"] = *m.penetration_mm;
+  if (!m.failure_reason.empty()) j["failure_reason"] = m.failure_reason;
   return j;
 }
 
@@ -259,6 +260,7 @@ SynthesisMethodResult synthesis_method_from_json(const JsonField& f) {
     m.certificate = certificate_summary_from_json(f.member("certificate"));
     m.penetration_mm = f.member("penetration_mm").number();
   }
+  if (const auto reason = f.optional_member("failure_reason")) m.failure_reason = reason->string();
   return m;
 }
 

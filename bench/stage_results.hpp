@@ -104,6 +104,9 @@ struct SynthesisMethodResult {
   bool caged = false;
   std::optional<CertificateSummary> certificate;  // exactly when caged
   std::optional<double> penetration_mm;           // exactly when caged
+  // Why the shown run's attempts failed, when not caged (main_failure_reason); empty when caged
+  // or no attempt was made.
+  std::string failure_reason;
 };
 
 // The "synthesis" object of a scene result: one entry per method of the suite.

@@ -254,11 +254,11 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
               {"model", "skeleton vertices", "mesh vertices", "forks", "d", "double forks ms",
                "skeleton ms", "loop construction ms", "loop verdict", "intake"},
               {}};
-  Table synthesis{
-      "Cage synthesis (PR2)",
-      {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
-       "time per cage ms", "verdict", "theorem", "gap", "gap reach", "epsilon", "penetration mm"},
-      {}};
+  Table synthesis{"Cage synthesis (PR2)",
+                  {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
+                   "time per cage ms", "verdict", "theorem", "gap", "gap reach", "epsilon",
+                   "penetration mm", "why not caged"},
+                  {}};
   Table escape{"Escape trials",
                {"model", "configuration", "rigid escapes", "deformable escapes", "deformed trials",
                 "max strain", "control rigid escapes", "control deformable escapes",
@@ -323,7 +323,8 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
              value_cell(m.success_rate), value_cell(m.attempts), value_cell(m.time_per_cage_ms),
              verdict, c ? to_string(c->theorem) : kNoValue, c ? value_cell(c->gap) : kNoValue,
              c ? value_cell(c->gap_reach) : kNoValue, c ? value_cell(c->epsilon) : kNoValue,
-             value_cell(m.penetration_mm)});
+             value_cell(m.penetration_mm),
+             m.caged || m.failure_reason.empty() ? kNoValue : m.failure_reason});
       }
     if (s.escape) {
       const EscapeStageResult& e = *s.escape;

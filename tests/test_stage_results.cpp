@@ -138,6 +138,7 @@ SynthesisMethodResult uncaged_method() {
   m.seeds = {only};
   m.attempts = 702;
   m.seed = 7;
+  m.failure_reason = "gap epsilon' # not below epsilon # (650 of 702 attempts)";
   return m;
 }
 
@@ -320,10 +321,11 @@ TEST(StageResults, TablesShowTheCellsOfAHandMadeScene) {
   EXPECT_EQ(tables[2].rows[0],
             (std::vector<std::string>{"toy", "region", "2", "neck", "2", "0.5", "28", "103.5",
                                       "caged", "Theorem 2 (reach) with Corollary 1 (gap reach)",
-                                      "0.0025", "0.0011", "0.004", "0.75"}));
+                                      "0.0025", "0.0011", "0.004", "0.75", "-"}));
   EXPECT_EQ(tables[2].rows[1],
             (std::vector<std::string>{"toy", "loop", "1", "none", "1", "0", "702", "-", "not caged",
-                                      "-", "-", "-", "-", "-"}));
+                                      "-", "-", "-", "-", "-",
+                                      "gap epsilon' # not below epsilon # (650 of 702 attempts)"}));
   EXPECT_EQ(tables[3].title, "Escape trials");
   EXPECT_EQ(tables[3].rows.at(0),
             (std::vector<std::string>{"toy", "certified cage", "0/8", "1/2", "1", "0.125", "8/8",

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <regex>
 #include <string>
 
 namespace cagebench {
@@ -116,6 +117,35 @@ TEST(Synth, MonitorColumnIsCagedByTwoHands) {
     EXPECT_TRUE((a.synthesis.result.poses[h].palm.matrix().array() ==
                  b.synthesis.result.poses[h].palm.matrix().array())
                     .all());
+}
+
+// The loop method finds no cage around the monitor's column with two hands: every failed attempt
+// is counted under one reason, and the main reason names the most frequent with its share.
+TEST(Synth, AFailedSearchSaysWhyItsAttemptsFailed) {
+  const Prepared p = prepare("monitor_two_hands");
+  const SceneSynthesis s = synthesize(p, 1, SynthesisMethod::kLoop);
+  ASSERT_FALSE(s.synthesis.result.caged);
+  const std::size_t attempts = s.synthesis.result.attempts.size();
+  ASSERT_GT(attempts, 0u);
+  int counted = 0, most = 0;
+  for (const auto& [why, n] : attempt_failure_reasons(s.synthesis)) {
+    // Measured numbers are replaced by "#"; a theorem's number stays.
+    EXPECT_FALSE(std::regex_search(why, std::regex("[0-9][.e]"))) << why;
+    counted += n;
+    most = std::max(most, n);
+  }
+  EXPECT_EQ(counted, static_cast<int>(attempts));
+  const std::string main = main_failure_reason(s.synthesis);
+  EXPECT_NE(
+      main.find(" (" + std::to_string(most) + " of " + std::to_string(attempts) + " attempts)"),
+      std::string::npos)
+      << main;
+  // A caged search has no failure reason for its caged attempt.
+  const SceneSynthesis caged = synthesize(p, 1);
+  ASSERT_TRUE(caged.synthesis.result.caged);
+  int failed = 0;
+  for (const auto& [why, n] : attempt_failure_reasons(caged.synthesis)) failed += n;
+  EXPECT_EQ(failed, static_cast<int>(caged.synthesis.result.attempts.size()) - 1);
 }
 
 // The bear's neck is a short groove (epsilon about 0.63 d): two hands opposite each other, fingers
