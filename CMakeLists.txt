@@ -12,6 +12,13 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 option(CAGEBENCH_BUILD_TESTS "Build the tests" ON)
 option(CAGEBENCH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The sanitizer build (scripts/sanitize.sh): every file of the project compiled and linked with
+# AddressSanitizer and UndefinedBehaviorSanitizer.
+option(CAGEBENCH_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+if(CAGEBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/CagebenchLibrary.cmake)
@@ -69,6 +76,8 @@ add_subdirectory(bench)
 if(CAGEBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The fuzz targets as replay programs of their seed corpus and regression inputs (fuzz/).
+  add_subdirectory(fuzz)
 endif()
 
 # Installed CMake package: find_package(cagebench) gives cagebench::core, cagebench::robots,
