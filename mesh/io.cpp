@@ -10,6 +10,7 @@
 #include <assimp/Importer.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -304,6 +305,49 @@ void check_glb_lengths(const std::string& path, std::uintmax_t size) {
                        std::to_string(length) + " bytes; the file has " + std::to_string(left) +
                        " left of the " + std::to_string(total) + " its header declares");
     offset += 8 + length;
+  }
+}
+
+// The numeric element contents of a COLLADA file (index lists, arrays, transforms) hold only
+// numbers, and an array's declared count fits in the file, checked before assimp: its parser
+// takes a stray character in an index list ("3]7") as an endless list, and reserves a declared
+// count before reading it.
+void check_collada_numbers(const std::string& path, std::uintmax_t size) {
+  const std::string text = read_file(path);
+  static const char* const numeric_elements[] = {"p",           "vcount",    "v",      "h",
+                                                 "float_array", "int_array", "matrix", "translate",
+                                                 "rotate",      "scale"};
+  for (const char* element : numeric_elements) {
+    const std::string open = std::string("<") + element;
+    for (std::size_t at = text.find(open); at != std::string::npos;
+         at = text.find(open, at + open.size())) {
+      const std::size_t after = at + open.size();
+      if (after >= text.size() || !(text[after] == '>' || text[after] == '/' ||
+                                    std::isspace(static_cast<unsigned char>(text[after]))))
+        continue;  // another element whose name begins alike (<param>, <polylist>)
+      const std::size_t tag_end = text.find('>', after);
+      if (tag_end == std::string::npos) break;
+      const std::string tag = text.substr(at, tag_end - at);
+      if (const std::size_t count_at = tag.find(" count=\""); count_at != std::string::npos) {
+        const unsigned long long count = std::strtoull(tag.c_str() + count_at + 8, nullptr, 10);
+        // Each value takes at least one digit and one separator.
+        if (count > (size + 1) / 2)
+          throw InputError(path + ": <" + element + "> declares " + std::to_string(count) +
+                           " values; the file's " + std::to_string(size) + " bytes hold at most " +
+                           std::to_string((size + 1) / 2));
+      }
+      if (text[tag_end - 1] == '/') continue;  // empty element
+      const std::size_t content_end = text.find('<', tag_end);
+      const std::size_t end = content_end == std::string::npos ? text.size() : content_end;
+      for (std::size_t k = tag_end + 1; k < end; ++k) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        if (!(std::isdigit(c) || std::isspace(c) || c == '-' || c == '+' || c == '.' || c == 'e' ||
+              c == 'E'))
+          throw InputError(path + ": <" + element + "> holds " +
+                           quoted(text.substr(k, std::min<std::size_t>(end - k, 20))) +
+                           ", not a number");
+      }
+    }
   }
 }
 
@@ -616,6 +660,7 @@ SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info_out) {
     if (info.format == "stl") check_stl_size(path, size);
     if (info.format == "ply") check_ply_counts(path, size);
     if (info.format == "gltf") check_glb_lengths(path, size);
+    if (info.format == "dae") check_collada_numbers(path, size);
     reject_non_finite_tokens(path, info.format);
     mesh = read_with_assimp(path, info);
     // assimp splits vertices per face (and STL stores every triangle apart): re-index them.

@@ -108,6 +108,35 @@ TEST(MeshIo, PlyFaceDeclaringHugeListCountIsRefused) {
       "1000000000");
 }
 
+// A triangle in COLLADA with `index_list` as its <p> and `count` as its array's declared count.
+std::string collada_triangle(const std::string& index_list, const std::string& count = "9") {
+  return "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\"><library_geometries>"
+         "<geometry id=\"m\"><mesh><source id=\"s\"><float_array id=\"a\" count=\"" +
+         count +
+         "\">0 0 0 1 0 0 0 1 0</float_array><technique_common><accessor source=\"#a\" "
+         "count=\"3\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" "
+         "type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common>"
+         "</source><vertices id=\"v\"><input semantic=\"POSITION\" source=\"#s\"/></vertices>"
+         "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>" +
+         index_list +
+         "</p></triangles></mesh></geometry></library_geometries><library_visual_scenes>"
+         "<visual_scene id=\"vs\"><node id=\"n\"><instance_geometry url=\"#m\"/></node>"
+         "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#vs\"/>"
+         "</scene></COLLADA>\n";
+}
+
+// assimp's COLLADA parser reads "1]2" in an index list as an endless list (gigabytes within
+// seconds, found by fuzzing): the reader refuses it first, and a declared array count beyond the
+// file's size.
+TEST(MeshIo, ColladaWithNonNumericIndexListOrHugeArrayCountIsRefused) {
+  const SurfaceMesh triangle =
+      cagebench::read_mesh(write_bytes("triangle.dae", collada_triangle("0 1 2")));
+  EXPECT_EQ(triangle.faces.size(), 1u);
+  expect_refused_naming(write_bytes("stray.dae", collada_triangle("0 1]2")), "<p> holds");
+  expect_refused_naming(write_bytes("huge_count.dae", collada_triangle("0 1 2", "4000000000")),
+                        "4000000000 values");
+}
+
 TEST(MeshIo, OffFaceWithHugeCornerCountIsRefused) {
   expect_refused_naming(
       write_bytes("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n"),
