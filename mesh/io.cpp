@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -189,6 +190,9 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
         throw InputError(path + ": unknown property type '" +
                          printable_text(property.value_type, 40) + "'");
       elements.back().properties.push_back(property);
+    } else if (!keyword.empty() && keyword != "comment" && keyword != "obj_info") {
+      // A line assimp would read otherwise than this check ("prope\0rty ..."): refused.
+      throw InputError(path + ": unknown PLY header line '" + printable_text(line, 40) + "'");
     }
   }
   if (!header_ended) throw InputError(path + ": PLY header has no end_header");
@@ -211,12 +215,19 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
                          kPlyMemoryPerElement + kPlyMemoryPerValue * element.properties.size());
   }
 
-  // The list counts are in the body: walk it, checking each count against the bytes left (in
-  // ASCII, every value is a token of at least one character and a separator).
+  // The list counts are in the body: walk it, checking each count against the bytes left
+  // (binary) or against the tokens on its element's line (ASCII: assimp reads one element per
+  // line, so a count must be checked against that line, not against the rest of the file).
   std::uint64_t values_read = 0;
-  std::uintmax_t body_used = 0;  // bytes (binary) or tokens (ASCII) consumed so far
-  const std::uintmax_t body_capacity = ascii ? (body_size + 1) / 2 : body_size;
+  std::uintmax_t body_used = 0;  // bytes consumed so far (binary)
   const std::uint64_t memory_limit = max_reader_memory();
+  auto count_values = [&](std::uint64_t values) {
+    values_read += values;
+    if (values_read > memory_limit / kPlyMemoryPerValue)
+      throw InputError(path + ": more than " + std::to_string(memory_limit / kPlyMemoryPerValue) +
+                       " values, the most that fit in CAGEBENCH_MAX_MEMORY=" +
+                       std::to_string(memory_limit) + " bytes");
+  };
   for (const PlyElement& element : elements) {
     const bool has_list = std::any_of(element.properties.begin(), element.properties.end(),
                                       [](const PlyProperty& p) { return p.is_list; });
@@ -230,44 +241,54 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
     }
     for (std::uint64_t i = 0; i < element.count; ++i) {
       auto where = [&] { return quoted(element.name) + " " + std::to_string(i); };
+      if (ascii) {
+        std::string row;
+        do {
+          if (!std::getline(in, row)) throw InputError(path + ": file ends inside " + where());
+        } while (row.find_first_not_of(" \t\r") == std::string::npos);
+        std::istringstream row_in(row);
+        const std::vector<std::string> tokens{std::istream_iterator<std::string>(row_in),
+                                              std::istream_iterator<std::string>()};
+        std::size_t t = 0;
+        for (const PlyProperty& property : element.properties) {
+          std::uint64_t values = 1;
+          if (property.is_list) {
+            if (t == tokens.size())
+              throw InputError(path + ": " + where() + ": its line ends before list '" +
+                               printable_text(property.name, 40) + "'");
+            const std::string& token = tokens[t++];
+            char* end = nullptr;
+            errno = 0;
+            values = std::strtoull(token.c_str(), &end, 10);
+            if (token[0] == '-' || *end != '\0' || errno == ERANGE)
+              throw InputError(path + ": " + where() + ": bad list count " + quoted(token));
+          }
+          if (values > tokens.size() - t)
+            throw InputError(path + ": " + where() + (property.is_list ? " declares " : " needs ") +
+                             std::to_string(values) + " value(s) for '" +
+                             printable_text(property.name, 40) + "'; its line holds " +
+                             std::to_string(tokens.size() - t) + " more");
+          count_values(values);
+          t += values;
+        }
+        continue;
+      }
       for (const PlyProperty& property : element.properties) {
         std::uint64_t values = 1;
         if (property.is_list) {
-          if (ascii) {
-            std::string token;
-            if (!(in >> token)) throw InputError(path + ": file ends inside " + where());
-            char* end = nullptr;
-            values = std::strtoull(token.c_str(), &end, 10);
-            if (token[0] == '-' || *end != '\0')
-              throw InputError(path + ": " + where() + ": bad list count '" +
-                               printable_text(token, 40) + "'");
-            body_used += 1;
-          } else {
-            values = read_ply_list_count(in, property, big_endian, path, where);
-            body_used += ply_type_size(property.count_type);
-          }
+          values = read_ply_list_count(in, property, big_endian, path, where);
+          body_used += ply_type_size(property.count_type);
         }
-        const std::uintmax_t left = body_used < body_capacity ? body_capacity - body_used : 0;
-        const std::uint64_t units_each = ascii ? 1 : ply_type_size(property.value_type);
+        const std::uintmax_t left = body_used < body_size ? body_size - body_used : 0;
+        const std::uint64_t units_each = ply_type_size(property.value_type);
         if (values > left / units_each)
           throw InputError(path + ": " + where() + " declares " + std::to_string(values) +
-                           " values in list '" + property.name +
+                           " values in list '" + printable_text(property.name, 40) +
                            "'; the rest of the file holds at most " +
                            std::to_string(left / units_each));
-        values_read += values;
-        if (values_read > memory_limit / kPlyMemoryPerValue)
-          throw InputError(
-              path + ": more than " + std::to_string(memory_limit / kPlyMemoryPerValue) +
-              " values, the most that fit in CAGEBENCH_MAX_MEMORY=" + std::to_string(memory_limit) +
-              " bytes");
+        count_values(values);
         body_used += values * units_each;
-        if (ascii) {
-          std::string token;
-          for (std::uint64_t k = 0; k < values; ++k)
-            if (!(in >> token)) throw InputError(path + ": file ends inside " + where());
-        } else {
-          in.ignore(static_cast<std::streamsize>(values * units_each));
-        }
+        in.ignore(static_cast<std::streamsize>(values * units_each));
       }
     }
   }

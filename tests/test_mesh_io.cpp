@@ -137,6 +137,24 @@ TEST(MeshIo, ColladaWithNonNumericIndexListOrHugeArrayCountIsRefused) {
                         "4000000000 values");
 }
 
+// Found by fuzzing: a header line the check did not know ("prope\0\0rty float z") made it count
+// the body's tokens otherwise than assimp, which then took a list count of 34294967295 (wrapped
+// to 32 bits) and asked for 34 GB. Unknown header lines are refused, and an ASCII list count is
+// checked against its own line, as assimp reads one element per line.
+TEST(MeshIo, PlyUnknownHeaderLineAndListLongerThanItsLineAreRefused) {
+  const std::string faces = "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n";
+  const std::string nul_line("prope\0rty float z\n", 18);
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n";
+  expect_refused_naming(write_bytes("unknown_line.ply", header + nul_line + faces + body),
+                        "unknown PLY header line 'prope\\x00rty float z'");
+  const std::string long_list = "0 0 0\n1 0 0\n0 1 0\n7 0 1 2\n3 0 2 1 0 1 2 0 1 2\n";
+  expect_refused_naming(write_bytes("long_list.ply", "ply\nformat ascii 1.0\n" + kPlyVertexHeader +
+                                                         faces + long_list),
+                        "its line holds 3 more");
+}
+
 TEST(MeshIo, OffFaceWithHugeCornerCountIsRefused) {
   expect_refused_naming(
       write_bytes("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n"),
