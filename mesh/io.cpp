@@ -11,6 +11,7 @@
 #include <assimp/Importer.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -189,6 +191,9 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
         throw InputError(path + ": unknown property type '" +
                          printable_text(property.value_type, 40) + "'");
       elements.back().properties.push_back(property);
+    } else if (!keyword.empty() && keyword != "comment" && keyword != "obj_info") {
+      // A line assimp would read otherwise than this check ("prope\0rty ..."): refused.
+      throw InputError(path + ": unknown PLY header line '" + printable_text(line, 40) + "'");
     }
   }
   if (!header_ended) throw InputError(path + ": PLY header has no end_header");
@@ -211,12 +216,19 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
                          kPlyMemoryPerElement + kPlyMemoryPerValue * element.properties.size());
   }
 
-  // The list counts are in the body: walk it, checking each count against the bytes left (in
-  // ASCII, every value is a token of at least one character and a separator).
+  // The list counts are in the body: walk it, checking each count against the bytes left
+  // (binary) or against the tokens on its element's line (ASCII: assimp reads one element per
+  // line, so a count must be checked against that line, not against the rest of the file).
   std::uint64_t values_read = 0;
-  std::uintmax_t body_used = 0;  // bytes (binary) or tokens (ASCII) consumed so far
-  const std::uintmax_t body_capacity = ascii ? (body_size + 1) / 2 : body_size;
+  std::uintmax_t body_used = 0;  // bytes consumed so far (binary)
   const std::uint64_t memory_limit = max_reader_memory();
+  auto count_values = [&](std::uint64_t values) {
+    values_read += values;
+    if (values_read > memory_limit / kPlyMemoryPerValue)
+      throw InputError(path + ": more than " + std::to_string(memory_limit / kPlyMemoryPerValue) +
+                       " values, the most that fit in CAGEBENCH_MAX_MEMORY=" +
+                       std::to_string(memory_limit) + " bytes");
+  };
   for (const PlyElement& element : elements) {
     const bool has_list = std::any_of(element.properties.begin(), element.properties.end(),
                                       [](const PlyProperty& p) { return p.is_list; });
@@ -230,44 +242,54 @@ void check_ply_counts(const std::string& path, std::uintmax_t size) {
     }
     for (std::uint64_t i = 0; i < element.count; ++i) {
       auto where = [&] { return quoted(element.name) + " " + std::to_string(i); };
+      if (ascii) {
+        std::string row;
+        do {
+          if (!std::getline(in, row)) throw InputError(path + ": file ends inside " + where());
+        } while (row.find_first_not_of(" \t\r") == std::string::npos);
+        std::istringstream row_in(row);
+        const std::vector<std::string> tokens{std::istream_iterator<std::string>(row_in),
+                                              std::istream_iterator<std::string>()};
+        std::size_t t = 0;
+        for (const PlyProperty& property : element.properties) {
+          std::uint64_t values = 1;
+          if (property.is_list) {
+            if (t == tokens.size())
+              throw InputError(path + ": " + where() + ": its line ends before list '" +
+                               printable_text(property.name, 40) + "'");
+            const std::string& token = tokens[t++];
+            char* end = nullptr;
+            errno = 0;
+            values = std::strtoull(token.c_str(), &end, 10);
+            if (token[0] == '-' || *end != '\0' || errno == ERANGE)
+              throw InputError(path + ": " + where() + ": bad list count " + quoted(token));
+          }
+          if (values > tokens.size() - t)
+            throw InputError(path + ": " + where() + (property.is_list ? " declares " : " needs ") +
+                             std::to_string(values) + " value(s) for '" +
+                             printable_text(property.name, 40) + "'; its line holds " +
+                             std::to_string(tokens.size() - t) + " more");
+          count_values(values);
+          t += values;
+        }
+        continue;
+      }
       for (const PlyProperty& property : element.properties) {
         std::uint64_t values = 1;
         if (property.is_list) {
-          if (ascii) {
-            std::string token;
-            if (!(in >> token)) throw InputError(path + ": file ends inside " + where());
-            char* end = nullptr;
-            values = std::strtoull(token.c_str(), &end, 10);
-            if (token[0] == '-' || *end != '\0')
-              throw InputError(path + ": " + where() + ": bad list count '" +
-                               printable_text(token, 40) + "'");
-            body_used += 1;
-          } else {
-            values = read_ply_list_count(in, property, big_endian, path, where);
-            body_used += ply_type_size(property.count_type);
-          }
+          values = read_ply_list_count(in, property, big_endian, path, where);
+          body_used += ply_type_size(property.count_type);
         }
-        const std::uintmax_t left = body_used < body_capacity ? body_capacity - body_used : 0;
-        const std::uint64_t units_each = ascii ? 1 : ply_type_size(property.value_type);
+        const std::uintmax_t left = body_used < body_size ? body_size - body_used : 0;
+        const std::uint64_t units_each = ply_type_size(property.value_type);
         if (values > left / units_each)
           throw InputError(path + ": " + where() + " declares " + std::to_string(values) +
-                           " values in list '" + property.name +
+                           " values in list '" + printable_text(property.name, 40) +
                            "'; the rest of the file holds at most " +
                            std::to_string(left / units_each));
-        values_read += values;
-        if (values_read > memory_limit / kPlyMemoryPerValue)
-          throw InputError(
-              path + ": more than " + std::to_string(memory_limit / kPlyMemoryPerValue) +
-              " values, the most that fit in CAGEBENCH_MAX_MEMORY=" + std::to_string(memory_limit) +
-              " bytes");
+        count_values(values);
         body_used += values * units_each;
-        if (ascii) {
-          std::string token;
-          for (std::uint64_t k = 0; k < values; ++k)
-            if (!(in >> token)) throw InputError(path + ": file ends inside " + where());
-        } else {
-          in.ignore(static_cast<std::streamsize>(values * units_each));
-        }
+        in.ignore(static_cast<std::streamsize>(values * units_each));
       }
     }
   }
@@ -305,6 +327,49 @@ void check_glb_lengths(const std::string& path, std::uintmax_t size) {
                        std::to_string(length) + " bytes; the file has " + std::to_string(left) +
                        " left of the " + std::to_string(total) + " its header declares");
     offset += 8 + length;
+  }
+}
+
+// The numeric element contents of a COLLADA file (index lists, arrays, transforms) hold only
+// numbers, and an array's declared count fits in the file, checked before assimp: its parser
+// takes a stray character in an index list ("3]7") as an endless list, and reserves a declared
+// count before reading it.
+void check_collada_numbers(const std::string& path, std::uintmax_t size) {
+  const std::string text = read_file(path);
+  static const char* const numeric_elements[] = {"p",           "vcount",    "v",      "h",
+                                                 "float_array", "int_array", "matrix", "translate",
+                                                 "rotate",      "scale"};
+  for (const char* element : numeric_elements) {
+    const std::string open = std::string("<") + element;
+    for (std::size_t at = text.find(open); at != std::string::npos;
+         at = text.find(open, at + open.size())) {
+      const std::size_t after = at + open.size();
+      if (after >= text.size() || !(text[after] == '>' || text[after] == '/' ||
+                                    std::isspace(static_cast<unsigned char>(text[after]))))
+        continue;  // another element whose name begins alike (<param>, <polylist>)
+      const std::size_t tag_end = text.find('>', after);
+      if (tag_end == std::string::npos) break;
+      const std::string tag = text.substr(at, tag_end - at);
+      if (const std::size_t count_at = tag.find(" count=\""); count_at != std::string::npos) {
+        const unsigned long long count = std::strtoull(tag.c_str() + count_at + 8, nullptr, 10);
+        // Each value takes at least one digit and one separator.
+        if (count > (size + 1) / 2)
+          throw InputError(path + ": <" + element + "> declares " + std::to_string(count) +
+                           " values; the file's " + std::to_string(size) + " bytes hold at most " +
+                           std::to_string((size + 1) / 2));
+      }
+      if (text[tag_end - 1] == '/') continue;  // empty element
+      const std::size_t content_end = text.find('<', tag_end);
+      const std::size_t end = content_end == std::string::npos ? text.size() : content_end;
+      for (std::size_t k = tag_end + 1; k < end; ++k) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        if (!(std::isdigit(c) || std::isspace(c) || c == '-' || c == '+' || c == '.' || c == 'e' ||
+              c == 'E'))
+          throw InputError(path + ": <" + element + "> holds " +
+                           quoted(text.substr(k, std::min<std::size_t>(end - k, 20))) +
+                           ", not a number");
+      }
+    }
   }
 }
 
@@ -613,6 +678,7 @@ SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info_out) {
     if (info.format == "stl") check_stl_size(path, size);
     if (info.format == "ply") check_ply_counts(path, size);
     if (info.format == "gltf") check_glb_lengths(path, size);
+    if (info.format == "dae") check_collada_numbers(path, size);
     reject_non_finite_tokens(path, info.format);
     mesh = read_with_assimp(path, info);
     // assimp splits vertices per face (and STL stores every triangle apart): re-index them.

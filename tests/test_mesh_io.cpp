@@ -108,6 +108,53 @@ TEST(MeshIo, PlyFaceDeclaringHugeListCountIsRefused) {
       "1000000000");
 }
 
+// A triangle in COLLADA with `index_list` as its <p> and `count` as its array's declared count.
+std::string collada_triangle(const std::string& index_list, const std::string& count = "9") {
+  return "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\"><library_geometries>"
+         "<geometry id=\"m\"><mesh><source id=\"s\"><float_array id=\"a\" count=\"" +
+         count +
+         "\">0 0 0 1 0 0 0 1 0</float_array><technique_common><accessor source=\"#a\" "
+         "count=\"3\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" "
+         "type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common>"
+         "</source><vertices id=\"v\"><input semantic=\"POSITION\" source=\"#s\"/></vertices>"
+         "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>" +
+         index_list +
+         "</p></triangles></mesh></geometry></library_geometries><library_visual_scenes>"
+         "<visual_scene id=\"vs\"><node id=\"n\"><instance_geometry url=\"#m\"/></node>"
+         "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#vs\"/>"
+         "</scene></COLLADA>\n";
+}
+
+// assimp's COLLADA parser reads "1]2" in an index list as an endless list (gigabytes within
+// seconds, found by fuzzing): the reader refuses it first, and a declared array count beyond the
+// file's size.
+TEST(MeshIo, ColladaWithNonNumericIndexListOrHugeArrayCountIsRefused) {
+  const SurfaceMesh triangle =
+      cagebench::read_mesh(write_bytes("triangle.dae", collada_triangle("0 1 2")));
+  EXPECT_EQ(triangle.faces.size(), 1u);
+  expect_refused_naming(write_bytes("stray.dae", collada_triangle("0 1]2")), "<p> holds");
+  expect_refused_naming(write_bytes("huge_count.dae", collada_triangle("0 1 2", "4000000000")),
+                        "4000000000 values");
+}
+
+// Found by fuzzing: a header line the check did not know ("prope\0\0rty float z") made it count
+// the body's tokens otherwise than assimp, which then took a list count of 34294967295 (wrapped
+// to 32 bits) and asked for 34 GB. Unknown header lines are refused, and an ASCII list count is
+// checked against its own line, as assimp reads one element per line.
+TEST(MeshIo, PlyUnknownHeaderLineAndListLongerThanItsLineAreRefused) {
+  const std::string faces = "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n";
+  const std::string nul_line("prope\0rty float z\n", 18);
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n";
+  expect_refused_naming(write_bytes("unknown_line.ply", header + nul_line + faces + body),
+                        "unknown PLY header line 'prope\\x00rty float z'");
+  const std::string long_list = "0 0 0\n1 0 0\n0 1 0\n7 0 1 2\n3 0 2 1 0 1 2 0 1 2\n";
+  expect_refused_naming(write_bytes("long_list.ply", "ply\nformat ascii 1.0\n" + kPlyVertexHeader +
+                                                         faces + long_list),
+                        "its line holds 3 more");
+}
+
 TEST(MeshIo, OffFaceWithHugeCornerCountIsRefused) {
   expect_refused_naming(
       write_bytes("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n"),
