@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer programs (fuzz/CMakeLists.txt: clang, the readers instrumented, the rest
 # linked from the ordinary build, which is built first) and runs every fuzz target
-# (fuzz/README.md) for SECONDS each (default 60) on its seed corpus and kept regression inputs.
+# (fuzz/README.md) for SECONDS each (default 60) on its seed corpus and kept regression inputs;
+# with CAGEBENCH_FUZZ_RUNS=N instead N inputs each from seed 1 (the same inputs on every machine).
 #   scripts/fuzz.sh [SECONDS] [TARGET...]      (targets: the names of fuzz/corpus/*)
 # Folders: $CAGEBENCH_FUZZ_BUILD_DIR (default build-fuzz/), the ordinary build
 # $CAGEBENCH_BUILD_DIR (default build/, configured by scripts/setup.sh).
@@ -62,7 +63,12 @@ for t in "${targets[@]}"; do
   [[ -f "$repo/fuzz/dict/$t.dict" ]] && dict=(-dict="$repo/fuzz/dict/$t.dict")
   log="$findings/fuzz.log"
   start=$(date +%s)
-  if "$build_dir/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=1024 \
+  if [[ -n "${CAGEBENCH_FUZZ_RUNS:-}" ]]; then
+    budget=(-runs="$CAGEBENCH_FUZZ_RUNS" -seed=1)
+  else
+    budget=(-max_total_time="$seconds")
+  fi
+  if "$build_dir/fuzz_$t" "${budget[@]}" -timeout=10 -rss_limit_mb=1024 \
     -max_len="$(max_len "$t")" -artifact_prefix="$findings/" -print_final_stats=1 \
     "${dict[@]}" "${dirs[@]}" >"$log" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')

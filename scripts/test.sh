@@ -12,8 +12,12 @@ export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_fi
 "$repo/scripts/setup.sh"
 cmake --build "$build_dir" --parallel "$(nproc)"
 (cd "$build_dir" && ctest --output-on-failure --parallel "$(nproc)" --timeout 900)
-# The sanitizer subset and a short run of every fuzz target (README.md, "Sanitizers and fuzzing").
-if [[ "${CAGEBENCH_SANITIZERS:-1}" != 0 ]]; then
+# A short, repeatable run of every fuzz target: a fixed seed and number of inputs, so that every
+# machine tries the same inputs (README.md, "Sanitizers and fuzzing"). CAGEBENCH_FUZZ=0 leaves it
+# out; CAGEBENCH_SANITIZERS=1 also runs the sanitizer subset (a second build of the project).
+if [[ "${CAGEBENCH_FUZZ:-1}" != 0 ]]; then
+  CAGEBENCH_FUZZ_RUNS=${CAGEBENCH_FUZZ_RUNS:-500} bash "$repo/scripts/fuzz.sh"
+fi
+if [[ "${CAGEBENCH_SANITIZERS:-0}" != 0 ]]; then
   bash "$repo/scripts/sanitize.sh"
-  bash "$repo/scripts/fuzz.sh" "${CAGEBENCH_FUZZ_SECONDS:-10}"
 fi
