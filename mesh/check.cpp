@@ -184,6 +184,14 @@ double signed_volume(const SurfaceMesh& m) {
   return v / 6.0;
 }
 
+double surface_area(const SurfaceMesh& m) {
+  double area = 0;
+  for (const auto& f : m.faces)
+    area += 0.5 *
+            (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm();
+  return area;
+}
+
 Box bounding_box(const SurfaceMesh& m) {
   Box box;
   if (m.vertices.empty()) return box;
@@ -207,10 +215,8 @@ MeshReport analyze_mesh(const SurfaceMesh& m) {
     for (int v : f) used[v] = 1;
     if (is_degenerate(m, f)) ++r.degenerate_faces;
     if (!face_seen.emplace(sorted_corners(f), 0).second) ++r.duplicate_faces;
-    r.area +=
-        0.5 *
-        (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm();
   }
+  r.area = surface_area(m);
   r.isolated_vertices = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
   {
     std::map<std::array<double, 3>, int> positions;

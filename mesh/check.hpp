@@ -72,6 +72,9 @@ std::vector<SurfaceMesh> split_components(const SurfaceMesh& mesh);
 // Signed volume enclosed by the faces (positive for a closed outward surface).
 double signed_volume(const SurfaceMesh& mesh);
 
+// Total area of the faces.
+double surface_area(const SurfaceMesh& mesh);
+
 // Bounding box of the vertices.
 Box bounding_box(const SurfaceMesh& mesh);
 

@@ -136,15 +136,6 @@ TetMesh mesh_domain(const SurfaceMesh& surface, double cell_size, double facet_d
   return result;
 }
 
-double surface_area(const SurfaceMesh& surface) {
-  double area = 0;
-  for (const auto& f : surface.faces) {
-    const Vec3& a = surface.vertices[f[0]];
-    area += 0.5 * (surface.vertices[f[1]] - a).cross(surface.vertices[f[2]] - a).norm();
-  }
-  return area;
-}
-
 // A number for messages: 6 significant digits.
 std::string number(double x) {
   std::ostringstream s;

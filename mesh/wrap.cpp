@@ -18,15 +18,6 @@
 namespace cagebench {
 namespace {
 
-double surface_area(const SurfaceMesh& mesh) {
-  double area = 0;
-  for (const auto& f : mesh.faces) {
-    const Vec3& a = mesh.vertices[f[0]];
-    area += 0.5 * (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm();
-  }
-  return area;
-}
-
 // A number for messages: 6 significant digits.
 std::string number(double x) {
   std::ostringstream s;
