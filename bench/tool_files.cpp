@@ -29,15 +29,20 @@ std::vector<OrientedBox> boxes_from_json(const nlohmann::json& document, const s
 std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
                                          const std::string& file) {
   const JsonField root(document, file);
-  const JsonField list = root.has("grippers") ? root.member("grippers") : root;
+  const JsonField list = root.has("grippers") ? root.member("grippers")
+                         : root.has("poses")  ? root.member("poses")
+                                              : root;
   if (!list.is_array() || list.require_array() == 0)
-    list.fail("expected a list of gripper poses or {\"grippers\": [...]}");
+    list.fail(
+        "expected a list of gripper poses, {\"grippers\": [...]} or synth's {\"poses\": "
+        "[...]}");
   std::vector<GripperPose> poses;
   for (const JsonField& g : list.elements()) {
     GripperPose pose;
     // Within the gripper's finger range ("expected a number in [0, 0.548], got 2.0").
     pose.phi = g.member("phi").number_in(closed_range(model.phi_min, model.phi_max));
-    const JsonField palm = g.member("palm");
+    // synth --json writes the palm's position and rotation beside phi, without "palm".
+    const JsonField palm = g.has("palm") ? g.member("palm") : g;
     pose.palm.translation() = read_vec3(palm.member("position"));
     if (const auto rotation = palm.optional_member("rotation"))
       pose.palm.linear() = read_rotation_rows(*rotation);

@@ -277,3 +277,25 @@ TEST(EscapeCli, PR2GripperAroundTheBarCagesAndOpenedLetsGo) {
   EXPECT_EQ(j["caged"]["escapes"], 0);
   EXPECT_GE(j["opened"]["escapes"], 2);
 }
+
+TEST(EscapeCli, SynthJsonIsAPosesFileForTheScenesObject) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("escape_synth_poses");
+  const std::string scene =
+      cagebench::testing::shell_quote(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json");
+  const auto synth = cagebench::testing::run_cagebench("synth " + scene + " --json");
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  ASSERT_TRUE(nlohmann::json::parse(synth.out)["caged"].get<bool>());
+  write_text(dir + "/synth.json", synth.out);
+  const auto object = cagebench::testing::run_cagebench(
+      "object " + scene + " --out " + cagebench::testing::shell_quote(dir + "/dumbbell.off"));
+  ASSERT_EQ(object.exit_code, 0) << object.err;
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + cagebench::testing::shell_quote(dir + "/dumbbell.off") + " --grippers " +
+      cagebench::testing::shell_quote(dir + "/synth.json") +
+      " --open-gripper --cell-size 0.02 --trials 4 --sim-time 1.2 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  // Held by the synthesised poses; a misread pose (the palm elsewhere) would let it fall free.
+  EXPECT_EQ(j["caged"]["escapes"], 0);
+  EXPECT_GE(j["opened"]["escapes"], 1);
+}
