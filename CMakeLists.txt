@@ -32,6 +32,8 @@ find_package(TBB REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(ompl REQUIRED)
 find_package(fcl REQUIRED)
+# Grippers described in URDF (robots/urdf_gripper.cpp).
+find_package(urdfdom REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 

@@ -126,7 +126,8 @@ std::string reasons_text(const std::vector<std::string>& reasons) {
 
 // `escape SCENE`: the scene's cage synthesised, then the trials on it and on it opened.
 int run_scene(const Options& o, const ObjectInput& object) {
-  const GripperModel model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
+  const GripperModel model =
+      load_gripper(o.gripper.empty() ? scene_gripper_path(*object.scene) : o.gripper);
   const SceneSynthesis synthesis =
       synthesize_scene(*object.scene, object.mesh, model, scene_synthesis_options(o.synthesis));
   const EscapeConfiguration config = escape_configuration(synthesis);
@@ -253,7 +254,9 @@ const CommandRegistration registration{Command{
       auto* grippers = app.add_option("--grippers", o->grippers,
                                       "Caging tools: gripper poses JSON (docs/cli.md)")
                            ->excludes(boxes);
-      app.add_option("--gripper", o->gripper, "Gripper description (default: the PR2 gripper)");
+      app.add_option("--gripper", o->gripper,
+                     "Gripper description (JSON) or URDF annotation (default: the scene's "
+                     "gripper, else the PR2)");
       app.add_flag("--open-gripper", o->open_gripper,
                    "Control: the same trials with every gripper opened to its widest (phi max)")
           ->needs(grippers);

@@ -1,5 +1,6 @@
-// `cagebench gripper [DESCRIPTION]`: checks a gripper description and shows its kinematics and
-// caging loop at one finger angle (or gap), in the palm frame.
+// `cagebench gripper [DESCRIPTION]`: checks a gripper description (JSON, or URDF with its
+// annotation) and shows its kinematics and caging loop at one closing value phi (or gap), in the
+// palm frame.
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/command.hpp"
@@ -35,10 +36,12 @@ const CommandRegistration registration{Command{
       };
       auto o = std::make_shared<Options>();
       app.add_option("DESCRIPTION", o->file,
-                     "Gripper description (JSON, robots/README.md); default: the PR2 gripper");
+                     "Gripper description (JSON) or URDF annotation (robots/README.md); default: "
+                     "the PR2 gripper");
       auto* phi = app.add_option("--phi", o->phi,
-                                 "Finger angle in radians, within the gripper's finger range "
-                                 "(default: fully open)")
+                                 "Closing value phi (a finger angle in radians, or a finger "
+                                 "travel in metres for sliding fingers), within the gripper's "
+                                 "range (default: fully open)")
                       ->check(number_in(closed_range(-std::numbers::pi, std::numbers::pi)));
       app.add_option("--gap", o->gap,
                      "Fingertip gap in metres instead of an angle, within the gripper's gap "
@@ -80,6 +83,11 @@ const CommandRegistration registration{Command{
                           {"rotation", rot},
                           {"half_extents", to_json(b.box.half_extents)}});
           }
+          nlohmann::json joint_types = nlohmann::json::object();
+          for (const GripperJoint& joint : model.joints)
+            joint_types[joint.name] = joint.type == JointType::kRevolute    ? "revolute"
+                                      : joint.type == JointType::kPrismatic ? "prismatic"
+                                                                            : "fixed";
           const nlohmann::json j = {
               {"file", path},
               {"gripper", model.name},
@@ -88,6 +96,10 @@ const CommandRegistration registration{Command{
               {"gap", gap(model, angle)},
               {"gap_range", {gap(model, model.phi_min), gap(model, model.phi_max)}},
               {"usable_max_gap", model.gap.usable_max},
+              {"gap_model",
+               model.gap.model == GapModel::kTransmission ? "transmission" : "pad_distance"},
+              {"closing_joint", model.finger_angle_joint},
+              {"joint_types", joint_types},
               {"pad_gap", pad_gap(model, angle)},
               {"tool_point", to_json(Vec3(model.tool_frame.translation()))},
               {"window_point", to_json(window_point(model, pose))},
@@ -97,11 +109,16 @@ const CommandRegistration registration{Command{
           return kExitOk;
         }
         std::cout << model.name << " (" << path << ")\n"
-                  << "  finger angle " << angle << " rad (range " << model.phi_min << " .. "
-                  << model.phi_max << ")\n"
-                  << "  gap " << gap(model, angle) << " m (transmission), " << pad_gap(model, angle)
-                  << " m between the pad corners; usable up to " << model.gap.usable_max << " m\n"
-                  << "  " << boxes.size() << " boxes in " << model.links.size() << " links, "
+                  << "  closing joint " << model.finger_angle_joint << " at phi " << angle
+                  << " (range " << model.phi_min << " .. " << model.phi_max << ")\n";
+        if (model.gap.model == GapModel::kTransmission)
+          std::cout << "  gap " << gap(model, angle) << " m (transmission), "
+                    << pad_gap(model, angle) << " m between the pad corners; usable up to "
+                    << model.gap.usable_max << " m\n";
+        else
+          std::cout << "  gap " << gap(model, angle) << " m between the pad corners; up to "
+                    << model.gap.usable_max << " m\n";
+        std::cout << "  " << boxes.size() << " boxes in " << model.links.size() << " links, "
                   << model.joints.size() << " joints\n"
                   << "  caging loop in the palm frame (" << loop.tools.front().size()
                   << " points, pad -> palm -> pad, then the gap):\n";

@@ -112,7 +112,8 @@ int print_all(const Options& o, nlohmann::json j, const std::vector<Planned>& pl
 
 // `plan SCENE`: the scene's cage synthesised, then planning against it and against it opened.
 int run_scene(const Options& o, const ObjectInput& object) {
-  const GripperModel model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
+  const GripperModel model =
+      load_gripper(o.gripper.empty() ? scene_gripper_path(*object.scene) : o.gripper);
   const SceneSynthesis synthesis =
       synthesize_scene(*object.scene, object.mesh, model, scene_synthesis_options(o.synthesis));
   const EscapeConfiguration config = escape_configuration(synthesis);
@@ -216,7 +217,9 @@ const CommandRegistration registration{Command{
                      "With --loop: the wire's radius (m; 0 = default: the object's bounding-box "
                      "diagonal / 200)")
           ->check(number_in(kLengthOrZero));
-      app.add_option("--gripper", o->gripper, "Gripper description (default: the PR2 gripper)");
+      app.add_option("--gripper", o->gripper,
+                     "Gripper description (JSON) or URDF annotation (default: the scene's "
+                     "gripper, else the PR2)");
       app.add_flag("--open-gripper", o->open_gripper,
                    "Control: plan again with every gripper opened to its widest (phi max)")
           ->needs(grippers);

@@ -64,7 +64,7 @@ const CommandRegistration registration{Command{
         RepairRequest repair;
         bool json = false;
         bool grippers = false;
-        std::string method = "region";
+        std::string method = "region", gripper;
         std::int64_t seed = -1;
         std::string escape_path;
         int escape_run = -1;
@@ -100,6 +100,9 @@ const CommandRegistration registration{Command{
       app.add_flag("--grippers", o->grippers,
                    "SCENE only: synthesise a certified cage (as `synth`) and draw the gripper(s) "
                    "in their final configuration, the caging loop (gaps dashed) and the feature");
+      app.add_option("--gripper", o->gripper,
+                     "With --grippers: gripper description (JSON) or URDF annotation (default: "
+                     "the scene's gripper)");
       app.add_option("--method", o->method, "With --grippers: region or loop")
           ->check(CLI::IsMember(synthesis_method_names()))
           ->default_val("region");
@@ -185,7 +188,8 @@ const CommandRegistration registration{Command{
         if (o->grippers) {
           if (!object.scene)
             throw InputError("--grippers: needs a scene file (the grippers are the scene's)");
-          const GripperModel model = load_gripper(default_gripper_path());
+          const GripperModel model =
+              load_gripper(o->gripper.empty() ? scene_gripper_path(*object.scene) : o->gripper);
           SceneSynthesisOptions options;
           options.method = synthesis_method_from_string(o->method);
           options.seed = o->seed;

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -37,11 +38,15 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
   if (r.caged) {
     std::cout << "caged by " << to_string(s.certificate.theorem) << " after " << r.attempts.size()
               << " attempts\n";
+    const bool sliding = std::any_of(model.joints.begin(), model.joints.end(), [&](const auto& j) {
+      return j.name == model.finger_angle_joint && j.type == JointType::kPrismatic;
+    });
     for (std::size_t h = 0; h < r.poses.size(); ++h) {
       const GripperPose& p = r.poses[h];
       std::cout << "  hand " << h + 1 << ": palm at " << vec_text(p.palm.translation())
-                << ", approach " << vec_text(p.palm.linear().col(0)) << ", finger angle " << p.phi
-                << " rad (gap " << gap(model, p.phi) << " m)\n";
+                << ", approach " << vec_text(p.palm.linear().col(0))
+                << (sliding ? ", finger travel " : ", finger angle ") << p.phi
+                << (sliding ? " m" : " rad") << " (gap " << gap(model, p.phi) << " m)\n";
     }
     std::cout << "  loop: " << r.loop.tools.size() << " tool curve(s), gap epsilon' "
               << s.certificate.gap << ", epsilon " << s.certificate.epsilon;
@@ -73,7 +78,7 @@ const CommandRegistration registration{Command{
     "fork, certified (Algorithms 4, 5, 6).",
     70, [](CLI::App& app) {
       struct Options {
-        std::string scene, method = "region";
+        std::string scene, gripper, method = "region";
         int hands = 0;
         std::int64_t seed = -1;
         int tries = 50;
@@ -85,6 +90,9 @@ const CommandRegistration registration{Command{
           ->required();
       app.add_option("--method", o->method, "region (Algorithms 5, 6) or loop (Algorithm 4)")
           ->check(CLI::IsMember(synthesis_method_names()));
+      app.add_option("--gripper", o->gripper,
+                     "Gripper description (JSON) or URDF annotation (robots/README.md); default: "
+                     "the scene's gripper, else the PR2");
       app.add_option("--hands", o->hands, "1 or 2 grippers (default: the scene's)")
           ->transform(integer_in({1, 2, std::nullopt}));
       app.add_option("--seed", o->seed, "Random seed (default: the scene's)")
@@ -103,7 +111,8 @@ const CommandRegistration registration{Command{
         const ObjectInput object = load_object_argument(o->scene, RepairRequest{});
         Scene scene;
         if (std::filesystem::path(o->scene).extension() == ".json") scene = load_scene(o->scene);
-        const GripperModel model = load_gripper(default_gripper_path());
+        const GripperModel model =
+            load_gripper(o->gripper.empty() ? scene_gripper_path(scene) : o->gripper);
         SceneSynthesisOptions options;
         options.method = synthesis_method_from_string(o->method);
         options.hands = o->hands;
@@ -115,6 +124,7 @@ const CommandRegistration registration{Command{
         if (o->json) {
           nlohmann::json j = to_json(model, s);
           j["object"] = object.name;
+          j["gripper"] = model.name;
           std::cout << j.dump(2) << '\n';
         } else if (s.features.empty()) {
           std::cout << object.name << ": no neck and no double fork found; nothing to cage\n";

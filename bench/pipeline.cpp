@@ -191,9 +191,10 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
   const SuiteSynthesisOptions& o = suite_of(state).synthesis;
   if (!stage_runs_on(o.scenes, state.scene.name)) return;
   for (const SceneGripper& g : state.scene.grippers)
-    if (g.kind != "pr2")
-      throw InputError(state.scene.name + ": synthesis knows the pr2 gripper only");
-  state.gripper = load_gripper(default_gripper_path());
+    if (scene_gripper_path(g) != scene_gripper_path(state.scene.grippers.front()))
+      throw InputError(state.scene.name +
+                       ": synthesis runs with one gripper description per scene");
+  state.gripper = load_gripper(scene_gripper_path(state.scene.grippers.front()));
   const FeatureSearch search = scene_feature_search(state.scene, *state.gripper);
   // The candidates come from the features stage when it ran (its time is the features stage's);
   // the synthesis time below never includes feature detection.

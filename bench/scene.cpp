@@ -12,6 +12,7 @@
 #include "cagebench/mesh/procedural.hpp"
 #include "cagebench/mesh/wrap.hpp"
 #include "cagebench/plan/escape_planner.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -198,9 +199,22 @@ SceneFeatures parse_features(const Field& f) {
 std::vector<SceneGripper> parse_grippers(const Field& f) {
   std::vector<SceneGripper> grippers;
   for (const Field& g : f.elements(true)) {
-    g.require_object({"kind", "hands"});
+    g.require_object({"kind", "hands", "description"});
     SceneGripper gripper;
-    gripper.kind = g.member("kind").one_of({"pr2"});
+    gripper.kind = g.member("kind").one_of({"pr2", "file"});
+    if (gripper.kind == "file") {
+      const Field description = g.member("description");
+      const std::filesystem::path named(description.non_empty_string());
+      gripper.description =
+          (named.is_absolute() ? named
+                               : std::filesystem::path(description.file()).parent_path() / named)
+              .lexically_normal()
+              .string();
+      if (!std::filesystem::is_regular_file(gripper.description))
+        description.fail("no gripper description file " + gripper.description);
+    } else if (g.has("description")) {
+      g.fail_at("description", "only for kind \"file\"");
+    }
     if (g.has("hands")) {
       const Field hands = g.member("hands");
       const std::int64_t n = hands.integer();
@@ -211,6 +225,19 @@ std::vector<SceneGripper> parse_grippers(const Field& f) {
   }
   return grippers;
 }
+
+}  // namespace
+
+std::string scene_gripper_path(const SceneGripper& gripper) {
+  return gripper.kind == "file" ? gripper.description : default_gripper_path();
+}
+
+std::string scene_gripper_path(const Scene& scene) {
+  return scene.grippers.empty() ? default_gripper_path()
+                                : scene_gripper_path(scene.grippers.front());
+}
+
+namespace {
 
 // The longest scene name: it and ".json" plus write_file_atomic's ".tmp.PID" fit in a file name.
 constexpr std::size_t kMaxSceneNameBytes = 200;

@@ -55,11 +55,16 @@ struct SceneObject {
   Vec3 translation = Vec3::Zero();                               // metres
 };
 
-// A gripper taking part in the scene.
+// A gripper taking part in the scene: the packaged PR2 (kind "pr2") or the gripper of a
+// description file (kind "file": a JSON description or a URDF annotation, robots/README.md).
 struct SceneGripper {
   std::string kind = "pr2";
-  int hands = 1;  // 1 or 2
+  std::string description;  // kind "file": the file's path, resolved against the naming file
+  int hands = 1;            // 1 or 2
 };
+
+// The description file of a scene gripper: its own, or the packaged PR2's.
+std::string scene_gripper_path(const SceneGripper& gripper);
 
 // Which features to look for and with which thresholds.
 struct SceneFeatures {
@@ -80,6 +85,9 @@ struct Scene {
   SceneFeatures features;
   std::uint64_t seed = 0;
 };
+
+// The description file of a scene's first gripper (the packaged PR2's when it lists none).
+std::string scene_gripper_path(const Scene& scene);
 
 // The stages a suite may run, in their fixed order.
 const std::vector<std::string>& suite_stages();

@@ -4,6 +4,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/geometry/json_points.hpp"
+#include "cagebench/robots/urdf_gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -319,6 +320,16 @@ double max_point_speed(const GripperModel& model) {
 
 }  // namespace
 
+GapFunction read_gap_function(const JsonField& g) {
+  GapFunction f;
+  f.model = GapModel::kTransmission;
+  f.r = g.member("r").positive();
+  f.theta0 = g.member("theta0").number();
+  f.t0 = g.member("t0").number();
+  f.usable_max = g.member("usable_max").number();
+  return f;
+}
+
 std::string default_gripper_path() {
   if (const char* dir = std::getenv("CAGEBENCH_ROBOTS_DIR"); dir && *dir)
     return std::string(dir) + "/pr2_gripper.json";
@@ -328,7 +339,9 @@ std::string default_gripper_path() {
 }
 
 GripperModel load_gripper(const std::string& path) {
-  return gripper_from_json(read_json_file(path), path);
+  const json document = read_json_file(path);
+  if (is_urdf_annotation(document)) return gripper_from_annotation(document, path);
+  return gripper_from_json(document, path);
 }
 
 GripperModel gripper_from_json(const json& document, const std::string& what) {
@@ -376,7 +389,7 @@ GripperModel gripper_from_json(const json& document, const std::string& what) {
     const JsonField type = jf.member("type");
     if (!type.is_string() || (type.string() != "revolute" && type.string() != "fixed"))
       type.fail("expected revolute or fixed");
-    joint.revolute = type.string() == "revolute";
+    joint.type = type.string() == "revolute" ? JointType::kRevolute : JointType::kFixed;
     const JsonField parent = jf.member("parent");
     const JsonField child = jf.member("child");
     joint.parent = parent.non_empty_string();
@@ -386,7 +399,7 @@ GripperModel gripper_from_json(const json& document, const std::string& what) {
     if (joint.child == m.base_link || !children.insert(joint.child).second)
       child.fail("link " + joint.child + " has more than one parent");
     joint.origin = read_frame(jf.member("origin"));
-    if (joint.revolute) {
+    if (joint.type == JointType::kRevolute) {
       const JsonField axis_field = jf.member("axis");
       const Vec3 axis = read_vec3(axis_field);
       if (axis.norm() < 1e-9) axis_field.fail("expected a non-zero vector");
@@ -411,20 +424,7 @@ GripperModel gripper_from_json(const json& document, const std::string& what) {
     unordered.push_back(joint);
   }
   if (!found_driver) finger_angle_joint.fail("no revolute joint named " + m.finger_angle_joint);
-  // Order the joints from the base outwards; every other link must be reached.
-  std::set<std::string> placed = {m.base_link};
-  while (m.joints.size() < unordered.size()) {
-    bool progress = false;
-    for (const GripperJoint& joint : unordered)
-      if (placed.count(joint.parent) && !placed.count(joint.child)) {
-        m.joints.push_back(joint);
-        placed.insert(joint.child);
-        progress = true;
-      }
-    if (!progress) j.fail_at("joints", "the joints do not form a tree rooted at " + m.base_link);
-  }
-  for (const std::string& name : link_names)
-    if (!placed.count(name)) links.fail("link " + name + " is attached by no joint");
+  m.joints = unordered;
 
   const JsonField tool = j.member("tool_frame");
   const JsonField tool_parent = tool.member("parent");
@@ -432,11 +432,7 @@ GripperModel gripper_from_json(const json& document, const std::string& what) {
     tool_parent.fail("expected the base link " + m.base_link);
   m.tool_frame = read_frame(tool);
 
-  const JsonField g = j.member("gap_function");
-  m.gap.r = g.member("r").positive();
-  m.gap.theta0 = g.member("theta0").number();
-  m.gap.t0 = g.member("t0").number();
-  m.gap.usable_max = g.member("usable_max").number();
+  m.gap = read_gap_function(j.member("gap_function"));
 
   const JsonField loop = j.member("caging_loop");
   const JsonField corners = loop.member("pad_corners");
@@ -469,14 +465,49 @@ GripperModel gripper_from_json(const json& document, const std::string& what) {
     }
   }
 
-  // The caging loop lives in the palm's mid-plane: every joint must turn about the palm's z.
+  complete_gripper_model(m, [&](const std::string& element, const std::string& problem) {
+    if (element == "links") links.fail(problem);
+    if (element == "caging_loop") loop.fail(problem);
+    j.fail_at(element, problem);
+  });
+  return m;
+}
+
+void complete_gripper_model(
+    GripperModel& m,
+    const std::function<void(const std::string& element, const std::string& problem)>& fail) {
+  // Order the joints from the base outwards; every other link must be reached.
+  const std::vector<GripperJoint> unordered = std::move(m.joints);
+  m.joints.clear();
+  std::set<std::string> placed = {m.base_link};
+  while (m.joints.size() < unordered.size()) {
+    bool progress = false;
+    for (const GripperJoint& joint : unordered)
+      if (placed.count(joint.parent) && !placed.count(joint.child)) {
+        m.joints.push_back(joint);
+        placed.insert(joint.child);
+        progress = true;
+      }
+    if (!progress) fail("joints", "the joints do not form a tree rooted at " + m.base_link);
+  }
+  for (const GripperLink& link : m.links)
+    if (!placed.count(link.name)) fail("links", "link " + link.name + " is attached by no joint");
+
+  // The caging loop lives in the palm's mid-plane: every joint must turn about the palm's z or
+  // slide within the palm plane.
   for (double phi : {m.phi_min, 0.5 * (m.phi_min + m.phi_max), m.phi_max}) {
     const auto frames = link_frames(m, phi);
     for (std::size_t i = 0; i < m.joints.size(); ++i) {
-      const Eigen::Matrix3d r = frames.at(m.joints[i].child).linear();
+      const GripperJoint& joint = m.joints[i];
+      const Eigen::Matrix3d r = frames.at(joint.child).linear();
       if (std::abs(std::abs(r(2, 2)) - 1) > 1e-9)
-        j.fail_at("joints." + m.joints[i].name,
-                  "every joint must turn about the palm's z axis (planar gripper)");
+        fail("joints." + joint.name,
+             "every joint must turn about the palm's z axis (planar gripper)");
+      if (joint.type == JointType::kPrismatic &&
+          std::abs((frames.at(joint.parent).linear() * joint.origin.linear() * joint.axis).z()) >
+              1e-9)
+        fail("joints." + joint.name,
+             "a sliding joint must move within the palm plane (planar gripper)");
     }
   }
   m.thinnest_box = std::numeric_limits<double>::infinity();
@@ -488,10 +519,14 @@ GripperModel gripper_from_json(const json& document, const std::string& what) {
     try {
       tool_curve_palm(m, phi);
     } catch (const std::runtime_error& e) {
-      loop.fail(std::string(e.what()) + " at phi = " + std::to_string(phi));
+      fail("caging_loop", std::string(e.what()) + " at phi = " + std::to_string(phi));
     }
   }
-  return m;
+  if (m.gap.model == GapModel::kPadDistance) {
+    m.gap.usable_max = pad_gap(m, m.phi_max);
+    if (!(pad_gap(m, m.phi_min) < m.gap.usable_max))
+      fail("caging_loop", "the pad gap does not grow from the closed to the open phi");
+  }
 }
 
 std::map<std::string, Eigen::Isometry3d> link_frames(const GripperModel& model, double phi) {
@@ -500,8 +535,11 @@ std::map<std::string, Eigen::Isometry3d> link_frames(const GripperModel& model, 
   frames[model.base_link] = Eigen::Isometry3d::Identity();
   for (const GripperJoint& joint : model.joints) {
     Eigen::Isometry3d t = frames.at(joint.parent) * joint.origin;
-    if (joint.revolute)
-      t.rotate(Eigen::AngleAxisd(joint.multiplier * phi + joint.offset, joint.axis));
+    const double q = joint.multiplier * phi + joint.offset;
+    if (joint.type == JointType::kRevolute)
+      t.rotate(Eigen::AngleAxisd(q, joint.axis));
+    else if (joint.type == JointType::kPrismatic)
+      t.translate(q * joint.axis);
     frames[joint.child] = t;
   }
   return frames;
@@ -519,11 +557,23 @@ std::vector<LinkBox> link_boxes(const GripperModel& model, const GripperPose& po
 }
 
 double gap(const GripperModel& model, double phi) {
+  if (model.gap.model == GapModel::kPadDistance) return pad_gap(model, phi);
   const GapFunction& g = model.gap;
   return 2 * (g.t0 + g.r * (std::sin(phi + g.theta0) - std::sin(g.theta0)));
 }
 
 double phi_for_gap(const GripperModel& model, double gap_value) {
+  if (model.gap.model == GapModel::kPadDistance) {
+    // Bisection on the growing pad gap; 60 halvings reach the double precision of the range.
+    double lo = model.phi_min, hi = model.phi_max;
+    if (gap_value <= pad_gap(model, lo)) return lo;
+    if (gap_value >= pad_gap(model, hi)) return hi;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (pad_gap(model, mid) < gap_value ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
   const GapFunction& g = model.gap;
   const double s = std::clamp((gap_value / 2 - g.t0) / g.r + std::sin(g.theta0), -1.0, 1.0);
   return std::clamp(std::asin(s) - g.theta0, model.phi_min, model.phi_max);

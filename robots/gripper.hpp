@@ -1,7 +1,8 @@
 #pragma once
-// A parallel gripper described by a JSON data file (robots/pr2_gripper.json, format in
-// robots/README.md): links made of boxes, revolute finger joints driven by one finger angle phi,
-// the pad-to-pad gap as a function of phi, and the caging loop read off the box geometry.
+// A planar gripper described by a JSON data file (robots/pr2_gripper.json) or by a URDF with an
+// annotation file (robots/urdf_gripper.hpp; formats in robots/README.md): links made of boxes,
+// revolute or prismatic finger joints driven by one closing parameter phi (the finger angle of
+// the PR2), the pad-to-pad gap as a function of phi, and the caging loop read off the boxes.
 // Units: metres, radians. All functions are pure and deterministic.
 
 #include "cagebench/geometry/oriented_box.hpp"
@@ -12,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -33,11 +35,14 @@ struct GripperLink {
   std::vector<BoxPart> boxes;
 };
 
-// A joint between two links. A revolute joint turns its child by angle = multiplier * phi +
-// offset about `axis` (unit, joint frame); the finger-angle joint itself has multiplier 1.
+enum class JointType { kFixed, kRevolute, kPrismatic };
+
+// A joint between two links. A moving joint takes the value q = multiplier * phi + offset: a
+// revolute joint turns its child by q about `axis` (unit, joint frame), a prismatic joint moves
+// it by q along `axis`; the closing joint itself has multiplier 1.
 struct GripperJoint {
   std::string name;
-  bool revolute = false;
+  JointType type = JointType::kFixed;
   std::string parent;
   std::string child;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
@@ -46,8 +51,13 @@ struct GripperJoint {
   double offset = 0;
 };
 
-// gap(phi) = 2 * (t0 + r * (sin(phi + theta0) - sin(theta0))).
+// How gap(phi) is computed: by the transmission formula below, or as the distance between the two
+// pad corners of the box model (pad_gap; for grippers described without a transmission).
+enum class GapModel { kTransmission, kPadDistance };
+
+// gap(phi) = 2 * (t0 + r * (sin(phi + theta0) - sin(theta0))) for kTransmission.
 struct GapFunction {
+  GapModel model = GapModel::kTransmission;
   double r = 0;
   double theta0 = 0;
   double t0 = 0;
@@ -67,9 +77,9 @@ struct GripperModel {
   std::string base_link;  // the palm; link poses are given relative to it
   std::vector<GripperLink> links;
   std::vector<GripperJoint> joints;  // ordered so that a parent comes before its children
-  std::string finger_angle_joint;
-  double phi_min = 0;                                            // closed
-  double phi_max = 0;                                            // fully open
+  std::string finger_angle_joint;    // the closing joint, whose value is phi
+  double phi_min = 0;                // closed
+  double phi_max = 0;                // fully open
   Eigen::Isometry3d tool_frame = Eigen::Isometry3d::Identity();  // in the palm frame
   GapFunction gap;
   std::array<BoxCorner, 2> pad_corners;  // gap end points: first pad, second pad
@@ -95,12 +105,28 @@ struct LinkBox {
 // variable is set, else robots/pr2_gripper.json of the source tree, else the installed copy.
 std::string default_gripper_path();
 
-// Reads and validates a gripper description. Throws InputError "FILE: FIELD: problem" naming the
-// field that is missing or wrong (e.g. "gripper.json: joints[1].axis: expected 3 numbers").
+// Reads and validates a gripper description: a JSON description ("cagebench-gripper-1") or a
+// URDF annotation ("cagebench-gripper-urdf-1", robots/urdf_gripper.hpp), told apart by their
+// "format". Throws InputError "FILE: FIELD: problem" naming the field that is missing or wrong
+// (e.g. "gripper.json: joints[1].axis: expected 3 numbers").
 GripperModel load_gripper(const std::string& path);
+
+// Completes a model whose links, joints (in any order), closing range, pad corners, tool frame
+// and gap function are set: orders the joints from the base outwards, checks that every joint
+// moves in the palm plane and that the pad corners bound a window at the closed, middle and open
+// phi, and fills max_point_speed, thinnest_box and, for GapModel::kPadDistance, gap.usable_max.
+// On a mistake calls `fail(element, problem)`, which must throw; element is "joints",
+// "joints.NAME", "links" or "caging_loop".
+void complete_gripper_model(
+    GripperModel& model,
+    const std::function<void(const std::string& element, const std::string& problem)>& fail);
 
 // Same from parsed JSON; `what` (the file name) begins error messages.
 GripperModel gripper_from_json(const nlohmann::json& j, const std::string& what);
+
+// The "gap_function" object of a description or annotation: r, theta0, t0, usable_max (a
+// transmission gap). Throws InputError naming the field.
+GapFunction read_gap_function(const JsonField& field);
 
 // The pose of every link relative to the palm at finger angle phi (clamped to the range).
 std::map<std::string, Eigen::Isometry3d> link_frames(const GripperModel& model, double phi);
@@ -108,10 +134,11 @@ std::map<std::string, Eigen::Isometry3d> link_frames(const GripperModel& model, 
 // Every link box in world coordinates, in the order of the description.
 std::vector<LinkBox> link_boxes(const GripperModel& model, const GripperPose& pose);
 
-// The fingertip gap of the transmission model at finger angle phi.
+// The fingertip gap at phi: the transmission model's, or pad_gap for GapModel::kPadDistance.
 double gap(const GripperModel& model, double phi);
 
-// The finger angle giving `gap_value` (inverse of gap()), clamped to [phi_min, phi_max].
+// The phi giving `gap_value` (inverse of gap(), which must grow with phi), clamped to
+// [phi_min, phi_max].
 double phi_for_gap(const GripperModel& model, double gap_value);
 
 // The distance between the two pad corners of the box model at phi (the caging loop's gap).
