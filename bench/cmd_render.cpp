@@ -188,15 +188,17 @@ const CommandRegistration registration{Command{
         if (o->grippers) {
           if (!object.scene)
             throw InputError("--grippers: needs a scene file (the grippers are the scene's)");
-          const GripperModel model =
-              load_gripper(o->gripper.empty() ? scene_gripper_path(*object.scene) : o->gripper);
+          const std::string gripper_path =
+              o->gripper.empty() ? scene_gripper_path(*object.scene) : o->gripper;
+          const GripperModel model = load_gripper(gripper_path);
+          const std::vector<LinkMesh> visuals = load_gripper_visuals(gripper_path);
           SceneSynthesisOptions options;
           options.method = synthesis_method_from_string(o->method);
           options.seed = o->seed;
           const SceneSynthesis s = synthesize_scene(*object.scene, object.mesh, model, options);
           render::ResultCaption caption;
           caption.object = object.name;
-          const bool drawn = draw_synthesis(scene, caption, model, s);
+          const bool drawn = draw_synthesis(scene, caption, model, s, visuals);
           if (!drawn) caption.verdict = "no configuration reached the verifier";
           lines = render::caption_lines(caption);
           synthesis = {{"method", to_string(s.method)},

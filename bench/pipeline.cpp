@@ -195,6 +195,7 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
       throw InputError(state.scene.name +
                        ": synthesis runs with one gripper description per scene");
   state.gripper = load_gripper(scene_gripper_path(state.scene.grippers.front()));
+  state.gripper_visuals = load_gripper_visuals(scene_gripper_path(state.scene.grippers.front()));
   const FeatureSearch search = scene_feature_search(state.scene, *state.gripper);
   // The candidates come from the features stage when it ran (its time is the features stage's);
   // the synthesis time below never includes feature detection.
@@ -416,7 +417,8 @@ void images_stage(PipelineState& state, int, json& result) {
   ResultCaption caption;
   caption.object = state.scene.name;
   const bool synthesis_drawn =
-      state.synthesis && draw_synthesis(scene, caption, *state.gripper, *state.synthesis);
+      state.synthesis &&
+      draw_synthesis(scene, caption, *state.gripper, *state.synthesis, state.gripper_visuals);
   const CagingFeature* caged = synthesis_drawn ? state.synthesis->feature() : nullptr;
   if (state.features) {
     if (state.features->necks && !(caged && std::holds_alternative<Neck>(*caged)))
@@ -465,10 +467,11 @@ void images_stage(PipelineState& state, int, json& result) {
 }  // namespace
 
 bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
-                    const GripperModel& model, const SceneSynthesis& synthesis) {
+                    const GripperModel& model, const SceneSynthesis& synthesis,
+                    const std::vector<LinkMesh>& visuals) {
   const EscapeConfiguration c = escape_configuration(synthesis);
   if (c.poses.empty() || !c.certificate) return false;
-  for (const GripperPose& pose : c.poses) render::add_gripper(scene, model, pose);
+  for (const GripperPose& pose : c.poses) render::add_gripper(scene, model, pose, visuals);
   const Loop loop = c.certified           ? synthesis.synthesis.result.loop
                     : c.poses.size() == 1 ? caging_loop(model, c.poses[0])
                                           : two_hand_loop(model, c.poses[0], c.poses[1]);

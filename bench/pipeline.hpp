@@ -8,6 +8,7 @@
 #include "cagebench/features/analysis.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/robots/urdf_gripper.hpp"
 
 #include <optional>
 #include <string>
@@ -32,6 +33,7 @@ struct PipelineState {
   std::vector<FeatureIndex> feature_of_loop;  // the feature of each loop
   const Suite* suite = nullptr;               // the suite's stage options (defaults when null)
   std::optional<GripperModel> gripper;        // "synthesis": the scene's gripper model
+  std::vector<LinkMesh> gripper_visuals;      // "synthesis": its visual meshes (URDF only)
   // "synthesis": the run the escape trials and the image use (the first method's first seed
   // that caged, else its first seed).
   std::optional<SceneSynthesis> synthesis;
@@ -50,9 +52,11 @@ std::map<std::string, StageFunction> pipeline_stages();
 // cage, else the last attempt that reached the verifier), the caging loop read off them (gaps
 // dashed), the feature caged; fills the caption's verdict, theorem, d, epsilon, diam_S and gap
 // from that configuration's certificate. Returns false (drawing nothing) when no attempt
-// reached the verifier.
+// reached the verifier. The grippers are drawn with `visuals` (load_gripper_visuals) when given,
+// else as their link boxes.
 bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
-                    const GripperModel& model, const SceneSynthesis& synthesis);
+                    const GripperModel& model, const SceneSynthesis& synthesis,
+                    const std::vector<LinkMesh>& visuals = {});
 
 // Median of the values (the lower middle for an even count); 0 for none.
 double median(std::vector<double> values);

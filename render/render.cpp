@@ -48,6 +48,8 @@ std::vector<Vec3> scene_points(const RenderScene& scene) {
     points.insert(points.end(), p.points.begin(), p.points.end());
   for (const LoopDrawing& l : scene.loops)
     for (const Polyline& t : l.loop.tools) points.insert(points.end(), t.begin(), t.end());
+  for (const ColouredMesh& drawn : scene.meshes)
+    points.insert(points.end(), drawn.mesh.vertices.begin(), drawn.mesh.vertices.end());
   for (const ColouredBox& drawn : scene.boxes)
     for (int c = 0; c < 8; ++c) {
       const OrientedBox& b = drawn.box;
@@ -239,6 +241,19 @@ void draw_box(const ColouredBox& drawn) {
   glEnd();
 }
 
+void draw_mesh(const ColouredMesh& drawn) {
+  const SurfaceMesh& m = drawn.mesh;
+  set_colour(drawn.colour, drawn.colour.a);
+  glBegin(GL_TRIANGLES);
+  for (const auto& f : m.faces) {
+    const Vec3 &a = m.vertices[f[0]], &b = m.vertices[f[1]], &c = m.vertices[f[2]];
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    glNormal3d(n.x(), n.y(), n.z());
+    for (const Vec3* v : {&a, &b, &c}) glVertex3d(v->x(), v->y(), v->z());
+  }
+  glEnd();
+}
+
 // Text drawn with stb_easy_font, top left corner at (x, y) in pixels of the rendered buffer
 // (y down), glyphs scaled by `scale`.
 void draw_text(const std::string& text, float x, float y, float scale) {
@@ -414,6 +429,18 @@ void add_neck(RenderScene& scene, const Neck& neck) {
 void add_fork(RenderScene& scene, const DoubleFork& fork) {
   scene.paths.push_back({fork.p, palette::fork_p, 3, true});
   scene.paths.push_back({fork.p_prime, palette::fork_p_prime, 3, true});
+}
+
+void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose,
+                 const std::vector<LinkMesh>& visuals) {
+  if (visuals.empty()) return add_gripper(scene, model, pose);
+  const auto frames = link_frames(model, pose.phi);
+  for (const LinkMesh& piece : visuals) {
+    ColouredMesh drawn{piece.mesh, palette::gripper_translucent};
+    const Eigen::Isometry3d t = pose.palm * frames.at(piece.link);
+    for (Vec3& v : drawn.mesh.vertices) v = t * v;
+    scene.meshes.push_back(std::move(drawn));
+  }
 }
 
 void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose) {
@@ -640,6 +667,8 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
       glEnable(GL_LIGHTING);
       for (const ColouredBox& b : scene.boxes)
         if (b.colour.a >= 1) draw_box(b);
+      for (const ColouredMesh& m : scene.meshes)
+        if (m.colour.a >= 1) draw_mesh(m);
       glDisable(GL_LIGHTING);
       draw_lines(1);
       // Translucent boxes blended over the lines inside and behind them, not writing depth.
@@ -648,6 +677,8 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
       glDepthMask(GL_FALSE);
       for (const ColouredBox& b : scene.boxes)
         if (b.colour.a < 1) draw_box(b);
+      for (const ColouredMesh& m : scene.meshes)
+        if (m.colour.a < 1) draw_mesh(m);
       glDepthMask(GL_TRUE);
       glDisable(GL_BLEND);
       glDisable(GL_LIGHTING);

@@ -6,6 +6,7 @@
 #include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/robots/urdf_gripper.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -47,6 +48,13 @@ struct ColouredBox {
   Colour colour;
 };
 
+// A triangle mesh in world coordinates (a gripper link's visual geometry) and its colour; drawn
+// lit with flat shading, translucent (over the lines inside it) when alpha < 1.
+struct ColouredMesh {
+  SurfaceMesh mesh;
+  Colour colour;
+};
+
 // The object once more at another pose (e.g. a ghost of it along an escape path), its surface
 // drawn in `colour` like the object's: world point = motion * point of the object as given.
 struct ObjectCopy {
@@ -62,6 +70,7 @@ struct RenderScene {
   std::vector<PathDrawing> paths;
   std::vector<LoopDrawing> loops;
   std::vector<ColouredBox> boxes;
+  std::vector<ColouredMesh> meshes;
   std::vector<std::string> caption;  // one entry per line (ASCII), drawn below the views
 };
 
@@ -88,6 +97,11 @@ void add_fork(RenderScene& scene, const DoubleFork& fork);
 // Adds a gripper at `pose`: every link box (link_boxes) in translucent steel grey, so that the
 // caging loop inside the fingers shows.
 void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose);
+
+// Adds a gripper at `pose` drawn with its visual meshes (load_gripper_visuals, in their links'
+// frames) in translucent steel grey; with no visual meshes, its link boxes as add_gripper does.
+void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose,
+                 const std::vector<LinkMesh>& visuals);
 
 enum class LoopKind { kSurface, kCaging };
 

@@ -2,6 +2,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/input_file.hpp"
+#include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/io.hpp"
@@ -171,7 +172,96 @@ struct ChainJoint {
   std::string element;  // the annotation field that names it
 };
 
+// A closed triangle mesh of a primitive shape centred at its frame's origin.
+SurfaceMesh primitive_mesh(const urdf::Geometry& geometry) {
+  SurfaceMesh m;
+  auto quad = [&](int a, int b, int c, int d) {
+    m.faces.push_back({a, b, c});
+    m.faces.push_back({a, c, d});
+  };
+  if (geometry.type == urdf::Geometry::BOX) {
+    const auto& d = static_cast<const urdf::Box&>(geometry).dim;
+    const Vec3 h = 0.5 * Vec3(d.x, d.y, d.z);
+    for (int c = 0; c < 8; ++c)
+      m.vertices.emplace_back(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(),
+                              c & 4 ? h.z() : -h.z());
+    quad(1, 3, 7, 5);
+    quad(0, 4, 6, 2);
+    quad(2, 6, 7, 3);
+    quad(0, 1, 5, 4);
+    quad(4, 5, 7, 6);
+    quad(0, 2, 3, 1);
+  } else if (geometry.type == urdf::Geometry::CYLINDER) {
+    const auto& c = static_cast<const urdf::Cylinder&>(geometry);
+    const int n = 32;
+    for (int i = 0; i < n; ++i)
+      for (const double z : {-0.5 * c.length, 0.5 * c.length})
+        m.vertices.emplace_back(c.radius * std::cos(2 * M_PI * i / n),
+                                c.radius * std::sin(2 * M_PI * i / n), z);
+    m.vertices.emplace_back(0, 0, -0.5 * c.length);
+    m.vertices.emplace_back(0, 0, 0.5 * c.length);
+    for (int i = 0; i < n; ++i) {
+      const int j = (i + 1) % n;
+      quad(2 * i, 2 * j, 2 * j + 1, 2 * i + 1);
+      m.faces.push_back({2 * n, 2 * j, 2 * i});
+      m.faces.push_back({2 * n + 1, 2 * i + 1, 2 * j + 1});
+    }
+  } else if (geometry.type == urdf::Geometry::SPHERE) {
+    const double r = static_cast<const urdf::Sphere&>(geometry).radius;
+    const int rings = 16, sides = 32;
+    for (int i = 0; i <= rings; ++i)
+      for (int k = 0; k < sides; ++k) {
+        const double t = M_PI * i / rings, p = 2 * M_PI * k / sides;
+        m.vertices.emplace_back(r * std::sin(t) * std::cos(p), r * std::sin(t) * std::sin(p),
+                                r * std::cos(t));
+      }
+    for (int i = 0; i < rings; ++i)
+      for (int k = 0; k < sides; ++k) {
+        const int k1 = (k + 1) % sides;
+        quad(i * sides + k, (i + 1) * sides + k, (i + 1) * sides + k1, i * sides + k1);
+      }
+  }
+  return m;
+}
+
 }  // namespace
+
+std::vector<LinkMesh> load_gripper_visuals(const std::string& path) {
+  const json document = read_json_file(path);
+  if (!is_urdf_annotation(document)) return {};
+  const GripperModel model = gripper_from_annotation(document, path);
+  const JsonField a(document, path);
+  const std::filesystem::path urdf_name(a.member("urdf").non_empty_string());
+  const std::string urdf_path =
+      (urdf_name.is_absolute() ? urdf_name : std::filesystem::path(path).parent_path() / urdf_name)
+          .string();
+  const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_path);
+  const std::filesystem::path urdf_dir = std::filesystem::path(urdf_path).parent_path();
+  std::vector<LinkMesh> visuals;
+  for (const GripperLink& link : model.links) {
+    const urdf::LinkConstSharedPtr l = urdf->getLink(link.name);
+    for (std::size_t i = 0; i < l->visual_array.size(); ++i) {
+      const urdf::Visual& v = *l->visual_array[i];
+      const std::string element =
+          urdf_path + ": link " + link.name + ": visual " + std::to_string(i);
+      if (!v.geometry) throw InputError(element + ": no geometry");
+      LinkMesh piece;
+      piece.link = link.name;
+      if (v.geometry->type == urdf::Geometry::MESH) {
+        const auto& m = static_cast<const urdf::Mesh&>(*v.geometry);
+        piece.mesh = read_mesh(mesh_path(m.filename, urdf_dir, element));
+        for (Vec3& p : piece.mesh.vertices)
+          p = p.cwiseProduct(Vec3(m.scale.x, m.scale.y, m.scale.z));
+      } else {
+        piece.mesh = primitive_mesh(*v.geometry);
+      }
+      const Eigen::Isometry3d origin = to_isometry(v.origin);
+      for (Vec3& p : piece.mesh.vertices) p = origin * p;
+      visuals.push_back(std::move(piece));
+    }
+  }
+  return visuals;
+}
 
 bool is_urdf_annotation(const json& document) {
   return document.is_object() && document.contains("format") && document["format"] == kFormat;

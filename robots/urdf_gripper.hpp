@@ -11,6 +11,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <string>
+#include <vector>
 
 namespace cagebench {
 
@@ -26,5 +27,18 @@ bool is_urdf_annotation(const nlohmann::json& document);
 // the file and the element: "hand.urdf: child link [tip] of joint [tip_joint] not found",
 // "hand.json: fingers[1].joints[0]: joint j starts at link a, not at the palm link palm".
 GripperModel gripper_from_annotation(const nlohmann::json& document, const std::string& path);
+
+// One piece of a gripper's visual geometry: a triangle mesh in the frame of its link.
+struct LinkMesh {
+  std::string link;
+  SurfaceMesh mesh;
+};
+
+// The visual geometry of the gripper description at `path`: for a URDF annotation every
+// <visual> of the gripper's links as a triangle mesh in its link's frame (a mesh file read with
+// mesh/io and scaled, a box, a cylinder of 32 sides, a sphere of 16 x 32 quads), its origin
+// applied; for a JSON description nothing (it has no visual geometry). The links are those of
+// load_gripper(path). Throws InputError as load_gripper, or naming the visual that is wrong.
+std::vector<LinkMesh> load_gripper_visuals(const std::string& path);
 
 }  // namespace cagebench

@@ -9,6 +9,7 @@
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/certificate/certificate.hpp"
+#include "cagebench/render/render.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/robots/urdf_gripper.hpp"
 #include "cagebench/sim/world.hpp"
@@ -322,6 +323,57 @@ TEST(UrdfGripper, MeshCylinderAndSphereBecomeTheirBoundingBoxes) {
   const auto refused = run_cagebench("gripper " + shell_quote(dir + "/jaw.json"));
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("link palm: collision rod"), std::string::npos) << refused.err;
+}
+
+TEST(UrdfGripper, VisualMeshesAreReadInTheirLinkFramesAndDrawTheHand) {
+  EXPECT_TRUE(load_gripper_visuals(robots("pr2_gripper.json")).empty());
+  const std::vector<LinkMesh> pr2 = load_gripper_visuals(robots("pr2_gripper.urdf.json"));
+  ASSERT_EQ(pr2.size(), 5u);  // one collision mesh of the PR2 per link
+  auto bounds = [](const SurfaceMesh& m) {
+    Box b{Vec3::Constant(1e9), Vec3::Constant(-1e9)};
+    for (const Vec3& v : m.vertices) {
+      b.min = b.min.cwiseMin(v);
+      b.max = b.max.cwiseMax(v);
+    }
+    return b;
+  };
+  EXPECT_EQ(pr2[0].link, "palm");
+  const Box palm = bounds(pr2[0].mesh);  // robots/meshes/pr2/README.md
+  EXPECT_LE((palm.min - Vec3(0.02945, -0.05027, -0.02423)).norm(), 1e-4);
+  EXPECT_LE((palm.max - Vec3(0.12540, 0.05064, 0.02424)).norm(), 1e-4);
+  // The right finger is the left finger's mesh turned by pi about x: y and z mirrored.
+  ASSERT_EQ(pr2[1].link, "l_finger");
+  ASSERT_EQ(pr2[2].link, "r_finger");
+  const Box left = bounds(pr2[1].mesh), right = bounds(pr2[2].mesh);
+  EXPECT_NEAR(right.min.y(), -left.max.y(), 1e-9);
+  EXPECT_NEAR(right.max.z(), -left.min.z(), 1e-9);
+  EXPECT_NEAR(right.max.x(), left.max.x(), 1e-9);
+
+  GripperPose pose;
+  pose.palm.translation() = Vec3(1, 2, 3);
+  pose.phi = 0.3;
+  render::RenderScene with_meshes, with_boxes;
+  render::add_gripper(with_meshes, pr2_urdf(), pose, pr2);
+  render::add_gripper(with_boxes, pr2_json(), pose,
+                      load_gripper_visuals(robots("pr2_gripper.json")));
+  EXPECT_TRUE(with_meshes.boxes.empty());
+  ASSERT_EQ(with_meshes.meshes.size(), 5u);
+  EXPECT_EQ(with_boxes.boxes.size(), 13u);
+  // Each mesh is placed by its link's frame at the pose.
+  const auto frames = link_frames(pr2_urdf(), pose.phi);
+  for (std::size_t i = 0; i < pr2.size(); ++i)
+    EXPECT_LE((with_meshes.meshes[i].mesh.vertices[0] -
+               pose.palm * frames.at(pr2[i].link) * pr2[i].mesh.vertices[0])
+                  .norm(),
+              1e-12);
+
+  // The parallel-jaw gripper's visuals are boxes: 12 triangles each.
+  const std::vector<LinkMesh> jaw = load_gripper_visuals(robots("parallel_jaw.urdf.json"));
+  ASSERT_EQ(jaw.size(), 3u);
+  for (const LinkMesh& piece : jaw) EXPECT_EQ(piece.mesh.faces.size(), 12u);
+  const Box jaw_palm = bounds(jaw[0].mesh);
+  EXPECT_LE((jaw_palm.min - Vec3(0, -0.075, -0.02)).norm(), 1e-12);
+  EXPECT_LE((jaw_palm.max - Vec3(0.08, 0.075, 0.02)).norm(), 1e-12);
 }
 
 // Runs `gripper FILE` and expects exit 2 with one line naming `file_name` and `element`.
