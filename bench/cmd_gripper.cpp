@@ -41,7 +41,7 @@ const CommandRegistration registration{Command{
       auto* phi = app.add_option("--phi", o->phi,
                                  "Closing value phi (a finger angle in radians, or a finger "
                                  "travel in metres for sliding fingers), within the gripper's "
-                                 "range (default: fully open)")
+                                 "finger range (default: fully open)")
                       ->check(number_in(closed_range(-std::numbers::pi, std::numbers::pi)));
       app.add_option("--gap", o->gap,
                      "Fingertip gap in metres instead of an angle, within the gripper's gap "
