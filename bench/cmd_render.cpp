@@ -64,7 +64,7 @@ const CommandRegistration registration{Command{
         RepairRequest repair;
         bool json = false;
         bool grippers = false;
-        std::string method = "region";
+        std::string method = "region", gripper;
         std::int64_t seed = -1;
         std::string escape_path;
         int escape_run = -1;
@@ -100,6 +100,9 @@ const CommandRegistration registration{Command{
       app.add_flag("--grippers", o->grippers,
                    "SCENE only: synthesise a certified cage (as `synth`) and draw the gripper(s) "
                    "in their final configuration, the caging loop (gaps dashed) and the feature");
+      app.add_option("--gripper", o->gripper,
+                     "With --grippers: gripper description (JSON) or URDF annotation (default: "
+                     "the scene's gripper)");
       app.add_option("--method", o->method, "With --grippers: region or loop")
           ->check(CLI::IsMember(synthesis_method_names()))
           ->default_val("region");
@@ -185,14 +188,17 @@ const CommandRegistration registration{Command{
         if (o->grippers) {
           if (!object.scene)
             throw InputError("--grippers: needs a scene file (the grippers are the scene's)");
-          const GripperModel model = load_gripper(default_gripper_path());
+          const std::string gripper_path =
+              o->gripper.empty() ? scene_gripper_path(*object.scene) : o->gripper;
+          const GripperModel model = load_gripper(gripper_path);
+          const std::vector<LinkMesh> visuals = load_gripper_visuals(gripper_path);
           SceneSynthesisOptions options;
           options.method = synthesis_method_from_string(o->method);
           options.seed = o->seed;
           const SceneSynthesis s = synthesize_scene(*object.scene, object.mesh, model, options);
           render::ResultCaption caption;
           caption.object = object.name;
-          const bool drawn = draw_synthesis(scene, caption, model, s);
+          const bool drawn = draw_synthesis(scene, caption, model, s, visuals);
           if (!drawn) caption.verdict = "no configuration reached the verifier";
           lines = render::caption_lines(caption);
           synthesis = {{"method", to_string(s.method)},
