@@ -47,6 +47,8 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
               << s.certificate.gap << ", epsilon " << s.certificate.epsilon;
     if (s.certificate.reach_checked) std::cout << ", rho(l) <= " << s.certificate.rho;
     std::cout << ", d " << s.certificate.d << '\n';
+  } else if (r.attempts.empty() && !main_failure_reason(s).empty()) {
+    std::cout << "not caged: ruled out before the search, no attempt made\n";
   } else if (r.stopped) {
     std::cout << "not caged: stopped at the time limit (" << scene.time_limit << " s) after "
               << r.attempts.size() << " attempts, none certified\n";
@@ -58,10 +60,28 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
   std::cout << "attempts:";
   for (const auto& [outcome, n] : counts) std::cout << ' ' << outcome << " " << n << ';';
   std::cout << '\n';
-  const std::map<std::string, int> reasons = attempt_failure_reasons(s);
-  if (!reasons.empty()) {
-    std::cout << "why attempts failed (# stands for the attempt's numbers):\n";
-    for (const auto& [why, n] : reasons) std::cout << "  " << n << "x " << why << '\n';
+  for (std::size_t k = 0; k < s.cageability.size(); ++k) {
+    const Cageability& c = s.cageability[k];
+    std::cout << "cageability of feature " << k << ": " << to_string(c.verdict);
+    if (c.ruled_out()) std::cout << ": " << cageability_reason(c);
+    std::cout << '\n';
+  }
+  if (r.caged) {
+    const std::map<std::string, int> reasons = attempt_failure_reasons(s);
+    if (!reasons.empty()) {
+      std::cout << "why attempts failed (# stands for the attempt's numbers):\n";
+      for (const auto& [why, n] : reasons) std::cout << "  " << n << "x " << why << '\n';
+    }
+  } else {
+    for (const FeatureFailures& f : feature_failures(s)) {
+      std::cout << "feature " << f.feature << ": " << f.attempts
+                << " failed attempts (# stands for the attempt's numbers):\n";
+      for (const auto& [why, n] : f.reasons) std::cout << "  " << n << "x " << why << '\n';
+      for (const ConditionMargin& m : f.best)
+        std::cout << "  best " << m.condition << ": " << m.value
+                  << (m.condition == "clearance" ? " (needs above " : " (needs below ") << m.limit
+                  << "), attempt " << m.attempt << '\n';
+    }
   }
   std::cout << "time: features " << scene.features_ms << " ms, synthesis " << scene.synthesis_ms
             << " ms\n";
@@ -83,7 +103,9 @@ const CommandRegistration registration{Command{
       auto o = std::make_shared<Options>();
       app.add_option("SCENE", o->scene, "Scene file (scenes/README.md) or a mesh in metres")
           ->required();
-      app.add_option("--method", o->method, "region (Algorithms 5, 6) or loop (Algorithm 4)")
+      app.add_option("--method", o->method,
+                     "region (Algorithms 5, 6), loop (Algorithm 4) or refine (a short region "
+                     "search, then a local search on the certificate's margins)")
           ->check(CLI::IsMember(synthesis_method_names()));
       app.add_option("--hands", o->hands, "1 or 2 grippers (default: the scene's)")
           ->transform(integer_in({1, 2, std::nullopt}));

@@ -126,19 +126,29 @@ std::string to_string(AugmentationMethod method) {
 }
 
 std::string to_string(SynthesisMethod method) {
-  return method == SynthesisMethod::kRegion ? "region" : "loop";
+  switch (method) {
+    case SynthesisMethod::kRegion:
+      return "region";
+    case SynthesisMethod::kLoop:
+      return "loop";
+    case SynthesisMethod::kRefine:
+      return "refine";
+  }
+  return "unknown";
 }
 
 const std::vector<std::string>& synthesis_method_names() {
   static const std::vector<std::string> names{to_string(SynthesisMethod::kRegion),
-                                              to_string(SynthesisMethod::kLoop)};
+                                              to_string(SynthesisMethod::kLoop),
+                                              to_string(SynthesisMethod::kRefine)};
   return names;
 }
 
 SynthesisMethod synthesis_method_from_string(const std::string& name) {
-  for (SynthesisMethod method : {SynthesisMethod::kRegion, SynthesisMethod::kLoop})
+  for (SynthesisMethod method :
+       {SynthesisMethod::kRegion, SynthesisMethod::kLoop, SynthesisMethod::kRefine})
     if (name == to_string(method)) return method;
-  throw InputError("synthesis: method must be region or loop, not " + name);
+  throw InputError("synthesis: method must be region, loop or refine, not " + name);
 }
 
 std::string to_string(AttemptOutcome outcome) {
@@ -157,6 +167,20 @@ std::string to_string(AttemptOutcome outcome) {
       return "certificate refused";
     case AttemptOutcome::kCaged:
       return "caged";
+  }
+  return "unknown";
+}
+
+std::string to_string(CageabilityVerdict verdict) {
+  switch (verdict) {
+    case CageabilityVerdict::kPossible:
+      return "possible";
+    case CageabilityVerdict::kWindowTooSmall:
+      return "window too small";
+    case CageabilityVerdict::kGapTooWide:
+      return "gap too wide";
+    case CageabilityVerdict::kNotChecked:
+      return "not checked";
   }
   return "unknown";
 }

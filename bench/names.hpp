@@ -59,7 +59,10 @@ std::string to_string(SynthesisMethod method);
 // Why a synthesis attempt ended, for messages and JSON ("no collision-free start", "caged", ...).
 std::string to_string(AttemptOutcome outcome);
 
-// The names synthesis_method_from_string accepts: "region", "loop".
+// "possible", "window too small", "gap too wide", "not checked".
+std::string to_string(CageabilityVerdict verdict);
+
+// The names synthesis_method_from_string accepts: "region", "loop", "refine".
 const std::vector<std::string>& synthesis_method_names();
 
 // The method named `name` (as to_string prints it); InputError for any other name.

@@ -5,12 +5,16 @@
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/scene_features.hpp"
 #include "cagebench/bench/timer.hpp"
+#include "cagebench/sim/refine_synthesis.hpp"
 #include "cagebench/sim/world.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <iomanip>
 #include <regex>
+#include <sstream>
 
 namespace cagebench {
 
@@ -51,11 +55,29 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   const Stopwatch watch;
   const double limit_ms = options.time_limit * 1000;
   synthesis.stop = [&watch, limit_ms] { return watch.elapsed_ms() >= limit_ms; };
-  GripperWorld world(mesh, model);
   const SurfaceQueries queries(mesh);
-  s.synthesis = s.method == SynthesisMethod::kRegion
-                    ? region_certified_synthesis(world, queries, s.features, synthesis)
-                    : loop_certified_synthesis(world, mesh, queries, s.features, synthesis);
+  // A scene whose every candidate the cageability check rules out is not searched at all.
+  std::vector<Cageability> checks;
+  for (const CagingFeature& f : s.features)
+    checks.push_back(feature_cageability(model, queries, f, s.hands));
+  if (std::all_of(checks.begin(), checks.end(),
+                  [](const Cageability& c) { return c.ruled_out(); })) {
+    s.synthesis.cageability = std::move(checks);
+    s.synthesis_ms = watch.elapsed_ms();
+    return s;
+  }
+  GripperWorld world(mesh, model);
+  switch (s.method) {
+    case SynthesisMethod::kRegion:
+      s.synthesis = region_certified_synthesis(world, queries, s.features, synthesis);
+      break;
+    case SynthesisMethod::kLoop:
+      s.synthesis = loop_certified_synthesis(world, mesh, queries, s.features, synthesis);
+      break;
+    case SynthesisMethod::kRefine:
+      s.synthesis = refine_certified_synthesis(world, queries, s.features, synthesis);
+      break;
+  }
   s.synthesis_ms = watch.elapsed_ms();
   return s;
 }
@@ -105,9 +127,88 @@ std::string main_failure_reason(const CertifiedSynthesis& s) {
   const auto most =
       std::max_element(reasons.begin(), reasons.end(),
                        [](const auto& a, const auto& b) { return a.second < b.second; });
-  if (most == reasons.end()) return "";
+  if (most == reasons.end()) {
+    for (const Cageability& c : s.cageability)
+      if (c.ruled_out()) return cageability_reason(c);
+    return "";
+  }
   return most->first + " (" + std::to_string(most->second) + " of " +
          std::to_string(s.result.attempts.size()) + " attempts)";
+}
+
+namespace {
+
+std::string millimetres(double metres) {
+  std::ostringstream out;
+  out << std::setprecision(metres < 0.01 ? 2 : 3) << 1000 * metres;
+  return out.str();
+}
+
+}  // namespace
+
+std::string cageability_reason(const Cageability& c) {
+  const std::string eps = millimetres(c.epsilon);
+  const std::string head = to_string(c.feature) + " epsilon " + eps + " mm: ";
+  switch (c.verdict) {
+    case CageabilityVerdict::kWindowTooSmall:
+      return head + "no window of the hand holds a point " + eps +
+             " mm clear of its tool curves (at most " + millimetres(c.window_reach) +
+             " mm at any finger angle)";
+    case CageabilityVerdict::kGapTooWide:
+      return head + "where the window holds a point " + eps +
+             " mm clear of the tool curves, the gap reaches at least " + millimetres(c.gap_reach) +
+             " mm from them (pads at least " + millimetres(c.gap) + " mm apart), needs below " +
+             eps + " mm";
+    case CageabilityVerdict::kPossible:
+    case CageabilityVerdict::kNotChecked:
+      break;
+  }
+  return "";
+}
+
+std::vector<FeatureFailures> feature_failures(const CertifiedSynthesis& s, double max_penetration) {
+  std::map<std::size_t, FeatureFailures> by_feature;
+  const auto& attempts = s.result.attempts;
+  auto keep_smaller = [](FeatureFailures& f, const std::string& condition, double value,
+                         double limit, std::size_t attempt, bool above) {
+    for (ConditionMargin& m : f.best)
+      if (m.condition == condition) {
+        if (above ? value - limit > m.value - m.limit : value - limit < m.value - m.limit)
+          m = {condition, value, limit, attempt};
+        return;
+      }
+    f.best.push_back({condition, value, limit, attempt});
+  };
+  for (std::size_t i = 0; i < attempts.size(); ++i) {
+    const Attempt& a = attempts[i];
+    if (a.outcome == AttemptOutcome::kCaged) continue;
+    const std::size_t feature = a.site < s.site_feature.size() ? s.site_feature[a.site] : 0;
+    FeatureFailures& f = by_feature[feature];
+    f.feature = feature;
+    ++f.attempts;
+    CertifiedSynthesis one;  // this attempt alone, to group its reason as the whole is grouped
+    one.result.attempts = {a};
+    const int k = i < s.certificate_of.size() ? s.certificate_of[i] : -1;
+    if (k >= 0) {
+      one.certificates = {s.certificates[k]};
+      one.certificate_of = {0};
+    }
+    for (const auto& [why, n] : attempt_failure_reasons(one)) f.reasons[why] += n;
+    if (a.outcome == AttemptOutcome::kPenetration)
+      keep_smaller(f, "penetration", a.penetration, max_penetration, i, false);
+    if (k < 0) continue;
+    const Certificate& c = s.certificates[k];
+    if (c.gap > 0 && !(c.gap_reach < c.epsilon))
+      keep_smaller(f, "gap reach", c.gap_reach, c.epsilon, i, false);
+    if (c.paths.empty()) continue;  // refused by its gap before the full certificate
+    if (c.penetrates) keep_smaller(f, "clearance", c.clearance, 0, i, true);
+    const bool neck = c.feature == FeatureKind::kNeck;
+    const double size = neck && c.reach_checked ? std::min(c.rho, c.diam_S) : c.diam_S;
+    if (!(size < c.d)) keep_smaller(f, neck ? "reach" : "diam(S(l))", size, c.d, i, false);
+  }
+  std::vector<FeatureFailures> out;
+  for (auto& [k, f] : by_feature) out.push_back(std::move(f));
+  return out;
 }
 
 nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
@@ -141,6 +242,36 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
       a["reasons"] = c.certificates[k].reasons;
     }
     j["attempts"].push_back(a);
+  }
+  j["cageability"] = json::array();
+  for (std::size_t k = 0; k < c.cageability.size(); ++k) {
+    const Cageability& check = c.cageability[k];
+    json one = {{"feature", k},
+                {"verdict", to_string(check.verdict)},
+                {"ruled_out", check.ruled_out()},
+                {"epsilon", check.epsilon}};
+    if (check.ruled_out()) {
+      one["window_reach"] = check.window_reach;
+      if (std::isfinite(check.gap_reach)) one["gap_reach"] = check.gap_reach;
+      one["gap"] = check.gap;
+      one["reason"] = cageability_reason(check);
+    }
+    j["cageability"].push_back(one);
+  }
+  if (!c.result.caged) {
+    j["failures"] = json::array();
+    for (const FeatureFailures& f : feature_failures(c)) {
+      json one = {{"feature", f.feature}, {"attempts", f.attempts}, {"reasons", f.reasons}};
+      one["best"] = json::array();
+      for (const ConditionMargin& m : f.best)
+        one["best"].push_back({{"condition", m.condition},
+                               {"value", m.value},
+                               {"limit", m.limit},
+                               {"attempt", m.attempt}});
+      j["failures"].push_back(one);
+    }
+    const std::string why = main_failure_reason(c);
+    if (!why.empty()) j["failure_reason"] = why;
   }
   j["timing_ms"] = {{"features", s.features_ms}, {"synthesis", s.synthesis_ms}};
   return j;

@@ -50,7 +50,9 @@ FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model
 SceneSynthesis synthesize_scene(const Scene& scene, const SurfaceMesh& mesh,
                                 const GripperModel& model, const SceneSynthesisOptions& options);
 
-// The synthesis for a scene whose features are already known (features_ms is left 0).
+// The synthesis for a scene whose features are already known (features_ms is left 0). When the
+// cageability check (sim/cageability.hpp) rules out every candidate for the hand count, nothing
+// is searched: no attempt, synthesis.cageability says why.
 SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
                                    const GripperModel& model, std::vector<CagingFeature> features,
                                    const SceneSynthesisOptions& options);
@@ -61,13 +63,44 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
 // counted.
 std::map<std::string, int> attempt_failure_reasons(const CertifiedSynthesis& s);
 
-// The most frequent of attempt_failure_reasons as "REASON (N of M attempts)"; empty when no
-// attempt failed.
+// The most frequent of attempt_failure_reasons as "REASON (N of M attempts)"; when no attempt
+// was made because the cageability check ruled every feature out, the first feature's
+// cageability_reason; empty when nothing failed.
 std::string main_failure_reason(const CertifiedSynthesis& s);
+
+// Why the check ruled a feature out, with its figures in millimetres, e.g. "neck epsilon 80 mm:
+// no window of the hand holds a point 80 mm clear of its tool curves (at most 50 mm at any finger
+// angle)"; empty when it did not.
+std::string cageability_reason(const Cageability& c);
+
+// The smallest margin an attempt reached on one failed condition of the certificate (or of the
+// synthesis: penetration): `value` against `limit`, which the condition needs `value` below
+// (clearance: above).
+struct ConditionMargin {
+  std::string condition;  // "gap reach", "reach" / "diam(S(l))", "clearance", "penetration"
+  double value = 0;
+  double limit = 0;
+  std::size_t attempt = 0;  // index into the attempts
+};
+
+// A feature's failed attempts: how many, grouped by reason (as attempt_failure_reasons), and the
+// best margin reached on each condition that failed in some attempt.
+struct FeatureFailures {
+  std::size_t feature = 0;
+  int attempts = 0;
+  std::map<std::string, int> reasons;
+  std::vector<ConditionMargin> best;
+};
+
+// Per candidate feature with attempts (in feature order), for a synthesis that caged nothing.
+// `max_penetration` is the synthesis' limit (SynthesisOptions).
+std::vector<FeatureFailures> feature_failures(const CertifiedSynthesis& s,
+                                              double max_penetration = 1e-3);
 
 // {"method", "hands", "seed", "feature", "feature_value", "caged", "poses", "loop" and
 // "certificate" (when caged), "attempts" (each with its verdict and reasons when certified),
 // "candidates", "stopped" (true when the time limit ended the search), "time_limit",
+// "cageability" (per candidate), "failures" (per feature, when not caged),
 // "timing_ms": {"features", "synthesis"}}.
 nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s);
 

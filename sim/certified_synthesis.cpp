@@ -32,6 +32,15 @@ Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
   return verify_fork(object, loop, std::get<DoubleFork>(feature), options);
 }
 
+std::vector<double> feature_path_epsilons(const SurfaceQueries& object,
+                                          const CagingFeature& feature) {
+  if (const Neck* neck = std::get_if<Neck>(&feature))
+    return {proven_path_epsilon(object, neck->path, neck->epsilon)};
+  const DoubleFork& fork = std::get<DoubleFork>(feature);
+  return {proven_path_epsilon(object, fork.p, fork.epsilon),
+          proven_path_epsilon(object, fork.p_prime, fork.epsilon)};
+}
+
 namespace {
 
 // The verifier that certifies each loop and keeps every certificate, in order. A loop whose gap
@@ -39,15 +48,8 @@ namespace {
 // (proven_path_epsilon of the feature's paths, computed once) fails Corollary 1 / Proposition 2
 // whatever else holds, so it is refused with that reason without the full certificate.
 LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeature& feature,
-                                std::vector<Certificate>& certificates, bool paper_gap) {
-  std::vector<double> path_epsilons;
-  if (const Neck* neck = std::get_if<Neck>(&feature)) {
-    path_epsilons.push_back(proven_path_epsilon(object, neck->path, neck->epsilon));
-  } else {
-    const DoubleFork& fork = std::get<DoubleFork>(feature);
-    path_epsilons.push_back(proven_path_epsilon(object, fork.p, fork.epsilon));
-    path_epsilons.push_back(proven_path_epsilon(object, fork.p_prime, fork.epsilon));
-  }
+                                std::vector<Certificate>& certificates, bool paper_gap,
+                                const std::vector<double>& path_epsilons) {
   const double epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
   return [&object, &feature, &certificates, epsilon, path_epsilons, paper_gap](const Loop& loop) {
     const double reach = gap_reach(loop);
@@ -147,6 +149,21 @@ double fingertip_half_thickness(const GripperModel& model) {
   return std::isfinite(thinnest) ? thinnest : 0.0;
 }
 
+LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeature& feature,
+                                std::vector<Certificate>& certificates, bool paper_gap) {
+  return recording_verifier(object, feature, certificates, paper_gap,
+                            feature_path_epsilons(object, feature));
+}
+
+// check_cageability for the feature with its paths' proven epsilons.
+Cageability cageability_of(const GripperModel& model, const CagingFeature& feature,
+                           const std::vector<double>& path_epsilons, int hands) {
+  Cageability c = check_cageability(
+      model, *std::min_element(path_epsilons.begin(), path_epsilons.end()), hands);
+  c.feature = feature_kind(feature);
+  return c;
+}
+
 // The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
 std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
   if (const Neck* neck = std::get_if<Neck>(&f)) return cageable_edges(neck->path, {});
@@ -198,7 +215,10 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   std::vector<std::size_t> edge_feature;
   for (std::size_t k = 0; k < features.size(); ++k) {
     const CagingFeature& f = features[k];
-    verifiers.push_back(recording_verifier(object, f, s.certificates, options.paper_gap));
+    const std::vector<double> epsilons = feature_path_epsilons(object, f);
+    verifiers.push_back(recording_verifier(object, f, s.certificates, options.paper_gap, epsilons));
+    s.cageability.push_back(cageability_of(world.model(), f, epsilons, options.hands));
+    if (s.cageability.back().ruled_out()) continue;
     const auto own = region_sites(f);
     edges.insert(edges.end(), own.begin(), own.end());
     edge_feature.insert(edge_feature.end(), own.size(), k);
@@ -266,8 +286,11 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
                                             const SynthesisOptions& options) {
   CertifiedSynthesis all;
   if (features.empty()) return all;
+  for (const CagingFeature& f : features)
+    all.cageability.push_back(feature_cageability(world.model(), object, f, options.hands));
   const SurfaceGraph graph(object_mesh);
   for (std::size_t k = 0; k < features.size() && !all.result.stopped; ++k) {
+    if (all.cageability[k].ruled_out()) continue;
     if (options.stop && options.stop()) {
       all.result.stopped = true;
       break;
@@ -317,6 +340,11 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
     }
   }
   return all;
+}
+
+Cageability feature_cageability(const GripperModel& model, const SurfaceQueries& object,
+                                const CagingFeature& feature, int hands) {
+  return cageability_of(model, feature, feature_path_epsilons(object, feature), hands);
 }
 
 }  // namespace cagebench

@@ -9,6 +9,7 @@
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/cageability.hpp"
 #include "cagebench/sim/synthesis.hpp"
 #include "cagebench/sim/world.hpp"
 
@@ -23,10 +24,22 @@ Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
                          const CagingFeature& feature,
                          const std::vector<double>& path_epsilons = {}, bool paper_gap = false);
 
+// The proven_path_epsilon of each of the feature's paths (neck: p; fork: p, p'), as the
+// certificate uses them; the least is the epsilon its conditions hold gaps and clearances to.
+std::vector<double> feature_path_epsilons(const SurfaceQueries& object,
+                                          const CagingFeature& feature);
+
+// check_cageability of the world's gripper for the feature, with the least of its proven path
+// epsilons.
+Cageability feature_cageability(const GripperModel& model, const SurfaceQueries& object,
+                                const CagingFeature& feature, int hands);
+
 // How a certified cage is searched.
 enum class SynthesisMethod {
   kRegion,  // region-based (Algorithms 5 and 6): region_certified_synthesis
   kLoop,    // loop-based (Algorithm 4) around surface caging loops: loop_certified_synthesis
+  kRefine,  // a short region-based search, then a local search minimising the certificate's
+            // failing margins from its best attempts (sim/refine_synthesis.hpp)
 };
 
 struct CertifiedSynthesis {
@@ -36,6 +49,9 @@ struct CertifiedSynthesis {
   Certificate certificate;                // of the returned loop (empty when not caged)
   std::vector<std::size_t> site_feature;  // per site (Attempt::site): index of its feature
   std::size_t feature = 0;                // the caged feature's index (when caged)
+  // Per feature: the cageability check run before the search (sim/cageability.hpp); a feature
+  // it rules out is not searched (no site, no attempt).
+  std::vector<Cageability> cageability;
 };
 
 // Region-based synthesis (Algorithms 5 and 6) around the features' paths with each feature's
@@ -43,8 +59,8 @@ struct CertifiedSynthesis {
 // longer than epsilon / 2, and the cageable edges of every fork, each turned to its path's
 // direction over the feature's size (raw skeleton paths zig-zag); they are pooled and tried
 // nearest the surface first (the thinnest part, where a gripper leaves the smallest gaps; sites
-// index that order), with one random stream seeded by options.seed. Deterministic for a given
-// seed.
+// index that order), with one random stream seeded by options.seed. Features that
+// feature_cageability rules out for options.hands give no site. Deterministic for a given seed.
 CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const SurfaceQueries& object,
                                               const std::vector<CagingFeature>& features,
                                               const SynthesisOptions& options);
@@ -65,7 +81,8 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceQu
 // (neck_caging_loop / fork_caging_loop, Algorithm 3, on `object_mesh`, grown around the middle
 // of the feature's narrowest cageable edge by cross_section_width) is the approximate loop of
 // Algorithm 4; the first feature that gives a certified cage ends the search. Sites are loop
-// vertices; site_feature gives each site's feature.
+// vertices; site_feature gives each site's feature. Features that feature_cageability rules out
+// are skipped.
 CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMesh& object_mesh,
                                             const SurfaceQueries& object,
                                             const std::vector<CagingFeature>& features,

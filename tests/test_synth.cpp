@@ -15,11 +15,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <regex>
 #include <string>
 
 namespace cagebench {
 namespace {
+
+constexpr const char* kRefineScene = "bear_synth";
 
 const GripperModel& pr2() {
   static const GripperModel model =
@@ -146,6 +149,131 @@ TEST(Synth, AFailedSearchSaysWhyItsAttemptsFailed) {
   int failed = 0;
   for (const auto& [why, n] : attempt_failure_reasons(caged.synthesis)) failed += n;
   EXPECT_EQ(failed, static_cast<int>(caged.synthesis.result.attempts.size()) - 1);
+}
+
+// The thick dumbbell's bar (epsilon about 78 mm) is thicker than any window of one PR2 hand: the
+// cageability check rules it out before any attempt, with its figures, in the library and the
+// command's text and JSON.
+TEST(Synth, ANeckThickerThanAnyWindowIsRuledOutBeforeTheSearch) {
+  const Prepared p = prepare("dumbbell_thick");
+  const SceneSynthesis s = synthesize(p, 1);
+  EXPECT_FALSE(s.synthesis.result.caged);
+  EXPECT_TRUE(s.synthesis.result.attempts.empty());
+  ASSERT_EQ(s.synthesis.cageability.size(), p.features.size());
+  const Cageability& c = s.synthesis.cageability.front();
+  EXPECT_EQ(c.verdict, CageabilityVerdict::kWindowTooSmall);
+  EXPECT_GT(c.epsilon, 0.07);
+  EXPECT_LT(c.window_reach, c.epsilon);
+  const std::string why = main_failure_reason(s.synthesis);
+  EXPECT_TRUE(std::regex_search(
+      why, std::regex("^neck epsilon [0-9.]+ mm: no window of the hand holds a point [0-9.]+ mm "
+                      "clear of its tool curves \\(at most [0-9.]+ mm at any finger angle\\)$")))
+      << why;
+
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell_thick.json";
+  const testing::CliResult text = testing::run_cagebench("synth " + scene);
+  EXPECT_EQ(text.exit_code, 3);
+  EXPECT_NE(text.out.find("not caged: ruled out before the search, no attempt made"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find(why), std::string::npos) << text.out;
+  const testing::CliResult r = testing::run_cagebench("synth " + scene + " --json");
+  EXPECT_EQ(r.exit_code, 3);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["attempts"].empty());
+  EXPECT_EQ(j["cageability"][0]["verdict"], "window too small");
+  EXPECT_EQ(j["cageability"][0]["ruled_out"], true);
+  EXPECT_EQ(j["failure_reason"], why);
+}
+
+// A cage the check lets through is still found: the packaged one-hand scenes pass it.
+TEST(Synth, ThePackagedOneHandScenesPassTheCageabilityCheck) {
+  for (const char* name : {"dumbbell", "queen"}) {
+    const Prepared p = prepare(name);
+    const SceneSynthesis s = synthesize(p, 1);
+    ASSERT_FALSE(s.synthesis.cageability.empty()) << name;
+    for (const Cageability& c : s.synthesis.cageability)
+      EXPECT_EQ(c.verdict, CageabilityVerdict::kPossible) << name;
+    EXPECT_TRUE(s.synthesis.result.caged) << name;
+  }
+}
+
+// A failed search explains itself per feature: the attempts counted by reason add up, and the
+// best gap reach reached is a failed attempt's, above its epsilon.
+TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
+  const Prepared p = prepare("monitor_two_hands");
+  const SceneSynthesis s = synthesize(p, 1, SynthesisMethod::kLoop);
+  ASSERT_FALSE(s.synthesis.result.caged);
+  const std::vector<FeatureFailures> failures = feature_failures(s.synthesis);
+  ASSERT_FALSE(failures.empty());
+  int total = 0;
+  bool gap = false;
+  for (const FeatureFailures& f : failures) {
+    int counted = 0;
+    for (const auto& [why, n] : f.reasons) counted += n;
+    EXPECT_EQ(counted, f.attempts);
+    total += f.attempts;
+    for (const ConditionMargin& m : f.best) {
+      ASSERT_LT(m.attempt, s.synthesis.result.attempts.size());
+      if (m.condition == "gap reach") {
+        gap = true;
+        EXPECT_GE(m.value, m.limit);
+        // No attempt of this feature came closer.
+        for (std::size_t i = 0; i < s.synthesis.result.attempts.size(); ++i) {
+          const int k = s.synthesis.certificate_of[i];
+          if (k < 0 || s.synthesis.site_feature[s.synthesis.result.attempts[i].site] != f.feature)
+            continue;
+          const Certificate& c = s.synthesis.certificates[k];
+          if (c.gap > 0 && !(c.gap_reach < c.epsilon))
+            EXPECT_GE(c.gap_reach - c.epsilon, m.value - m.limit - 1e-15);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(total, static_cast<int>(s.synthesis.result.attempts.size()));
+  EXPECT_TRUE(gap);
+}
+
+// With five approach directions per site the region method finds no two-hand cage around the
+// bear's neck for seed 1 (its best attempts miss the gap condition by a millimetre); refinement
+// starts from those attempts and moves the hands until the certificate holds. The cage is
+// certified from scratch here and by `verify`, and the same seed gives the same cage.
+TEST(Synth, RefinementCagesWhereTheRegionMethodDoesNot) {
+  const Prepared p = prepare(kRefineScene);
+  SceneSynthesisOptions options;
+  options.seed = 1;
+  options.tries_per_edge = 5;
+  const SceneSynthesis region = synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
+  EXPECT_FALSE(region.synthesis.result.caged);
+  EXPECT_FALSE(region.synthesis.result.stopped);
+  const SceneSynthesis refined = synthesize(p, 1, SynthesisMethod::kRefine);
+  expect_certified_cage(p, refined);
+  // Its first attempts are the region method's, then the refinement's.
+  ASSERT_GT(refined.synthesis.result.attempts.size(), region.synthesis.result.attempts.size());
+  // Deterministic: the same seed gives the same cage.
+  const SceneSynthesis again = synthesize(p, 1, SynthesisMethod::kRefine);
+  ASSERT_TRUE(again.synthesis.result.caged);
+  EXPECT_EQ(again.synthesis.result.attempts.size(), refined.synthesis.result.attempts.size());
+  EXPECT_TRUE((again.synthesis.result.poses[0].palm.matrix().array() ==
+               refined.synthesis.result.poses[0].palm.matrix().array())
+                  .all());
+
+  const std::string dir = testing::fresh_temp_dir("synth_refine");
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + kRefineScene + ".json";
+  const testing::CliResult r =
+      testing::run_cagebench("synth " + scene + " --method refine --tries 10 --json", 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "refine");
+  std::ofstream(dir + "/loop.json") << j["loop"].dump();
+  std::ofstream(dir + "/neck.json") << j["feature_value"].dump();
+  ASSERT_EQ(testing::run_cagebench("object " + scene + " --out " + dir + "/object.off").exit_code,
+            0);
+  const testing::CliResult v =
+      testing::run_cagebench("verify --json --mesh " + dir + "/object.off --loop " + dir +
+                             "/loop.json --neck " + dir + "/neck.json");
+  ASSERT_EQ(v.exit_code, 0) << v.err << v.out;
+  EXPECT_EQ(nlohmann::json::parse(v.out)["verdict"], "caged");
 }
 
 // The bear's neck is a short groove (epsilon about 0.63 d): two hands opposite each other, fingers

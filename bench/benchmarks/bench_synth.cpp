@@ -8,6 +8,7 @@
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/sim/cageability.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -92,6 +93,27 @@ void BM_Synthesis(benchmark::State& state, const std::string& scene_name,
       scene_name.c_str(), method.c_str(), seconds.size(), kSeeds, 100 * rate, median(seconds),
       median(attempts), p.features_ms);
 }
+
+// The cageability check alone for one PR2 hand at a neck's epsilon (metres, from the range):
+// a thin neck passes at once, a thick one is ruled out after the whole branch and bound.
+void BM_Cageability(benchmark::State& state) {
+  const double epsilon = static_cast<double>(state.range(0)) / 1000;
+  for (auto _ : state) benchmark::DoNotOptimize(cagebench::check_cageability(pr2(), epsilon, 1));
+}
+BENCHMARK(BM_Cageability)->Arg(4)->Arg(20)->Arg(45)->Arg(80)->Unit(benchmark::kMillisecond);
+
+// The whole synthesis of a scene the cageability check rules out (proven epsilon, check; no
+// search): its median time in milliseconds.
+void BM_RuledOutScene(benchmark::State& state) {
+  const PreparedScene& p = prepared("dumbbell_thick");
+  for (auto _ : state) {
+    const cagebench::SceneSynthesis s =
+        cagebench::synthesize_features(p.scene, p.mesh, pr2(), p.features, {});
+    if (!s.synthesis.result.attempts.empty()) state.SkipWithError("searched");
+    state.SetIterationTime(s.synthesis_ms / 1000);
+  }
+}
+BENCHMARK(BM_RuledOutScene)->UseManualTime()->Iterations(10)->Unit(benchmark::kMillisecond);
 
 #define SYNTH_BENCHMARK(scene, method)                                                         \
   BENCHMARK_CAPTURE(BM_Synthesis, scene##_##method, std::string(#scene), std::string(#method)) \
