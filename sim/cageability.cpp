@@ -152,7 +152,7 @@ SquareKind classify(const HandSection& s, double motion, const Square& sq, doubl
     double seen = kInfinity, entry = kInfinity;
     for (const OrientedBox& b : s.boxes) {
       seen = std::min(seen, ray_entry(b, c, u, margin));
-      entry = std::min(entry, ray_entry(b, c, u, -margin));
+      entry = std::min(entry, ray_entry(b, c, u, -(margin * (1 + 1e-9) + 1e-12)));
     }
     if (!std::isfinite(seen) && segment_distance(c, c + far * u, s.c1, s.c2) > margin)
       return SquareKind::kOutsideLoop;

@@ -224,8 +224,9 @@ TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
           if (k < 0 || s.synthesis.site_feature[s.synthesis.result.attempts[i].site] != f.feature)
             continue;
           const Certificate& c = s.synthesis.certificates[k];
-          if (c.gap > 0 && !(c.gap_reach < c.epsilon))
+          if (c.gap > 0 && !(c.gap_reach < c.epsilon)) {
             EXPECT_GE(c.gap_reach - c.epsilon, m.value - m.limit - 1e-15);
+          }
         }
       }
     }
