@@ -44,16 +44,17 @@ TEST(Names, KindsVerdictsPathsAndAugmentations) {
 }
 
 TEST(Names, SynthesisMethodsRoundTripAndABadNameIsAnInputError) {
-  for (SynthesisMethod method : {SynthesisMethod::kRegion, SynthesisMethod::kLoop})
+  for (SynthesisMethod method :
+       {SynthesisMethod::kRegion, SynthesisMethod::kLoop, SynthesisMethod::kRefine})
     EXPECT_EQ(synthesis_method_from_string(to_string(method)), method);
-  EXPECT_EQ(synthesis_method_names(), (std::vector<std::string>{"region", "loop"}));
+  EXPECT_EQ(synthesis_method_names(), (std::vector<std::string>{"region", "loop", "refine"}));
   for (const std::string& name : synthesis_method_names())
     EXPECT_EQ(to_string(synthesis_method_from_string(name)), name);
   try {
     synthesis_method_from_string("Region");
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "synthesis: method must be region or loop, not Region");
+    EXPECT_STREQ(e.what(), "synthesis: method must be region, loop or refine, not Region");
   }
   EXPECT_THROW(synthesis_method_from_string(""), InputError);
 }
