@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace {
 
@@ -73,6 +74,18 @@ double measured_window_reach(const GripperModel& model, double phi) {
 TEST(Cageability, SpeedBoundIsAtLeastTheMeasuredSpeed) {
   EXPECT_GE(cagebench::box_speed_bound(pr2()), pr2().max_point_speed);
   EXPECT_LT(cagebench::box_speed_bound(pr2()), 4 * pr2().max_point_speed);
+}
+
+TEST(Cageability, SpeedBoundHoldsForEveryPackagedHand) {
+  // The parallel-jaw gripper's fingers slide (prismatic joints), the three-finger hand's curl.
+  for (const char* file :
+       {"pr2_gripper.urdf.json", "parallel_jaw.urdf.json", "three_finger.urdf.json"}) {
+    const GripperModel model =
+        cagebench::load_gripper(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/" + file);
+    EXPECT_GT(model.max_point_speed, 0) << file;
+    // max_point_speed is a central difference: 1e-6 relative allows for its rounding.
+    EXPECT_GE(cagebench::box_speed_bound(model) * (1 + 1e-6), model.max_point_speed) << file;
+  }
 }
 
 TEST(Cageability, ThinNecksThePr2CagesPass) {
