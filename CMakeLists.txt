@@ -12,6 +12,8 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 option(CAGEBENCH_BUILD_TESTS "Build the tests" ON)
 option(CAGEBENCH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The Python module `cagebench` (python/, pybind11).
+option(CAGEBENCH_BUILD_PYTHON "Build the Python module" ON)
 # The sanitizer build (scripts/sanitize.sh): every file of the project compiled and linked with
 # AddressSanitizer and UndefinedBehaviorSanitizer.
 option(CAGEBENCH_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
@@ -78,6 +80,12 @@ if(CAGEBENCH_BUILD_TESTS)
   add_subdirectory(tests)
   # The fuzz targets as replay programs of their seed corpus and regression inputs (fuzz/).
   add_subdirectory(fuzz)
+endif()
+
+# The Python module (after the tests, which it adds to): the command line's commands with NumPy
+# arrays in and out.
+if(CAGEBENCH_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # Installed CMake package: find_package(cagebench) gives cagebench::core, cagebench::robots,
