@@ -12,6 +12,7 @@
 #include "cagebench/bench/stage_results.hpp"
 #include "cagebench/bench/table.hpp"
 #include "cagebench/bench/versions.hpp"
+#include "cagebench/bench/viewer.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -504,6 +505,8 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
       {"versions", versions},
       {"scenes", documents}};
   write_file_atomic(out_dir + "/results.json", results.dump(2) + "\n");
+  // The interactive page of the tables and scenes (bench/viewer.hpp).
+  write_suite_viewer(out_dir, suite_name, tables, documents);
   return scenes.size();
 }
 
