@@ -102,7 +102,10 @@ bool same_colour(const render::Colour& a, const render::Colour& b) {
 // What the page draws of one scene, with the layer each part belongs to.
 json scene_json(const ViewerScene& scene) {
   const render::RenderScene& d = scene.drawing;
-  json j = {{"name", scene.name}, {"figures", scene.figures}, {"note", scene.note}};
+  json j = {{"name", scene.name},
+            {"figures", scene.figures},
+            {"headline", scene.headline},
+            {"note", scene.note}};
   j["object"] = d.object.vertices.empty() ? json() : mesh_json(d.object, d.object_colour);
   json copies = json::array();
   for (const render::ObjectCopy& c : d.copies) {
@@ -214,8 +217,11 @@ void add_surface_loops(ViewerScene& scene, const json& report, const std::string
                      is_augmented(loop) ? render::LoopKind::kCaging : render::LoopKind::kSurface);
     if (e.contains("certificate"))
       for (const std::string& line : certificate_lines(
-               scene.name + " loop " + std::to_string(i + 1), e["certificate"], "undecided"))
+               scene.name + " loop " + std::to_string(i + 1), e["certificate"], "undecided")) {
+        if (scene.headline.empty() && line.rfind("verdict", 0) == 0)
+          scene.headline = "loop " + line;
         scene.figures.push_back(line);
+      }
   }
 }
 
@@ -235,6 +241,8 @@ void add_synthesis(ViewerScene& scene, const json& s, const std::string& file) {
   std::vector<std::string> lines =
       certificate_lines(scene.name + " cage (" + s.value("method", std::string("synthesis")) + ")",
                         certificate, caged ? "caged" : "not caged");
+  for (const std::string& line : lines)
+    if (line.rfind("verdict", 0) == 0) scene.headline = "cage " + line;
   scene.figures.insert(scene.figures.end(), lines.begin(), lines.end());
 }
 
@@ -257,20 +265,34 @@ const char* kPageScript = R"JS(
     for (var i = 0; i < bin.length; i++) u8[i] = bin.charCodeAt(i);
     return bytes === 2 ? new Uint16Array(buf) : bytes === 4 ? new Uint32Array(buf) : new Float32Array(buf);
   }
-  function colour(c) { return new THREE.Color(c[0], c[1], c[2]); }
+  function colour(c) { return new THREE.Color().setRGB(c[0], c[1], c[2], THREE.SRGBColorSpace); }
+  var radius = 1e-3;  // of the tubes drawn for lines: set per scene to about 1.5 pixels
+  function vec(p) { return new THREE.Vector3(p[0], p[1], p[2]); }
+  function tubeOf(points, c) {
+    var path = new THREE.CurvePath();
+    for (var i = 1; i < points.length; i++) path.add(new THREE.LineCurve3(vec(points[i - 1]), vec(points[i])));
+    var g = new THREE.TubeGeometry(path, Math.max(1, points.length - 1), radius, 6, false);
+    return new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: colour(c) }));
+  }
   function lineOf(points, c, dashed) {
-    var g = new THREE.BufferGeometry().setFromPoints(points.map(function (p) { return new THREE.Vector3(p[0], p[1], p[2]); }));
-    var m = dashed ? new THREE.LineDashedMaterial({ color: colour(c), dashSize: 1, gapSize: 1, depthTest: false })
-                   : new THREE.LineBasicMaterial({ color: colour(c), depthTest: false });
-    var line = new THREE.Line(g, m);
-    line.renderOrder = 2;
-    if (dashed) {
-      var a = g.attributes.position, len = 0;
-      for (var i = 1; i < a.count; i++) len += Math.hypot(a.getX(i) - a.getX(i - 1), a.getY(i) - a.getY(i - 1), a.getZ(i) - a.getZ(i - 1));
-      m.dashSize = m.gapSize = Math.max(len / 12, 1e-6);
-      line.computeLineDistances();
+    if (points.length < 2) return new THREE.Group();
+    if (!dashed) return tubeOf(points, c);
+    var group = new THREE.Group(), a = vec(points[0]), b = vec(points[points.length - 1]);
+    var n = 12;
+    for (var k = 0; k < n; k += 2) {
+      var p = a.clone().lerp(b, k / n), q = a.clone().lerp(b, (k + 1) / n);
+      group.add(tubeOf([[p.x, p.y, p.z], [q.x, q.y, q.z]], c));
     }
-    return line;
+    return group;
+  }
+  function endsOf(points, c) {
+    var group = new THREE.Group();
+    [points[0], points[points.length - 1]].forEach(function (p) {
+      var s = new THREE.Mesh(new THREE.SphereGeometry(3 * radius, 12, 8), new THREE.MeshBasicMaterial({ color: colour(c) }));
+      s.position.copy(vec(p));
+      group.add(s);
+    });
+    return group;
   }
   function meshOf(o, c) {
     var g = new THREE.BufferGeometry();
@@ -309,7 +331,24 @@ const char* kPageScript = R"JS(
         groups.escape.add(copy);
       });
     }
-    s.paths.forEach(function (p) { groups[p.layer].add(lineOf(p.points, p.colour, false)); });
+    if (s.camera) {  // 1.5 pixels of the image at the distance of the scene's centre
+      var v0 = new THREE.Matrix4(), b0 = new THREE.Box3();
+      v0.set.apply(v0, s.camera.view);
+      if (s.object) {
+        var tmp = new THREE.BufferGeometry();
+        tmp.setAttribute('position', new THREE.BufferAttribute(decode(s.object.vertices, 0), 3));
+        tmp.computeBoundingBox();
+        b0.copy(tmp.boundingBox);
+      }
+      var c0 = b0.isEmpty() ? new THREE.Vector3() : b0.getCenter(new THREE.Vector3());
+      var depth = Math.abs(c0.applyMatrix4(v0).z);
+      radius = Math.max(1.5 * 2 * depth / (s.camera.projection[5] * s.camera.height), 1e-9);
+    }
+    s.paths.forEach(function (p) {
+      if (p.points.length < 2) return;
+      groups[p.layer].add(lineOf(p.points, p.colour, false));
+      if (p.mark_ends) groups[p.layer].add(endsOf(p.points, p.colour));
+    });
     s.loops.forEach(function (l) {
       var n = l.tools.length;
       l.tools.forEach(function (tool, i) {
@@ -403,7 +442,7 @@ const char* kPageScript = R"JS(
   }
   data.scenes.forEach(function (s, i) {
     var li = document.createElement('li');
-    li.textContent = s.name + (s.figures.length ? ' \u2014 ' + s.figures[1] : '');
+    li.textContent = s.name + (s.headline ? ' \u2014 ' + s.headline : '');
     li.addEventListener('click', function () { show(i); });
     list.appendChild(li);
   });

@@ -24,7 +24,8 @@ struct ViewerScene {
   std::string name;
   render::RenderScene drawing;
   std::vector<std::string> figures;
-  std::string note;  // what could not be shown (e.g. the object's file was not found)
+  std::string headline;  // the verdict the scene list shows: the cage's, else the first loop's
+  std::string note;      // what could not be shown (e.g. the object's file was not found)
 };
 
 // The scene a result document shows, drawn on `object` (may be empty): a scene result of a

@@ -35,4 +35,9 @@ if(CAGEBENCH_BUILD_TESTS)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CAGEBENCH_PYTHON_DIR};CAGEBENCH_EXE=$<TARGET_FILE:cagebench>;CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  # The viewer page in headless chromium against the off-screen render of the same scene.
+  add_test(NAME viewer_browser
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/browser_viewer.py)
+  set_tests_properties(viewer_browser PROPERTIES ENVIRONMENT
+    "CAGEBENCH_EXE=$<TARGET_FILE:cagebench>;CAGEBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
