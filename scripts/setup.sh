@@ -39,4 +39,46 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
   cmake -S "$repo" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
 fi
+# --- The viewer's three.js and the Python module ---
+# three.js for the viewer pages, as package-lock.json pins it, from the npm registry (npm ci, only
+# when node_modules does not hold that version yet); npm from Debian when it is missing.
+if ! command -v npm >/dev/null; then
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends npm >/dev/null
+fi
+if ! cmp -s "$repo/package-lock.json" "$repo/node_modules/.package-lock.json" 2>/dev/null &&
+  ! (cd "$repo" && node -e 'const l=require("./package-lock.json"),i=require("./node_modules/.package-lock.json");process.exit(JSON.stringify(l.packages["node_modules/three"])===JSON.stringify(i.packages["node_modules/three"])?0:1)' 2>/dev/null); then
+  (cd "$repo" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  echo "setup: three.js installed into $repo/node_modules"
+fi
+# The module is built into $build_dir/python (for Debian's /usr/bin/python3). A cagebench.pth in
+# the site-packages of Debian's python3 and of the python3 on PATH (when another, e.g. pyenv's)
+# puts that folder on their path, and for the other one Debian's dist-packages too (NumPy), so
+# that `python3 -c "import cagebench"` works once the build has run.
+for py in /usr/bin/python3 "$(command -v python3 || true)"; do
+  [[ -n "$py" && -x "$py" ]] || continue
+  "$py" - "$build_dir/python" <<'PY'
+import os, site, sys
+lines = [sys.argv[1]]
+if sys.executable != "/usr/bin/python3" and os.path.isdir("/usr/lib/python3/dist-packages"):
+    lines.append("/usr/lib/python3/dist-packages")
+text = "".join(line + "\n" for line in lines)
+dirs = [d for d in site.getsitepackages() if "site-packages" in d or d.startswith("/usr/local")]
+dirs.append(site.getusersitepackages())
+for d in dirs:
+    try:
+        os.makedirs(d, exist_ok=True)
+        path = os.path.join(d, "cagebench.pth")
+        if not (os.path.isfile(path) and open(path).read() == text):
+            with open(path + ".tmp", "w") as f:
+                f.write(text)
+            os.replace(path + ".tmp", path)
+            print(f"setup: {path} puts {sys.argv[1]} on the path of {sys.executable}")
+        break
+    except OSError:
+        continue
+PY
+done
 echo "setup: ok (build: $build_dir, meshes: $mesh_dir)"
