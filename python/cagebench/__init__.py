@@ -432,12 +432,11 @@ def object(recipe, *, param=None, **options):
         if hidden:
             options = dict(options, out=_os.path.join(call.tmpdir(), "object.off"))
         call.options(dict(options, param=param))
-        data, code, text = call.run()
+        data, code, text = call.run(json_output=not options.get("list"))
         result = ObjectResult(data, code, text)
         if not options.get("list"):
             result.mesh = read_mesh(options["out"])
-            result.mesh.name = data.get("object", result.mesh.name) if isinstance(data, dict) else "object"
-            if hidden and isinstance(data, dict):
+            if hidden:
                 data.pop("written", None)
         return result
     finally:
