@@ -116,7 +116,8 @@ const CommandRegistration registration{Command{
                                    {"object_faces", s.drawing.object.faces.size()},
                                    {"paths", s.drawing.paths.size()},
                                    {"loops", s.drawing.loops.size()},
-                                   {"boxes", s.drawing.boxes.size()}});
+                                   {"boxes", s.drawing.boxes.size()},
+                                   {"escape_copies", s.drawing.copies.size()}});
           if (!o->png.empty()) j["png"] = o->png;
           std::cout << j.dump(2) << '\n';
         } else {

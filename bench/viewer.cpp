@@ -209,6 +209,7 @@ void add_features(ViewerScene& scene, const json& features, const std::string& f
 
 void add_surface_loops(ViewerScene& scene, const json& report, const std::string& file) {
   const json& entries = report["loops"];
+  bool headline_caged = false;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const json& e = entries[i];
     if (!e.is_object() || !e.contains("loop")) continue;  // no loop found for this feature
@@ -218,8 +219,13 @@ void add_surface_loops(ViewerScene& scene, const json& report, const std::string
     if (e.contains("certificate"))
       for (const std::string& line : certificate_lines(
                scene.name + " loop " + std::to_string(i + 1), e["certificate"], "undecided")) {
-        if (scene.headline.empty() && line.rfind("verdict", 0) == 0)
+        // The first caged loop's verdict, else the first loop's.
+        const bool caged = line.rfind("verdict caged", 0) == 0;
+        if (line.rfind("verdict", 0) == 0 &&
+            (scene.headline.empty() || (caged && !headline_caged))) {
           scene.headline = "loop " + line;
+          headline_caged = caged;
+        }
         scene.figures.push_back(line);
       }
   }

@@ -197,3 +197,64 @@ def test_every_command_has_a_python_counterpart_with_the_same_result(cli, dumbbe
     for name in commands:
         assert callable(getattr(cagebench, name)), name
         assert checked.get(name), f"{name}: no comparison with the command line"
+
+
+def page_data(path):
+    text = open(path).read()
+    found = re.search(r'id="cagebench-data">(.*?)</script>', text, re.S)
+    assert found, path
+    return json.loads(found.group(1).replace("<\\/", "</"))
+
+
+def test_a_suite_folder_gets_a_page_of_every_scene(tmp_path, cli):
+    suite = {"name": "two", "scenes": ["dumbbell.json", "torus.json"],
+             "stages": ["features", "loops"]}
+    for name in ("dumbbell", "torus"):
+        shutil.copy(scene(name), tmp_path / f"{name}.json")
+    (tmp_path / "two.suite.json").write_text(json.dumps(suite))
+    out = tmp_path / "out"
+    cli("suite", tmp_path / "two.suite.json", "--out", out, "--quiet")
+    data = page_data(out / "index.html")
+    assert [s["name"] for s in data["scenes"]] == ["dumbbell", "torus"]
+    dumbbell, torus = data["scenes"]
+    assert dumbbell["object"]["vertices"] and torus["object"]["vertices"]
+    assert len(dumbbell["loops"]) == 1 and dumbbell["headline"].startswith("loop verdict caged")
+    assert [p["layer"] for p in dumbbell["paths"]] == ["features"]  # the neck
+    assert not torus["loops"]  # no neck, no loop
+    assert os.path.getsize(out / "three.cjs.js") > 100000
+    html = open(out / "index.html").read()
+    assert "<h2>Necks</h2>" in html and '<script src="three.cjs.js">' in html
+    # table rewrites the page: removed, it comes back the same.
+    before = open(out / "index.html", "rb").read()
+    os.remove(out / "index.html")
+    cli("table", out)
+    assert open(out / "index.html", "rb").read() == before
+
+
+def test_view_refuses_bad_input_and_writes_nothing(tmp_path, cli):
+    necks_file = tmp_path / "necks.json"
+    necks_file.write_text(json.dumps(cli.json("necks", scene("dumbbell"))))
+    page = tmp_path / "page.html"
+    for args, message in (
+        ([necks_file, "--out", tmp_path / "page.htm"], "--out: the page must end in .html"),
+        ([necks_file, "--out", page], "names no scene file; give the object with --object"),
+        ([scene("dumbbell"), "--out", page, "--object", scene("dumbbell")],
+         "not a result the viewer shows"),
+    ):
+        code, out, err = cli("view", *args, check=False)
+        assert code == 2 and message in err and err.count("\n") == 1, err
+        assert not page.exists() and not (tmp_path / "three.cjs.js").exists()
+    ok = cagebench.view(str(necks_file), str(page), object=scene("dumbbell"))
+    (drawn,) = ok.to_dict()["scenes"]
+    assert drawn["paths"] == 1 and drawn["object_faces"] > 0
+    assert page_data(page)["scenes"][0]["name"] == "dumbbell"
+
+
+def test_view_of_a_plan_shows_the_escape_path(tmp_path):
+    plan = cagebench.plan(scene("dumbbell"), runs=1, states=3000)
+    assert plan.to_dict()["opened"]["escapes"] == 1  # the opened gripper lets the object go
+    result = cagebench.view(plan, str(tmp_path / "plan.html"), object=scene("dumbbell"))
+    (drawn,) = result.to_dict()["scenes"]
+    assert drawn["escape_copies"] >= 1
+    (page,) = page_data(tmp_path / "plan.html")["scenes"]
+    assert [p["layer"] for p in page["paths"]] == ["escape"] and page["copies"]
