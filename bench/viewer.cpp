@@ -539,7 +539,9 @@ ViewerScene viewer_scene(const json& document, const std::string& file, const st
   scene.name = name;
   scene.drawing.object = object;
   bool shown = false;
-  if (document.contains("features") && document["features"].is_object()) {
+  // A scene file's "features" says what to find; a result's holds what was found.
+  if (document.contains("features") && document["features"].is_object() &&
+      (document["features"].contains("necks") || document["features"].contains("forks"))) {
     add_features(scene, document["features"], file);
     shown = true;
   }
