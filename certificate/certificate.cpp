@@ -29,7 +29,9 @@ struct LoopFacts {
   std::optional<LoopHull> hull;  // S(l); empty when the loop spans no plane
 };
 
-LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate& c) {
+// The loop's gaps, simplicity, tools' clearance and, when `with_hull`, S(l).
+LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate& c,
+                     bool with_hull = true) {
   LoopFacts facts;
   facts.polygon = loop_polygon(loop);
   facts.gamma = gamma_segments(loop);
@@ -39,12 +41,14 @@ LoopFacts check_loop(const SurfaceQueries& object, const Loop& loop, Certificate
   c.loop_simple = is_simple_closed(facts.polygon);
   if (!c.loop_simple)
     c.reasons.push_back("the loop is not a simple closed curve (it meets itself)");
-  try {
-    facts.hull.emplace(loop_points(loop));
-    c.hull_dimension = facts.hull->dimension();
-    c.diam_S = facts.hull->diameter();
-  } catch (const InputError&) {
-    c.reasons.push_back("the loop's points are collinear: S(l) spans no plane");
+  if (with_hull) {
+    try {
+      facts.hull.emplace(loop_points(loop));
+      c.hull_dimension = facts.hull->dimension();
+      c.diam_S = facts.hull->diameter();
+    } catch (const InputError&) {
+      c.reasons.push_back("the loop's points are collinear: S(l) spans no plane");
+    }
   }
   // O n Gamma = empty: no tool segment meets the surface, and no tool lies wholly inside.
   c.clearance = std::numeric_limits<double>::infinity();
@@ -332,6 +336,61 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
 Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const DoubleFork& fork,
                         const CertificateOptions& options) {
   return verify_fork(SurfaceQueries(object), loop, fork, options);
+}
+
+// --- Handles ---------------------------------------------------------------------------------
+
+Certificate verify_handle(const SurfaceQueries& object, const Loop& loop, const Polyline& h) {
+  if (loop.tools.empty()) throw InputError("loop: no tool curves");
+  for (const Polyline& tool : loop.tools)
+    if (tool.empty()) throw InputError("loop: a tool curve has no points");
+  Polyline closed_h = h;
+  if (closed_h.size() > 1 && closed_h.front() == closed_h.back()) closed_h.pop_back();
+  std::size_t distinct = closed_h.empty() ? 0 : 1;
+  for (std::size_t i = 1; i < closed_h.size(); ++i)
+    if (closed_h[i] != closed_h[i - 1]) ++distinct;
+  if (distinct < 3) throw InputError("handle: the interior loop needs at least three points");
+  Certificate c;
+  c.theorem.kind = TheoremKind::kHandleLinking;
+  const LoopFacts facts = check_loop(object, loop, c, false);
+  c.handle.points = closed_h.size();
+
+  // Condition 2: h in int(O), every segment (the closing one too) checked exactly.
+  Polyline ring = closed_h;
+  ring.push_back(closed_h.front());
+  bool crosses = false;
+  for (std::size_t i = 0; i + 1 < ring.size() && !crosses; ++i)
+    crosses = object.segment_meets_surface(ring[i], ring[i + 1]);
+  c.handle.inside_object = !crosses && object.contains(ring.front());
+  if (!c.handle.inside_object)
+    c.reasons.push_back(crosses ? "the interior loop h meets the object's surface"
+                                : "the interior loop h lies outside the object");
+  c.epsilon_measured = c.handle.inside_object ? proven_path_epsilon(object, ring, 0) : 0;
+  c.epsilon = c.epsilon_measured;
+
+  // Condition 3: lk(l, h) != 0, exactly.
+  const LinkingResult lk = linking_number(facts.polygon, closed_h);
+  c.handle.curves_intersect = lk.curves_intersect;
+  c.handle.lk = lk.linking_number;
+  if (lk.curves_intersect)
+    c.reasons.push_back("the loop meets the interior loop h (curves intersect): no linking number");
+  else if (lk.linking_number == 0)
+    c.reasons.push_back("lk(l, h) = 0: the loop does not pass through the handle");
+
+  // Condition 4: a gap is closer than epsilon_h to the tool curves everywhere.
+  if (c.gap > 0) {
+    c.theorem.gap_reach = true;
+    if (!(c.gap_reach < c.epsilon))
+      c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " reaches " +
+                          number(c.gap_reach) + " from the tool curves, not below h's distance " +
+                          "to the surface epsilon_h = " + number(c.epsilon) + " (Handle linking)");
+  }
+  finish(c);
+  return c;
+}
+
+Certificate verify_handle(const SurfaceMesh& object, const Loop& loop, const Polyline& h) {
+  return verify_handle(SurfaceQueries(object), loop, h);
 }
 
 }  // namespace cagebench

@@ -2,7 +2,7 @@
 // Certificates that a loop cages an object (Algorithm 7, checked against every hypothesis of
 // Theorems 1 and 2, Proposition 2 and Corollary 1, plus the reach condition rho(l) < d for
 // necks and Corollary 1's gap condition in the sharp form gap_reach < epsilon; both are proved
-// in docs/conditions.md).
+// in docs/conditions.md), and by linking with a loop inside the object (handles, proved there).
 
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/geometry/types.hpp"
@@ -29,11 +29,12 @@ enum class Verdict {
 
 // The result a certificate applies.
 enum class TheoremKind {
-  kNone,          // none was tried
-  kTheorem1,      // a double fork and a closed loop
-  kTheorem2,      // a neck
-  kProposition2,  // a double fork and an augmented loop
-  kCorollary1,    // a neck's augmented loop refused by the gap condition alone
+  kNone,           // none was tried
+  kTheorem1,       // a double fork and a closed loop
+  kTheorem2,       // a neck
+  kProposition2,   // a double fork and an augmented loop
+  kCorollary1,     // a neck's augmented loop refused by the gap condition alone
+  kHandleLinking,  // a loop linked with a loop inside the object (docs/conditions.md, Handles)
 };
 
 // A theorem and its qualifiers, as a certificate applies it.
@@ -77,11 +78,19 @@ struct PathLinking {
   int lk = 0;                     // lk(l, p o -p_aug)
 };
 
+// The interior loop h of a handle certificate and its linking with the caging loop.
+struct HandleLinking {
+  std::size_t points = 0;         // vertices of h (a closed polygon)
+  bool inside_object = false;     // h lies in the interior: no segment meets the surface
+  bool curves_intersect = false;  // l meets h: no linking number
+  int lk = 0;                     // lk(l, h)
+};
+
 struct Certificate {
-  FeatureKind feature = FeatureKind::kNeck;
-  Verdict verdict = Verdict::kUndecided;  // kCaged only when every condition of `theorem` holds
-  Theorem theorem;                        // for undecided, the one tried
-  std::vector<std::string> reasons;       // every condition that fails, named (empty when caged)
+  FeatureKind feature = FeatureKind::kNeck;  // unused by a handle certificate (see is_handle)
+  Verdict verdict = Verdict::kUndecided;     // kCaged only when every condition of `theorem` holds
+  Theorem theorem;                           // for undecided, the one tried
+  std::vector<std::string> reasons;          // every condition that fails, named (empty when caged)
 
   std::vector<PathLinking> paths;  // p (and p_prime)
 
@@ -120,7 +129,13 @@ struct Certificate {
   bool paths_meet = true;       // double fork: p and p' share a point (Definition 12)
   bool ends_outside_S = false;  // every end point of every path lies outside S(l)
 
+  // A handle certificate (theorem kHandleLinking): h and lk(l, h); `epsilon` is epsilon_h, h's
+  // distance to the surface.
+  HandleLinking handle;
+
   bool caged() const { return verdict == Verdict::kCaged; }
+  // Certified (or tried) through a handle by linking (verify_handle), not a neck or a fork.
+  bool is_handle() const { return theorem.kind == TheoremKind::kHandleLinking; }
 };
 
 // The epsilon a certificate uses for `path` when the path lies inside the object: `claimed` when
@@ -146,6 +161,17 @@ Certificate verify_fork(const SurfaceMesh& object, const Loop& loop, const Doubl
                         const CertificateOptions& options = {});
 Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const DoubleFork& fork,
                         const CertificateOptions& options = {});
+
+// --- Handles ---------------------------------------------------------------------------------
+// Certifies that `loop` cages the object through a handle by linking (docs/conditions.md,
+// "Handles"): the tool curves do not meet the object, `h` (a closed polygon: its last vertex
+// joins its first) lies in the object's interior, lk(l, h) != 0 computed exactly, and for a loop
+// with a gap of positive length gap_reach < epsilon_h, epsilon_h being h's distance to the
+// surface. The theorem is TheoremKind::kHandleLinking (gap_reach set when a gap had to be
+// checked), so is_handle() holds; `epsilon` is epsilon_h, `handle` holds lk. Throws InputError for
+// an empty loop or an h of fewer than three distinct points.
+Certificate verify_handle(const SurfaceQueries& object, const Loop& loop, const Polyline& h);
+Certificate verify_handle(const SurfaceMesh& object, const Loop& loop, const Polyline& h);
 
 // The closed curve p o -p_aug: the path from u to v, then the augmentation back from v to u.
 Polyline close_with_augmentation(const Polyline& path, const Polyline& augmentation);
