@@ -590,6 +590,46 @@ void build_mug(const Params& p, int segments, ProceduralObject& o) {
              {"height", hb}};
 }
 
+// --- Two rings: two flat tori fused side by side (genus 2) -------------------------------------
+
+// Volume of the points within `a` of both centre circles (radius R, centres (+-s/2, 0) in the
+// plane z = 0): the integral over the plane of the z-extent 2 sqrt(a^2 - max(rho1, rho2)^2),
+// rho_i the distance of (x, y) to circle i in that plane (midpoint rule, 600 x 600 cells).
+double ring_overlap_volume(double R, double a, double s) {
+  const double half_x = std::max(0.0, R + a - s / 2), half_y = R + a;
+  const int n = 600;
+  const double dx = 2 * half_x / n, dy = 2 * half_y / n;
+  double volume = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = -half_x + (i + 0.5) * dx;
+    for (int j = 0; j < n; ++j) {
+      const double y = -half_y + (j + 0.5) * dy;
+      const double rho1 = std::hypot(x + s / 2, y) - R, rho2 = std::hypot(x - s / 2, y) - R;
+      const double rho = std::max(rho1 * rho1, rho2 * rho2);
+      if (rho < a * a) volume += 2 * std::sqrt(a * a - rho) * dx * dy;
+    }
+  }
+  return volume;
+}
+
+void build_two_rings(const Params& p, int segments, ProceduralObject& o) {
+  const double R = p.at("major_radius"), a = p.at("minor_radius"), s = p.at("spacing");
+  require_less(p, "two_rings", "minor_radius", "major_radius");
+  require_condition(s > 2 * (R - a) && s < 2 * (R + a), "two_rings",
+                    "spacing must lie between 2 (major_radius - minor_radius) and 2 "
+                    "(major_radius + minor_radius): the tubes must overlap and close the space "
+                    "between the rings");
+  const std::vector<ProfileSegment> profile{arc_segment({R, a}, a, -kPi, kPi)};
+  SurfaceMesh left = revolve_profile(profile, true, segments, "two_rings");
+  SurfaceMesh right = left;
+  transform(left, Eigen::Matrix3d::Identity(), Vec3(-s / 2, 0, 0));
+  transform(right, Eigen::Matrix3d::Identity(), Vec3(s / 2, 0, 0));
+  o.mesh = mesh_union({left, right});
+  o.analytic_volume = 2 * profile_volume(profile) - ring_overlap_volume(R, a, s);
+  o.sizes = {{"major_radius", R},    {"minor_radius", a}, {"neck_radius", a},
+             {"hole_radius", R - a}, {"spacing", s},      {"height", 2 * a}};
+}
+
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> table{
       {"dumbbell", {{"R", 0.05}, {"r", 0.015}, {"L", 0.1}}, build_dumbbell},
@@ -652,6 +692,9 @@ const std::vector<Recipe>& recipes() {
         {"handle_depth", 0.003},
         {"handle_z", 0.05}},
        build_mug},
+      {"two_rings",
+       {{"major_radius", 0.035}, {"minor_radius", 0.008}, {"spacing", 0.074}},
+       build_two_rings},
   };
   return table;
 }

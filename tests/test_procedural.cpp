@@ -39,8 +39,9 @@ std::pair<double, double> radius_range(const SurfaceMesh& mesh, double z0, doubl
   return {lo, hi};
 }
 
-const std::map<std::string, int> kGenus{{"dumbbell", 0}, {"torus", 1}, {"bottle", 0},  {"queen", 0},
-                                        {"goblet", 0},   {"table", 0}, {"monitor", 0}, {"mug", 1}};
+const std::map<std::string, int> kGenus{{"dumbbell", 0}, {"torus", 1},  {"bottle", 0},
+                                        {"queen", 0},    {"goblet", 0}, {"table", 0},
+                                        {"monitor", 0},  {"mug", 1},    {"two_rings", 2}};
 
 class EveryRecipe : public ::testing::TestWithParam<std::string> {};
 
@@ -104,9 +105,10 @@ TEST_P(EveryRecipe, RejectsBadParameters) {
 
 INSTANTIATE_TEST_SUITE_P(Recipes, EveryRecipe, ::testing::ValuesIn(procedural_recipes()));
 
-TEST(Procedural, KnowsEightRecipesAndRejectsOthers) {
-  EXPECT_EQ(procedural_recipes(), (std::vector<std::string>{"dumbbell", "torus", "bottle", "queen",
-                                                            "goblet", "table", "monitor", "mug"}));
+TEST(Procedural, KnowsNineRecipesAndRejectsOthers) {
+  EXPECT_EQ(procedural_recipes(),
+            (std::vector<std::string>{"dumbbell", "torus", "bottle", "queen", "goblet", "table",
+                                      "monitor", "mug", "two_rings"}));
   EXPECT_THROW(make_procedural("teapot"), InputError);
   EXPECT_THROW(procedural_defaults("teapot"), InputError);
 }
@@ -121,6 +123,7 @@ TEST(Procedural, RejectsInconsistentShapes) {
   EXPECT_THROW(make_procedural("monitor", {{"column_radius", 0.02}}),
                InputError);                                                     // wider than screen
   EXPECT_THROW(make_procedural("mug", {{"handle_depth", 0.011}}), InputError);  // into the cavity
+  EXPECT_THROW(make_procedural("two_rings", {{"spacing", 0.1}}), InputError);   // rings apart
 }
 
 TEST(Procedural, DumbbellMatchesBallsAndBar) {
