@@ -4,6 +4,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/handle_json.hpp"
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
@@ -28,6 +29,16 @@ void print_certificate(const std::string& title, const Certificate& c) {
   std::cout << title << '\n'
             << "verdict: " << to_string(c.verdict) << " (" << (c.caged() ? "by " : "tried ")
             << to_string(c.theorem) << ")\n";
+  if (c.is_handle()) {
+    std::cout << "  lk(l, h) = ";
+    if (c.handle.curves_intersect)
+      std::cout << "none (curves intersect)";
+    else
+      std::cout << c.handle.lk;
+    std::cout << "\n    h: " << c.handle.points << " points, "
+              << (c.handle.inside_object ? "inside the object" : "not inside the object")
+              << ", epsilon_h = " << c.epsilon << '\n';
+  }
   for (const PathLinking& p : c.paths) {
     const std::string name = to_string(p.path);
     std::cout << "  lk(l, " << name << " o -p_aug) = ";
@@ -43,19 +54,24 @@ void print_certificate(const std::string& title, const Certificate& c) {
               << ", epsilon >= " << p.epsilon << ", ends " << (p.u_outside_S ? "outside" : "inside")
               << " / " << (p.v_outside_S ? "outside" : "inside") << " S(l)\n";
   }
-  std::cout << "  diam(S(l)) = " << c.diam_S << " (hull dimension " << c.hull_dimension << ")\n";
+  if (!c.is_handle())
+    std::cout << "  diam(S(l)) = " << c.diam_S << " (hull dimension " << c.hull_dimension << ")\n";
   if (c.reach_checked)
     std::cout << "  rho(l) <= " << c.rho << " (reached " << c.rho_lower << " at "
               << point_text(c.rho_farthest) << ")\n";
-  std::cout << "  d = " << c.d << " (claimed " << c.d_feature << ", shown " << c.d_measured << ")\n"
-            << "  epsilon = " << c.epsilon << " (claimed " << c.epsilon_feature << ", shown "
-            << c.epsilon_measured << ")\n"
-            << "  gap epsilon' = " << c.gap << (c.augmented ? " (augmented loop)" : " (plain loop)")
+  if (!c.is_handle())
+    std::cout << "  d = " << c.d << " (claimed " << c.d_feature << ", shown " << c.d_measured
+              << ")\n"
+              << "  epsilon = " << c.epsilon << " (claimed " << c.epsilon_feature << ", shown "
+              << c.epsilon_measured << ")\n";
+  std::cout << "  gap epsilon' = " << c.gap << (c.augmented ? " (augmented loop)" : " (plain loop)")
             << '\n'
             << "  clearance = " << c.clearance << (c.penetrates ? " (tools meet the object)" : "")
             << '\n'
-            << "  loop simple: " << (c.loop_simple ? "yes" : "no")
-            << ", end points outside S(l): " << (c.ends_outside_S ? "yes" : "no") << '\n';
+            << "  loop simple: " << (c.loop_simple ? "yes" : "no");
+  if (!c.is_handle())
+    std::cout << ", end points outside S(l): " << (c.ends_outside_S ? "yes" : "no");
+  std::cout << '\n';
   if (c.feature == FeatureKind::kDoubleFork)
     std::cout << "  p and p_prime meet: " << (c.paths_meet ? "yes" : "no") << '\n';
   if (!c.reasons.empty()) {
@@ -66,11 +82,11 @@ void print_certificate(const std::string& title, const Certificate& c) {
 
 const CommandRegistration registration{Command{
     "verify",
-    "Certify that a loop cages the object around a neck (Theorem 2, reach condition) or a "
-    "double fork (Theorem 1, Proposition 2).",
+    "Certify that a loop cages the object around a neck (Theorem 2, reach condition), a "
+    "double fork (Theorem 1, Proposition 2) or through a handle (Handle linking).",
     60, [](CLI::App& app) {
       struct Options {
-        std::string mesh, loop, neck, fork, augmentation = "scaled-hull";
+        std::string mesh, loop, neck, fork, handle, augmentation = "scaled-hull";
         std::size_t index = 0, loop_index = 0;
         double reach_tolerance = 0;
         RepairRequest repair;
@@ -84,10 +100,15 @@ const CommandRegistration registration{Command{
       auto* neck = app.add_option("--neck", o->neck, "Neck JSON (as `cagebench necks` prints)");
       auto* fork =
           app.add_option("--fork", o->fork, "Double fork JSON (as `cagebench forks` prints)");
+      auto* handle = app.add_option(
+          "--handle", o->handle,
+          "Handle JSON: an interior loop h (as `cagebench handles` prints; docs/conditions.md)");
       neck->excludes(fork);
       fork->excludes(neck);
+      handle->excludes(neck);
+      handle->excludes(fork);
       app.add_option("--index", o->index,
-                     "Entry of the necks/forks list to use (default 0 = the first)")
+                     "Entry of the necks/forks/handles list to use (default 0 = the first)")
           ->transform(integer_in(kIndexRange));
       app.add_option("--loop-index", o->loop_index,
                      "Entry of a loops list to use (default 0 = the first)")
@@ -104,8 +125,8 @@ const CommandRegistration registration{Command{
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
-        if (o->neck.empty() == o->fork.empty())
-          throw InputError("verify: give exactly one of --neck or --fork");
+        if (int(!o->neck.empty()) + int(!o->fork.empty()) + int(!o->handle.empty()) != 1)
+          throw InputError("verify: give exactly one of --neck, --fork or --handle");
         const ObjectInput object = load_object_argument(o->mesh, o->repair);
         const Loop loop = loop_from_json(read_json_file(o->loop), o->loop, o->loop_index);
         CertificateOptions options;
@@ -120,10 +141,14 @@ const CommandRegistration registration{Command{
           const Neck n = neck_from_json(read_json_file(o->neck), o->neck, o->index);
           c = verify_neck(queries, loop, n, options);
           title = "neck " + std::to_string(o->index) + " of " + o->neck;
-        } else {
+        } else if (!o->fork.empty()) {
           const DoubleFork f = fork_from_json(read_json_file(o->fork), o->fork, o->index);
           c = verify_fork(queries, loop, f, options);
           title = "double fork " + std::to_string(o->index) + " of " + o->fork;
+        } else {
+          const Polyline h = handle_from_json(read_json_file(o->handle), o->handle, o->index);
+          c = verify_handle(queries, loop, h);
+          title = "handle " + std::to_string(o->index) + " of " + o->handle;
         }
         title += ", loop " + o->loop + ", object " + object.name;
         if (o->json) {
@@ -131,7 +156,7 @@ const CommandRegistration registration{Command{
           j["object"] = object.name;
           j["mesh"] = o->mesh;
           j["loop_file"] = o->loop;
-          j["feature_file"] = o->neck.empty() ? o->fork : o->neck;
+          j["feature_file"] = !o->neck.empty() ? o->neck : !o->fork.empty() ? o->fork : o->handle;
           j["index"] = o->index;
           j["intake"] = to_json(object.intake);
           std::cout << j.dump(2) << '\n';

@@ -162,7 +162,7 @@ json to_json(const Certificate& c) {
                      {"augmentation", to_json(p.augmentation)},
                      {"curves_intersect", p.curves_intersect},
                      {"lk", p.lk}});
-  json j = {{"feature", to_string(c.feature)},
+  json j = {{"feature", c.is_handle() ? "handle" : to_string(c.feature)},
             {"verdict", to_string(c.verdict)},
             {"theorem", to_string(c.theorem)},
             {"reasons", c.reasons},
@@ -187,6 +187,14 @@ json to_json(const Certificate& c) {
   if (c.paths.size() > 1) {
     j["lk_prime"] = c.paths[1].lk;
     j["paths_meet"] = c.paths_meet;
+  }
+  if (c.is_handle()) {
+    j["lk"] = c.handle.lk;
+    j["handle"] = {{"points", c.handle.points},
+                   {"inside_object", c.handle.inside_object},
+                   {"curves_intersect", c.handle.curves_intersect},
+                   {"lk", c.handle.lk},
+                   {"epsilon", c.epsilon}};
   }
   if (c.reach_checked) {
     j["rho"] = c.rho;

@@ -69,6 +69,9 @@ std::string to_string(const Theorem& theorem) {
     case TheoremKind::kCorollary1:
       name = "Corollary 1";
       break;
+    case TheoremKind::kHandleLinking:
+      name = "Handle linking";
+      break;
   }
   if (theorem.reach) name += " (reach)";
   if (theorem.corollary_1) name += " with Corollary 1";
@@ -86,8 +89,9 @@ Theorem theorem_from_string(const std::string& name) {
   };
   // The kind's name (none is the start of another), then the qualifiers in to_string's order.
   std::string rest;
-  for (TheoremKind kind : {TheoremKind::kTheorem1, TheoremKind::kTheorem2,
-                           TheoremKind::kProposition2, TheoremKind::kCorollary1}) {
+  for (TheoremKind kind :
+       {TheoremKind::kTheorem1, TheoremKind::kTheorem2, TheoremKind::kProposition2,
+        TheoremKind::kCorollary1, TheoremKind::kHandleLinking}) {
     Theorem plain;
     plain.kind = kind;
     const std::string kind_name = to_string(plain);
