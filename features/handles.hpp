@@ -50,7 +50,7 @@ struct HandleOptions {
   double min_tunnel_size = 0;
   // Base points of the greedy systems (spread by farthest-point sampling); more find shorter
   // loops on larger meshes at proportional cost.
-  int base_points = 12;
+  int base_points = 8;
 };
 constexpr double kDefaultMinTunnelFraction = 0.02;
 

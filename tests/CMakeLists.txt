@@ -19,6 +19,7 @@ set(test_options_LIBS cagebench_base)
 set(test_long_loops_LIBS cagebench_core)
 set(test_regular_files_LIBS cagebench_mesh)
 set(test_mesh_limits_LIBS cagebench_mesh)
+set(test_handles_cli_LIBS cagebench_base)
 
 # Tests whose fixtures compute a shared reference once (SetUpTestSuite) run as one process, so
 # that the reference is computed once and not once per test.
