@@ -164,6 +164,7 @@ const std::vector<Meaning> kMeanings{
     {"forks", "--d", "0", "0: every fork"},
     {"forks", "--min-edge-length", "0", "0 = default"},
     {"loops", "--d", "0", "0: every neck"},
+    {"handles", "--min-tunnel-size", "0", "0 = default: 2% of the bounding-box diagonal"},
     {"necks", "--d", "0", "0: every neck"},
     {"necks", "--min-persistence", "0", "0: every neck"},
     {"gripper", "--phi", "0", "within the gripper's finger range"},
