@@ -207,6 +207,15 @@ class LoopsResult(Result):
         return Loop.from_dict(self._data["loops"][index]["loop"])
 
 
+class HandlesResult(Result):
+    command = "handles"
+
+    @property
+    def genus(self):
+        """The genus of the object's surface."""
+        return self._data["genus"]
+
+
 class VerifyResult(Result):
     command = "verify"
 
@@ -458,6 +467,12 @@ def loops(obj, *, name=None, **options):
     return _command("loops", lambda c: [c.object_path(obj, name)], options, LoopsResult)
 
 
+def handles(obj, *, name=None, **options):
+    """The genus, handle and tunnel loops and the interior loops around the holes of an object
+    (``cagebench handles``)."""
+    return _command("handles", lambda c: [c.object_path(obj, name)], options, HandlesResult)
+
+
 def verify(mesh, loop, *, name=None, **options):
     """Certifies a caging loop (``cagebench verify``): ``loop`` and ``neck``/``fork`` are files,
     dicts or results (a LoopsResult, a NecksResult, ...)."""
@@ -559,7 +574,7 @@ def _add_help(function, command):
             "flag is True):\n\n" + text)
 
 
-for _name in ("info", "object", "necks", "forks", "loops", "verify", "render", "gripper",
+for _name in ("info", "object", "necks", "forks", "loops", "handles", "verify", "render", "gripper",
               "synth", "escape", "plan", "suite", "table", "view"):
     _add_help(globals()[_name], _name)
 del _name

@@ -152,6 +152,9 @@ def test_every_command_has_a_python_counterpart_with_the_same_result(cli, dumbbe
     compare("necks", cagebench.necks(off), ["necks", off])
     compare("forks", cagebench.forks(scene("table")), ["forks", scene("table")])
     compare("loops", cagebench.loops(off), ["loops", off])
+    torus = scene("torus")
+    compare("handles", cagebench.handles(torus), ["handles", torus])
+    assert cagebench.handles(torus).genus == 1
     necks_file = tmp_path / "necks.json"
     necks_file.write_text(json.dumps(cli.json("necks", off)))
     loops_file = tmp_path / "loops.json"
