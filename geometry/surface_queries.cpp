@@ -104,6 +104,10 @@ SurfaceQueries::~SurfaceQueries() = default;
 SurfaceQueries::SurfaceQueries(SurfaceQueries&&) noexcept = default;
 SurfaceQueries& SurfaceQueries::operator=(SurfaceQueries&&) noexcept = default;
 
+const TriangleBvh& SurfaceQueries::bvh() const {
+  return impl_->bvh();
+}
+
 double SurfaceQueries::distance(const Vec3& p) const {
   return std::sqrt(impl_->bvh().nearest(p).squared_distance);
 }

@@ -11,6 +11,8 @@
 
 namespace cagebench {
 
+class TriangleBvh;
+
 // Queries against the triangles of a surface. Built once, then queried from any number of
 // threads (all queries are const). The distance queries (distance, closest_point, nearest,
 // distances, min_distance_along, climb) use the surface as a triangle soup, so a non-manifold
@@ -68,6 +70,9 @@ class SurfaceQueries {
   // True when no point of the surface lies within `radius` of `centre` (dist > radius). Cheap
   // when the answer is clearly yes: only the tree nodes near the ball are visited.
   bool ball_is_clear(const Vec3& centre, double radius) const;
+
+  // The triangle hierarchy behind the distance queries (built on first use; shared).
+  const TriangleBvh& bvh() const;
 
   // Exact: does the closed segment ab meet the surface (touching counts)?
   bool segment_meets_surface(const Vec3& a, const Vec3& b) const;

@@ -278,4 +278,112 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
   return best;
 }
 
+namespace {
+
+// The lateral distance from the origin to the part of triangle (a, b, c) (given relative to the
+// query centre) with |n.x| <= h: the triangle is clipped to the slab (a convex polygon), projected
+// on the plane n.x = 0 with the orthonormal basis (e1, e2), and the distance from the origin to
+// that convex polygon is taken. Infinity when the triangle misses the slab.
+double slab_triangle_lateral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
+                             const Vec3& e1, const Vec3& e2, double h) {
+  // Clip by n.x <= h, then by -n.x <= h (Sutherland-Hodgman; at most 5 corners).
+  Vec3 poly[8], next[8];
+  int count = 3;
+  poly[0] = a, poly[1] = b, poly[2] = c;
+  for (int side = 0; side < 2 && count > 0; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    int out = 0;
+    for (int i = 0; i < count; ++i) {
+      const Vec3& p = poly[i];
+      const Vec3& q = poly[(i + 1) % count];
+      const double fp = sign * n.dot(p) - h, fq = sign * n.dot(q) - h;
+      if (fp <= 0) next[out++] = p;
+      if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) next[out++] = p + (fp / (fp - fq)) * (q - p);
+    }
+    count = out;
+    for (int i = 0; i < count; ++i) poly[i] = next[i];
+  }
+  if (count == 0) return std::numeric_limits<double>::infinity();
+  double x[8], y[8];
+  for (int i = 0; i < count; ++i) x[i] = e1.dot(poly[i]), y[i] = e2.dot(poly[i]);
+  // Inside a polygon of positive area: every edge turns the same way around the origin.
+  double area = 0;
+  bool positive = true, negative = true;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count; ++i) {
+    const int j = (i + 1) % count;
+    const double ex = x[j] - x[i], ey = y[j] - y[i];
+    const double cross = ex * (-y[i]) - ey * (-x[i]);  // edge x (origin - corner)
+    positive = positive && cross >= 0;
+    negative = negative && cross <= 0;
+    area += x[i] * y[j] - x[j] * y[i];
+    const double len2 = ex * ex + ey * ey;
+    double t = len2 > 0 ? -(x[i] * ex + y[i] * ey) / len2 : 0;
+    t = std::clamp(t, 0.0, 1.0);
+    const double dx = x[i] + t * ex, dy = y[i] + t * ey;
+    best2 = std::min(best2, dx * dx + dy * dy);
+  }
+  if (area != 0 && (positive || negative)) return 0;
+  return std::sqrt(best2);
+}
+
+}  // namespace
+
+double TriangleBvh::slab_lateral_distance(const Vec3& c, const Vec3& n, double half_thickness,
+                                          double stop_below) const {
+  double best = std::numeric_limits<double>::infinity();
+  if (nodes_.empty()) return best;
+  const Vec3 e1 = n.unitOrthogonal();
+  const Vec3 e2 = n.cross(e1);
+  const double h = half_thickness, h2 = h * h;
+  const double level = n.dot(c);
+  // A node is skipped when its box misses the slab, or when its box is so far from c that every
+  // point of it in the slab lies laterally at least `best` away: lateral^2 >= |x - c|^2 - h^2.
+  // The bound is shrunk by a relative 1e-12 so that rounding never skips a nearer triangle.
+  auto bound = [&](const Node& node) {
+    double centre = 0, extent = 0, d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      centre += n[k] * 0.5 * (node.lo[k] + node.hi[k]);
+      extent += std::abs(n[k]) * 0.5 * (node.hi[k] - node.lo[k]);
+      const double g = std::max({node.lo[k] - c[k], c[k] - node.hi[k], 0.0});
+      d2 += g * g;
+    }
+    const double slack = 1e-12 * (std::abs(level) + extent + h);
+    if (centre - extent > level + h + slack || centre + extent < level - h - slack)
+      return std::numeric_limits<double>::infinity();
+    return (1 - 1e-12) * std::sqrt(std::max(0.0, d2 - h2));
+  };
+  struct Entry {
+    int node;
+    double lower;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  stack[top++] = {0, bound(nodes_[0])};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (!(e.lower < best)) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count > 0) {
+      for (int slot = node.first; slot < node.first + node.count; ++slot) {
+        const auto& t = corners_[slot];
+        best = std::min(best, slab_triangle_lateral(t[0] - c, t[1] - c, t[2] - c, n, e1, e2, h));
+      }
+      if (best < stop_below) return best;
+      continue;
+    }
+    const int left = node.first;
+    const double dl = bound(nodes_[left]);
+    const double dr = bound(nodes_[left + 1]);
+    if (dl <= dr) {
+      if (dr < best) stack[top++] = {left + 1, dr};
+      if (dl < best) stack[top++] = {left, dl};
+    } else {
+      if (dl < best) stack[top++] = {left, dl};
+      if (dr < best) stack[top++] = {left + 1, dr};
+    }
+  }
+  return best;
+}
+
 }  // namespace cagebench

@@ -35,6 +35,16 @@ class TriangleBvh {
   // point whatever the hint; only the work depends on it. hint < 0: no hint.
   Nearest nearest(const Vec3& q, int hint) const;
 
+  // The least lateral distance from c to the triangles' points within `half_thickness` of the
+  // plane through c with unit normal n: over every point x of a triangle with
+  // |n.(x - c)| <= half_thickness, the distance from c to x's projection on the plane (with
+  // half_thickness 0: the distance from c to the plane's cut through the surface). Infinity when
+  // no triangle reaches the slab. The closed cylinder of that radius (less rounding) and half
+  // height about c and n meets no triangle. Once a value below `stop_below` is found the search
+  // stops and returns it (some value below stop_below, not necessarily the least).
+  double slab_lateral_distance(const Vec3& c, const Vec3& n, double half_thickness,
+                               double stop_below = 0) const;
+
   std::size_t triangle_count() const { return triangle_index_.size(); }
 
  private:
