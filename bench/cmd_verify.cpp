@@ -47,6 +47,17 @@ void print_certificate(const std::string& title, const Certificate& c) {
   if (c.reach_checked)
     std::cout << "  rho(l) <= " << c.rho << " (reached " << c.rho_lower << " at "
               << point_text(c.rho_farthest) << ")\n";
+  if (c.disc_checked) {
+    std::cout << "  disc condition: a disc must be wider than diam(S(l)) + gap / 2 = "
+              << c.disc_needed << '\n';
+    for (int e = 0; e < 2; ++e) {
+      const Disc& disc = c.end_discs[e];
+      std::cout << "    " << (e == 0 ? "u" : "v") << ": blocked by " << to_string(c.end_block[e])
+                << " (d = " << c.end_d[e] << ", widest disc found R = " << disc.radius
+                << ", normal " << point_text(disc.normal) << ", half height " << disc.half_thickness
+                << ")\n";
+    }
+  }
   std::cout << "  d = " << c.d << " (claimed " << c.d_feature << ", shown " << c.d_measured << ")\n"
             << "  epsilon = " << c.epsilon << " (claimed " << c.epsilon_feature << ", shown "
             << c.epsilon_measured << ")\n"
@@ -66,7 +77,7 @@ void print_certificate(const std::string& title, const Certificate& c) {
 
 const CommandRegistration registration{Command{
     "verify",
-    "Certify that a loop cages the object around a neck (Theorem 2, reach condition) or a "
+    "Certify that a loop cages the object around a neck (Theorem 2, reach or disc condition) or a "
     "double fork (Theorem 1, Proposition 2).",
     60, [](CLI::App& app) {
       struct Options {

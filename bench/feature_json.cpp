@@ -193,6 +193,19 @@ json to_json(const Certificate& c) {
     j["rho_lower"] = c.rho_lower;
     j["rho_farthest"] = to_json(c.rho_farthest);
   }
+  if (c.disc_checked) {
+    json ends = json::array();
+    for (int e = 0; e < 2; ++e) {
+      const Disc& disc = c.end_discs[e];
+      ends.push_back({{"end", e == 0 ? "u" : "v"},
+                      {"blocked_by", to_string(c.end_block[e])},
+                      {"d", c.end_d[e]},
+                      {"disc_radius", disc.radius},
+                      {"disc_normal", to_json(disc.normal)},
+                      {"disc_half_thickness", disc.half_thickness}});
+    }
+    j["disc"] = {{"needed", c.disc_needed}, {"ends", ends}};
+  }
   return j;
 }
 

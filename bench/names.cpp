@@ -52,6 +52,18 @@ Verdict verdict_from_string(const std::string& name) {
   throw InputError("verdict must be caged or undecided, not " + name);
 }
 
+std::string to_string(EndBlock block) {
+  switch (block) {
+    case EndBlock::kBall:
+      return "ball";
+    case EndBlock::kDisc:
+      return "disc";
+    case EndBlock::kNone:
+      break;
+  }
+  return "none";
+}
+
 std::string to_string(const Theorem& theorem) {
   std::string name;
   switch (theorem.kind) {
@@ -71,6 +83,7 @@ std::string to_string(const Theorem& theorem) {
       break;
   }
   if (theorem.reach) name += " (reach)";
+  if (theorem.disc) name += " (disc)";
   if (theorem.corollary_1) name += " with Corollary 1";
   if (theorem.gap_reach) name += " (gap reach)";
   return name;
@@ -103,6 +116,7 @@ Theorem theorem_from_string(const std::string& name) {
     return true;
   };
   theorem.reach = take(" (reach)");
+  theorem.disc = take(" (disc)");
   theorem.corollary_1 = take(" with Corollary 1");
   theorem.gap_reach = take(" (gap reach)");
   if (!rest.empty()) throw bad();

@@ -39,6 +39,9 @@ const std::vector<std::string>& verdict_names();
 // The verdict named `name` (as to_string prints it); InputError for any other name.
 Verdict verdict_from_string(const std::string& name);
 
+// "ball", "disc" or "none": what keeps a neck's end point out of S(l).
+std::string to_string(EndBlock block);
+
 // The theorem with its qualifiers, e.g. "Theorem 2", "Theorem 2 (reach) with Corollary 1 (gap
 // reach)", "Proposition 2 (gap reach)"; "" for TheoremKind::kNone.
 std::string to_string(const Theorem& theorem);

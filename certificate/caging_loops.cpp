@@ -126,10 +126,18 @@ Vec3 fork_loop_start(const SurfaceQueries& surface, const DoubleFork& fork) {
 
 FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const Neck& neck, const CagingLoopOptions& options) {
+  // The ends' discs depend on the neck (and the gap) alone: searched once, for the first
+  // candidate that needs them.
+  CertificateOptions certificate = options.certificate;
   return grow(
       FeatureKind::kNeck, graph, surface,
       options.start ? *options.start : neck_loop_start(surface, neck),
-      [&](const Loop& loop) { return verify_neck(surface, loop, neck, options.certificate); },
+      [&](const Loop& loop) {
+        Certificate c = verify_neck(surface, loop, neck, certificate);
+        for (int e = 0; e < 2; ++e)
+          if (c.end_disc_searched[e]) certificate.end_discs[e] = c.end_discs[e];
+        return c;
+      },
       options);
 }
 

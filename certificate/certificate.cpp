@@ -197,6 +197,46 @@ void check_gap(Certificate& c, const std::string& result) {
                         result + ")");
 }
 
+// The disc condition (docs/conditions.md): each end point of the neck path blocked by its ball
+// (d_e above diam(S(l)) or the bound on rho(l)) or by the largest cylinder found about it, of half
+// height gap / 2 and radius above diam(S(l)) + gap / 2. Fills the certificate's disc fields and
+// returns "" when every end is blocked, otherwise what fails, with the measured numbers.
+std::string check_disc_condition(const SurfaceQueries& object, const Neck& neck, bool ends_inside,
+                                 const CertificateOptions& options, Certificate& c) {
+  c.disc_checked = true;
+  c.disc_needed = c.diam_S + 0.5 * c.gap;
+  DiscSearchOptions search;
+  search.half_thickness = 0.5 * c.gap;
+  std::string failed;
+  const Vec3 ends[2] = {neck.path.front(), neck.path.back()};
+  for (int e = 0; e < 2; ++e) {
+    const std::string name = e == 0 ? "u" : "v";
+    c.end_d[e] = ends_inside ? used(neck.d, end_distance(object, ends[e], neck.d)) : 0.0;
+    c.end_discs[e].centre = ends[e];
+    c.end_discs[e].half_thickness = search.half_thickness;
+    if (c.end_d[e] > c.diam_S || c.end_d[e] > c.rho) {
+      c.end_block[e] = EndBlock::kBall;
+      continue;
+    }
+    if (object.contains(ends[e])) {
+      const std::optional<Disc>& known = options.end_discs[e];
+      c.end_discs[e] = known && known->centre == ends[e] &&
+                               known->half_thickness == search.half_thickness
+                           ? *known
+                           : largest_disc(object, ends[e], search);
+      c.end_disc_searched[e] = true;
+      if (c.end_discs[e].radius > c.disc_needed) {
+        c.end_block[e] = EndBlock::kDisc;
+        continue;
+      }
+    }
+    failed += std::string(failed.empty() ? "" : " and ") + "the widest flat disc found about " +
+              name + ", R(" + name + ") = " + number(c.end_discs[e].radius);
+  }
+  if (!failed.empty()) failed += " is not above diam(S(l)) + gap / 2 = " + number(c.disc_needed);
+  return failed;
+}
+
 void finish(Certificate& c) {
   c.verdict = c.reasons.empty() ? Verdict::kCaged : Verdict::kUndecided;
 }
@@ -262,13 +302,26 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
     c.rho_lower = bound.lower;
     c.rho_farthest = bound.farthest;
     reach = c.rho < c.d;
-    if (!theorem_2 && !reach)
-      c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
-                          " (Theorem 2), nor is the reach bound rho(l) <= " + number(c.rho) +
-                          " (reach condition)");
+    if (!theorem_2 && !reach) {
+      const std::string failed = check_disc_condition(object, neck, ends_inside, options, c);
+      if (!failed.empty())
+        c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) +
+                            " is not below d = " + number(c.d) +
+                            " (Theorem 2), nor is the reach bound rho(l) <= " + number(c.rho) +
+                            " (reach condition), nor " + failed + " (disc condition)");
+    }
   }
   c.theorem.kind = TheoremKind::kTheorem2;
-  c.theorem.reach = !theorem_2 && reach;
+  const bool ends_blocked =
+      c.disc_checked && c.end_block[0] != EndBlock::kNone && c.end_block[1] != EndBlock::kNone;
+  c.theorem.disc =
+      ends_blocked && (c.end_block[0] == EndBlock::kDisc || c.end_block[1] == EndBlock::kDisc);
+  // With discs, the reach qualifier says a ball-blocked end needed rho(l).
+  bool ball_needs_reach = false;
+  for (int e = 0; e < 2; ++e)
+    ball_needs_reach =
+        ball_needs_reach || (c.end_block[e] == EndBlock::kBall && !(c.diam_S < c.end_d[e]));
+  c.theorem.reach = c.theorem.disc ? ball_needs_reach : !theorem_2 && reach;
   c.theorem.corollary_1 = c.augmented;
   c.theorem.gap_reach = c.augmented && sharp_gap_form(c);
   // A gap within gap_tolerance leaves the loop closed, yet it is held to the gap condition too.

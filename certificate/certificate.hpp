@@ -4,9 +4,12 @@
 // necks and Corollary 1's gap condition in the sharp form gap_reach < epsilon; both are proved
 // in docs/conditions.md).
 
+#include "cagebench/geometry/disc_radius.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/geometry/types.hpp"
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,12 +42,23 @@ enum class TheoremKind {
 // A theorem and its qualifiers, as a certificate applies it.
 struct Theorem {
   TheoremKind kind = TheoremKind::kNone;
-  bool reach = false;        // Theorem 2 by the reach condition rho(l) < d, not diam(S(l)) < d
+  bool reach = false;  // Theorem 2 by the reach condition rho(l) < d, not diam(S(l)) < d
+  // Theorem 2 by the disc condition (docs/conditions.md): some end point is blocked by a flat
+  // disc the object holds about it, not by its ball; `reach` then says a ball-blocked end
+  // needed rho(l).
+  bool disc = false;
   bool corollary_1 = false;  // Theorem 2 with Corollary 1: the loop is augmented
   // Corollary 1 / Proposition 2 by the sharp gap condition gap_reach < epsilon, where the
   // paper's epsilon' < epsilon does not hold (docs/conditions.md).
   bool gap_reach = false;
   bool operator==(const Theorem&) const = default;
+};
+
+// What keeps an end point of a neck path out of S(l) (docs/conditions.md, the disc condition).
+enum class EndBlock {
+  kNone,  // neither its ball nor a disc (or not tried)
+  kBall,  // its ball: d_end above diam(S(l)) or rho(l)
+  kDisc,  // a cylinder about it of radius above diam(S(l)) + gap / 2, half height gap / 2
 };
 
 struct CertificateOptions {
@@ -58,6 +72,10 @@ struct CertificateOptions {
   // Corollary 1 / Proposition 2 as the paper states them, epsilon' < epsilon, instead of the
   // sharp form gap_reach < epsilon (docs/conditions.md).
   bool paper_gap = false;
+  // The widest discs about the neck path's ends (u, v) as an earlier certificate of the same
+  // neck found them (Certificate::end_discs where end_disc_searched), to skip the search: used
+  // when the centre and the half height match. Empty: searched.
+  std::array<std::optional<Disc>, 2> end_discs;
 };
 
 // One path of the feature (p, or p' of a double fork) and its linking with the loop.
@@ -107,6 +125,15 @@ struct Certificate {
   double rho_lower = 0;  // a value attained at rho_farthest (rho >= rho_lower)
   Vec3 rho_farthest = Vec3::Zero();
 
+  // The disc condition (necks), tried when neither diam(S(l)) < d nor rho(l) < d holds: each
+  // end point (u, v) blocked by its ball or by the largest disc found about it.
+  bool disc_checked = false;
+  std::array<EndBlock, 2> end_block{EndBlock::kNone, EndBlock::kNone};
+  std::array<double, 2> end_d{0, 0};  // each end's ball radius (as d_measured, per end)
+  std::array<Disc, 2> end_discs;      // the largest disc found about each end
+  std::array<bool, 2> end_disc_searched{false, false};  // end_discs[e] was searched for
+  double disc_needed = 0;             // a disc must be wider than diam(S(l)) + gap / 2
+
   // The feature's sizes: `d` and `epsilon` are those the conditions use, the smaller of the
   // feature's claim and what the mesh shows.
   double d = 0;
@@ -131,10 +158,11 @@ struct Certificate {
 double proven_path_epsilon(const SurfaceQueries& object, const Polyline& path, double claimed);
 
 // Certifies a neck caged by a loop (Theorem 2 for diam(S(l)) < d or the reach condition
-// rho(l) < d; with Corollary 1 for an augmented loop, which also needs every gap point closer
-// than epsilon to the tool curves: gap_reach < epsilon, implied by epsilon' < epsilon; that
-// condition is checked for every loop with a gap, augmented or not).
-// `object` must be a closed surface. Every failing condition is listed in `reasons`.
+// rho(l) < d, else the disc condition, each end blocked by its ball or a flat disc; with Corollary
+// 1 for an augmented loop, which also needs every gap point closer than epsilon to the tool curves:
+// gap_reach < epsilon, implied by epsilon' < epsilon; that condition is checked for every loop with
+// a gap, augmented or not). `object` must be a closed surface. Every failing condition is listed in
+// `reasons`.
 Certificate verify_neck(const SurfaceMesh& object, const Loop& loop, const Neck& neck,
                         const CertificateOptions& options = {});
 Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Neck& neck,
