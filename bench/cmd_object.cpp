@@ -57,9 +57,11 @@ const CommandRegistration registration{Command{
         bool list = false;
       };
       auto o = std::make_shared<Options>();
-      app.add_option("RECIPE_OR_SCENE", o->object,
-                     "A recipe (dumbbell, torus, bottle, queen, goblet, table, monitor, mug) or a "
-                     "scene file (*.json)");
+      app.add_option(
+          "RECIPE_OR_SCENE", o->object,
+          "A recipe (dumbbell, torus, bottle, queen, goblet, table, monitor, mug, spool, "
+          "plate_dumbbell) or a "
+          "scene file (*.json)");
       app.add_option("--param", o->params, "Recipe parameter KEY=VALUE in metres (repeatable)")
           ->allow_extra_args(false);
       app.add_option("--resolution", o->resolution,

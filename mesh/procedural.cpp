@@ -440,14 +440,15 @@ void build_queen(const Params& p, int segments, ProceduralObject& o) {
              {"waist_top", w1},    {"height", height}};
 }
 
+// The goblet and the wine glass (the same solid; o.recipe names it in messages).
 void build_goblet(const Params& p, int segments, ProceduralObject& o) {
-  require_less(p, "goblet", "stem_radius", "foot_radius");
-  require_less(p, "goblet", "stem_radius", "bowl_radius");
-  require_less(p, "goblet", "foot_thickness", "stem_top");
+  require_less(p, o.recipe, "stem_radius", "foot_radius");
+  require_less(p, o.recipe, "stem_radius", "bowl_radius");
+  require_less(p, o.recipe, "foot_thickness", "stem_top");
   require_condition(
       p.at("wall_thickness") < p.at("bowl_height") / 2 &&
           p.at("wall_thickness") < (p.at("bowl_radius") - p.at("stem_radius")) / 2,
-      "goblet",
+      o.recipe,
       "wall_thickness must be below half of bowl_height and of bowl_radius - stem_radius");
   const double rf = p.at("foot_radius"), tf = p.at("foot_thickness"), rs = p.at("stem_radius");
   const double zs = p.at("stem_top"), rb = p.at("bowl_radius"), hb = p.at("bowl_height");
@@ -459,7 +460,7 @@ void build_goblet(const Params& p, int segments, ProceduralObject& o) {
   const std::vector<double> fillets{0,     0.45 * tf, 0.45 * tf, 1.5 * rs,  0.5 * rs,
                                     round, 0.45 * t,  0.45 * t,  round - t, 0};
   const auto profile = filleted_profile(corners, fillets);
-  o.mesh = revolve_profile(profile, false, segments, "goblet");
+  o.mesh = revolve_profile(profile, false, segments, o.recipe);
   o.analytic_volume = profile_volume(profile);
   o.sizes = {{"neck_radius", rs}, {"stem_radius", rs},   {"wide_radius", std::min(rf, rb)},
              {"foot_radius", rf}, {"bowl_radius", rb},   {"stem_bottom", tf},
@@ -590,6 +591,67 @@ void build_mug(const Params& p, int segments, ProceduralObject& o) {
              {"height", hb}};
 }
 
+// ---------------------------------------------------------------------------------------------
+// Thin wide parts: objects whose wide ends hold large flat discs but only small balls.
+
+// A spool: a barrel (radius barrel_radius, length barrel_length between the flanges) between two
+// flanges of radius flange_radius and thickness flange_thickness, on the z axis; hole_radius > 0
+// bores an axial hole through it (0: solid).
+void build_spool(const Params& p, int segments, ProceduralObject& o) {
+  require_less(p, "spool", "barrel_radius", "flange_radius");
+  const double rb = p.at("barrel_radius"), L = p.at("barrel_length");
+  const double rf = p.at("flange_radius"), t = p.at("flange_thickness"), h = p.at("hole_radius");
+  require_condition(h >= 0 && h < rb, "spool",
+                    "hole_radius must be 0 (no hole) or between 0 and barrel_radius");
+  const double height = 2 * t + L;
+  std::vector<ProfileSegment> profile;
+  if (h > 0) {
+    const std::vector<Vec2> corners{{h, 0},      {rf, 0},     {rf, t},      {rb, t},
+                                    {rb, t + L}, {rf, t + L}, {rf, height}, {h, height}};
+    for (std::size_t i = 0; i < corners.size(); ++i)
+      profile.push_back(line_segment(corners[i], corners[(i + 1) % corners.size()]));
+    o.mesh = revolve_profile(profile, true, segments, "spool");
+  } else {
+    const std::vector<Vec2> corners{{0, 0},      {rf, 0},     {rf, t},      {rb, t},
+                                    {rb, t + L}, {rf, t + L}, {rf, height}, {0, height}};
+    for (std::size_t i = 0; i + 1 < corners.size(); ++i)
+      profile.push_back(line_segment(corners[i], corners[i + 1]));
+    o.mesh = revolve_profile(profile, false, segments, "spool");
+  }
+  o.analytic_volume = profile_volume(profile);
+  // The largest flat disc in a flange: about its centre in its mid-plane (radius flange_radius)
+  // for a solid spool; with a hole, about a point midway across the annulus.
+  const double disc = h > 0 ? (rf - h) / 2 : rf;
+  o.sizes = {{"barrel_radius", rb}, {"neck_radius", rb},           {"barrel_length", L},
+             {"flange_radius", rf}, {"flange_thickness", t},       {"hole_radius", h},
+             {"disc_radius", disc}, {"disc_centre_height", t / 2}, {"ball_radius", t / 2},
+             {"height", height}};
+}
+
+// A bar (radius bar_radius, length bar_length between the plates) between two square plates
+// (side plate_width, thickness plate_thickness) normal to the z axis.
+void build_plate_dumbbell(const Params& p, int segments, ProceduralObject& o) {
+  const double r = p.at("bar_radius"), L = p.at("bar_length");
+  const double w = p.at("plate_width"), t = p.at("plate_thickness");
+  require_condition(2 * r < w, "plate_dumbbell", "2 bar_radius must be smaller than plate_width");
+  const double height = 2 * t + L;
+  const double cell = std::max(w, height) / (segments / 2.0);
+  std::vector<SurfaceMesh> parts{grid_box({-w / 2, -w / 2, 0}, {w / 2, w / 2, t}, cell),
+                                 grid_box({-w / 2, -w / 2, t + L}, {w / 2, w / 2, height}, cell),
+                                 cylinder(0, 0, r, t / 2, t + L + t / 2, segments, cell / 2)};
+  o.mesh = mesh_union(parts);
+  o.analytic_volume = 2 * w * w * t + kPi * r * r * L;
+  o.sizes = {{"bar_radius", r},
+             {"neck_radius", r},
+             {"bar_length", L},
+             {"plate_width", w},
+             {"plate_thickness", t},
+             {"disc_radius", w / 2},  // the square's inscribed circle, in the plate's mid-plane
+             {"disc_centre_height", t / 2},
+             {"ball_radius", t / 2},
+             {"height", height}};
+}
+
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> table{
       {"dumbbell", {{"R", 0.05}, {"r", 0.015}, {"L", 0.1}}, build_dumbbell},
@@ -652,6 +714,29 @@ const std::vector<Recipe>& recipes() {
         {"handle_depth", 0.003},
         {"handle_z", 0.05}},
        build_mug},
+      // Thin wide parts (flat-disc ends).
+      {"spool",
+       {{"barrel_radius", 0.01},
+        {"barrel_length", 0.04},
+        {"flange_radius", 0.03},
+        {"flange_thickness", 0.001},
+        {"hole_radius", 0}},
+       build_spool},
+      {"wineglass",
+       {{"foot_radius", 0.035},
+        {"foot_thickness", 0.003},
+        {"stem_radius", 0.005},
+        {"stem_top", 0.08},
+        {"bowl_radius", 0.04},
+        {"bowl_height", 0.09},
+        {"wall_thickness", 0.0015}},
+       build_goblet},
+      {"plate_dumbbell",
+       {{"bar_radius", 0.01},
+        {"bar_length", 0.08},
+        {"plate_width", 0.08},
+        {"plate_thickness", 0.004}},
+       build_plate_dumbbell},
   };
   return table;
 }
@@ -691,7 +776,7 @@ ProceduralObject make_procedural(const std::string& recipe,
     it->second = value;
   }
   for (const auto& [key, value] : values) {
-    const bool may_be_zero = key == "column_x" || key == "column_y";
+    const bool may_be_zero = key == "column_x" || key == "column_y" || key == "hole_radius";
     if (!std::isfinite(value) || (may_be_zero ? false : !(value > 0)))
       throw InputError(recipe + ": parameter " + key + " must be a positive finite number (got " +
                        number(value) + ")");

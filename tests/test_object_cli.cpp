@@ -60,7 +60,7 @@ TEST(ObjectCommand, ScalesTheSizesOfAScene) {
 TEST(ObjectCommand, ListsTheRecipes) {
   const auto r = run_cagebench("object --list");
   ASSERT_EQ(r.exit_code, 0);
-  EXPECT_EQ(line_count(r.out), 8);
+  EXPECT_EQ(line_count(r.out), 11);
   EXPECT_NE(r.out.find("dumbbell: L=0.1 R=0.05 r=0.015"), std::string::npos) << r.out;
 }
 

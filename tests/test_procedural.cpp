@@ -39,8 +39,9 @@ std::pair<double, double> radius_range(const SurfaceMesh& mesh, double z0, doubl
   return {lo, hi};
 }
 
-const std::map<std::string, int> kGenus{{"dumbbell", 0}, {"torus", 1}, {"bottle", 0},  {"queen", 0},
-                                        {"goblet", 0},   {"table", 0}, {"monitor", 0}, {"mug", 1}};
+const std::map<std::string, int> kGenus{
+    {"dumbbell", 0}, {"torus", 1},   {"bottle", 0}, {"queen", 0}, {"goblet", 0},
+    {"table", 0},    {"monitor", 0}, {"mug", 1},    {"spool", 0}, {"plate_dumbbell", 0}};
 
 class EveryRecipe : public ::testing::TestWithParam<std::string> {};
 
@@ -104,9 +105,10 @@ TEST_P(EveryRecipe, RejectsBadParameters) {
 
 INSTANTIATE_TEST_SUITE_P(Recipes, EveryRecipe, ::testing::ValuesIn(procedural_recipes()));
 
-TEST(Procedural, KnowsEightRecipesAndRejectsOthers) {
-  EXPECT_EQ(procedural_recipes(), (std::vector<std::string>{"dumbbell", "torus", "bottle", "queen",
-                                                            "goblet", "table", "monitor", "mug"}));
+TEST(Procedural, KnowsElevenRecipesAndRejectsOthers) {
+  EXPECT_EQ(procedural_recipes(),
+            (std::vector<std::string>{"dumbbell", "torus", "bottle", "queen", "goblet", "table",
+                                      "monitor", "mug", "spool", "wineglass", "plate_dumbbell"}));
   EXPECT_THROW(make_procedural("teapot"), InputError);
   EXPECT_THROW(procedural_defaults("teapot"), InputError);
 }
