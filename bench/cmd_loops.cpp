@@ -96,7 +96,12 @@ const CommandRegistration registration{Command{
             const Neck& neck = features.necks->necks[i];
             necks.push_back(to_json(neck));
             const Stopwatch watch;
-            results.push_back(neck_caging_loop(graph, surface, neck, lo));
+            // A disc-ended neck's path is nearest the surface in its thin wide parts: its loop
+            // grows around the middle of its narrow part.
+            CagingLoopOptions neck_options = lo;
+            const NeckDetail& detail = features.necks->details[i];
+            if (detail.disc_ended) neck_options.start = detail.narrow_point;
+            results.push_back(neck_caging_loop(graph, surface, neck, neck_options));
             loops.push_back(loop_entry(results.back(), i, watch.elapsed_ms()));
           }
         if (features.forks)

@@ -28,6 +28,16 @@ nlohmann::json report_json(const std::string& name, const ObjectInput& input,
     j["merge_level"] = detail.merge_level;
     j["merge_point"] = to_json(detail.merge_point);
     j["d_minus_epsilon"] = neck.d - neck.epsilon;
+    j["disc_ended"] = detail.disc_ended;
+    if (detail.disc_ended) {
+      nlohmann::json discs = nlohmann::json::array();
+      for (const Disc& disc : detail.end_discs)
+        discs.push_back({{"centre", to_json(disc.centre)},
+                         {"normal", to_json(disc.normal)},
+                         {"radius", disc.radius}});
+      j["end_discs"] = discs;
+      j["narrow_point"] = to_json(detail.narrow_point);
+    }
     necks.push_back(j);
   }
   const double tet_ms = times.ms(Stage::kTetrahedralisation);
@@ -45,6 +55,7 @@ nlohmann::json report_json(const std::string& name, const ObjectInput& input,
           {"min_d", report.min_d},
           {"persistence_pairs", report.persistence_pairs},
           {"candidates", report.candidates},
+          {"disc_candidates", report.disc_candidates},
           {"timing_ms",
            {{"tetrahedralisation", tet_ms},
             {"distance_field", distance_ms},
@@ -64,14 +75,19 @@ void print_report(const std::string& name, const ObjectInput& input, const NeckR
               report.max_distance);
   for (std::size_t i = 0; i < report.necks.size(); ++i) {
     const Neck& n = report.necks[i];
-    std::printf("  neck %zu: d %.4g, epsilon %.4g, persistence %.4g, %zu path points\n", i + 1, n.d,
-                n.epsilon, n.persistence, n.path.size());
+    const NeckDetail& detail = report.details[i];
+    std::printf("  neck %zu%s: d %.4g, epsilon %.4g, persistence %.4g, %zu path points\n", i + 1,
+                detail.disc_ended ? " (disc-ended)" : "", n.d, n.epsilon, n.persistence,
+                n.path.size());
+    if (detail.disc_ended)
+      std::printf("    flat discs at the ends: R %.4g and %.4g (balls: d %.4g)\n",
+                  detail.end_discs[0].radius, detail.end_discs[1].radius, n.d);
     std::printf("    ends ");
     print_point(n.path.front());
     std::printf(" and ");
     print_point(n.path.back());
     std::printf(", narrowest near ");
-    print_point(report.details[i].merge_point);
+    print_point(detail.disc_ended ? detail.narrow_point : detail.merge_point);
     std::printf("\n");
   }
   std::printf("tet mesh: %zu vertices (%zu on the surface), %zu tetrahedra, cell size %.4g\n",
@@ -92,7 +108,7 @@ const CommandRegistration registration{Command{
         double cell_size = 0;
         double min_persistence = 0.2;
         RepairRequest repair;
-        bool json = false;
+        bool json = false, no_disc_ends = false;
         std::string tetgen;
       };
       auto o = std::make_shared<Options>();
@@ -109,6 +125,9 @@ const CommandRegistration registration{Command{
                      "Smallest (birth - merge level) / birth of a reported neck (default 0.2; 0: "
                      "every neck)")
           ->check(number_in(closed_range(0, 1)));
+      app.add_flag("--no-disc-ends", o->no_disc_ends,
+                   "Only ball-ended necks: skip the necks whose wide parts are thin (flat-disc "
+                   "ends; docs/conditions.md)");
       add_repair_options(app, o->repair);
       app.add_option("--tetgen", o->tetgen,
                      "Also write the tetrahedral mesh as STEM.node and STEM.ele (TetGen format)");
@@ -128,6 +147,7 @@ const CommandRegistration registration{Command{
           options.tet.cell_size_name = "--cell-size";
         }
         options.min_relative_persistence = o->min_persistence;
+        if (o->no_disc_ends) options.disc_ends = false;
         StageTimes times;
         const NeckReport report = find_necks(input.mesh, options, times.listener());
         if (!o->tetgen.empty()) {

@@ -101,8 +101,14 @@ void loops_stage(PipelineState& state, int repeat, json& result) {
   };
   if (a.necks)
     for (std::size_t i = 0; i < a.necks->necks.size(); ++i)
-      run(FeatureKind::kNeck, i,
-          [&] { return neck_caging_loop(graph, surface, a.necks->necks[i]); });
+      run(FeatureKind::kNeck, i, [&] {
+        // A disc-ended neck's loop grows around the middle of its narrow part,
+        // not where its path is nearest the surface (in a thin wide part).
+        CagingLoopOptions options;
+        const NeckDetail& detail = a.necks->details[i];
+        if (detail.disc_ended) options.start = detail.narrow_point;
+        return neck_caging_loop(graph, surface, a.necks->necks[i], options);
+      });
   if (a.forks)
     for (std::size_t i = 0; i < a.forks->forks.size(); ++i)
       run(FeatureKind::kDoubleFork, i,

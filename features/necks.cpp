@@ -99,6 +99,19 @@ bool more_cageable(const Neck& a, const Neck& b) {
 SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
                                            const std::vector<std::array<int, 4>>& tets,
                                            const std::vector<double>& value) {
+  // Each tet's six edges in a fixed order; an edge shared by several tets is listed once per tet
+  // (the union-find pass skips the repeats).
+  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  std::vector<std::array<int, 2>> edges;
+  edges.reserve(6 * tets.size());
+  for (const auto& t : tets)
+    for (const auto& e : kEdges) edges.push_back({t[e[0]], t[e[1]]});
+  return superlevel_filtration(vertex_count, edges, value);
+}
+
+SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
+                                           const std::vector<std::array<int, 2>>& edges,
+                                           const std::vector<double>& value) {
   if (value.size() != vertex_count)
     throw std::invalid_argument("superlevel_filtration: one value per vertex needed");
   const int n = static_cast<int>(vertex_count);
@@ -126,27 +139,20 @@ SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
   }
   records = {};
 
-  // Each tet edge is stored at the rank of its later end (when it enters the filtration),
-  // pointing to its earlier end. An edge shared by several tets is stored once per tet; the
-  // union-find pass skips the repeats.
-  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  // Each edge is stored at the rank of its later end (when it enters the filtration), pointing
+  // to its earlier end. A repeated edge is stored once per listing; the union-find pass skips
+  // the repeats.
   std::vector<int> offset(vertex_count + 1, 0);
-  for (const auto& t : tets) {
-    const int rank[4] = {position[t[0]], position[t[1]], position[t[2]], position[t[3]]};
-    for (const auto& e : kEdges) {
-      const int a = rank[e[0]], b = rank[e[1]];
-      if (a != b) ++offset[std::max(a, b) + 1];
-    }
+  for (const auto& e : edges) {
+    const int a = position[e[0]], b = position[e[1]];
+    if (a != b) ++offset[std::max(a, b) + 1];
   }
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
   std::vector<int> fill(offset.begin(), offset.end() - 1);
   std::vector<int> earlier(offset.back());
-  for (const auto& t : tets) {
-    const int rank[4] = {position[t[0]], position[t[1]], position[t[2]], position[t[3]]};
-    for (const auto& e : kEdges) {
-      const int a = rank[e[0]], b = rank[e[1]];
-      if (a != b) earlier[fill[std::max(a, b)]++] = std::min(a, b);
-    }
+  for (const auto& e : edges) {
+    const int a = position[e[0]], b = position[e[1]];
+    if (a != b) earlier[fill[std::max(a, b)]++] = std::min(a, b);
   }
   fill = {};
 
@@ -227,8 +233,11 @@ NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
     tbb::parallel_for(std::size_t{0}, kept.size(), [&](std::size_t index) {
       const PersistencePair* pair = kept[index];
       Found& f = refined_candidates[index];
-      f.detail = {pair->death, mesh.vertices[pair->death_vertex], pair->birth_vertex,
-                  pair->elder_vertex, pair->death_vertex};
+      f.detail.merge_level = pair->death;
+      f.detail.merge_point = mesh.vertices[pair->death_vertex];
+      f.detail.birth_vertex = pair->birth_vertex;
+      f.detail.elder_vertex = pair->elder_vertex;
+      f.detail.death_vertex = pair->death_vertex;
       const std::vector<int> vertices = forest.path(pair->birth_vertex, pair->elder_vertex);
       Polyline path;
       path.reserve(vertices.size());
@@ -291,6 +300,20 @@ NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
     if (duplicate) continue;
     report.necks.push_back(f.neck);
     report.details.push_back(f.detail);
+  }
+  if (surface && options.disc_ends) {
+    DiscNeckSearch discs = find_disc_ended_necks(mesh, *surface, options);
+    report.disc_candidates = discs.candidates;
+    const std::size_t ball_ended = report.necks.size();
+    for (std::size_t k = 0; k < discs.necks.size(); ++k) {
+      // A neck between the wide parts an earlier neck joins already.
+      bool duplicate = false;
+      for (std::size_t i = 0; i < ball_ended && !duplicate; ++i)
+        duplicate = same_ends(report.necks[i], discs.necks[k]);
+      if (duplicate) continue;
+      report.necks.push_back(std::move(discs.necks[k]));
+      report.details.push_back(discs.details[k]);
+    }
   }
   return report;
 }
