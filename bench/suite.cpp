@@ -163,6 +163,13 @@ std::string table_file_name(const std::string& title) {
   return name;
 }
 
+// The theorem that certified a shown loop (which condition: Theorem 2, its reach or disc form,
+// Theorem 1, ...); "-" when no loop is shown or it is undecided.
+std::string certified_by(const LoopStageEntry* loop) {
+  if (!loop || loop->certificate.verdict != Verdict::kCaged) return kNoValue;
+  return to_string(loop->certificate.theorem);
+}
+
 }  // namespace
 
 std::string to_string(ConfigurationGroup group) {
@@ -245,14 +252,14 @@ Table agreement_table(const std::vector<std::pair<std::string, std::vector<Scene
 }
 
 std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
-  Table necks{
-      "Necks",
-      {"model", "tet vertices", "surface vertices", "necks", "d", "epsilon", "necks detection ms",
-       "tetrahedralisation ms", "loop construction ms", "loop length", "loop verdict", "intake"},
-      {}};
+  Table necks{"Necks",
+              {"model", "tet vertices", "surface vertices", "necks", "d", "epsilon",
+               "necks detection ms", "tetrahedralisation ms", "loop construction ms", "loop length",
+               "loop verdict", "loop theorem", "intake"},
+              {}};
   Table forks{"Double forks",
               {"model", "skeleton vertices", "mesh vertices", "forks", "d", "double forks ms",
-               "skeleton ms", "loop construction ms", "loop verdict", "intake"},
+               "skeleton ms", "loop construction ms", "loop verdict", "loop theorem", "intake"},
               {}};
   Table synthesis{"Cage synthesis (PR2)",
                   {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
@@ -294,18 +301,20 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
            first ? value_cell(first->epsilon) : kNoValue, value_cell(n.necks_ms),
            value_cell(n.tetrahedralisation_ms), loop ? value_cell(loop->timing_ms) : kNoValue,
            loop ? value_cell(loop->length) : kNoValue,
-           loop ? to_string(loop->certificate.verdict) : kNoValue, intake_cell(s.intake)});
+           loop ? to_string(loop->certificate.verdict) : kNoValue, certified_by(loop),
+           intake_cell(s.intake)});
     }
     if (s.features && s.features->forks) {
       const ForkStageResult& d = *s.features->forks;
       const DoubleFork* first = d.forks.empty() ? nullptr : &d.forks.front();
       const LoopStageEntry* loop = shown_loop(s, FeatureKind::kDoubleFork);
-      forks.rows.push_back(
-          {model, value_cell(d.skeleton_vertices), value_cell(s.features->surface_vertices),
-           value_cell(d.forks.size()), first ? value_cell(first->d) : kNoValue,
-           value_cell(d.forks_ms), value_cell(d.skeleton_ms),
-           loop ? value_cell(loop->timing_ms) : kNoValue,
-           loop ? to_string(loop->certificate.verdict) : kNoValue, intake_cell(s.intake)});
+      forks.rows.push_back({model, value_cell(d.skeleton_vertices),
+                            value_cell(s.features->surface_vertices), value_cell(d.forks.size()),
+                            first ? value_cell(first->d) : kNoValue, value_cell(d.forks_ms),
+                            value_cell(d.skeleton_ms),
+                            loop ? value_cell(loop->timing_ms) : kNoValue,
+                            loop ? to_string(loop->certificate.verdict) : kNoValue,
+                            certified_by(loop), intake_cell(s.intake)});
     }
     if (s.synthesis)
       for (const SynthesisMethodResult& m : s.synthesis->methods) {

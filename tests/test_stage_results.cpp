@@ -311,11 +311,11 @@ TEST(StageResults, TablesShowTheCellsOfAHandMadeScene) {
   ASSERT_EQ(tables[0].rows.size(), 1u);
   EXPECT_EQ(tables[0].rows[0],
             (std::vector<std::string>{"toy", "1234", "500", "2", "0.012", "0.005", "12.5", "300.3",
-                                      "5.25", "0.1", "caged", "-"}));
+                                      "5.25", "0.1", "caged", "Theorem 2 (reach)", "-"}));
   EXPECT_EQ(tables[1].title, "Double forks");
   EXPECT_EQ(tables[1].rows.at(0),
             (std::vector<std::string>{"toy", "77", "500", "1", "0.03", "0.375", "410", "4.25",
-                                      "undecided", "-"}));
+                                      "undecided", "-", "-"}));
   EXPECT_EQ(tables[2].title, "Cage synthesis (PR2)");
   ASSERT_EQ(tables[2].rows.size(), 2u);
   EXPECT_EQ(tables[2].rows[0],

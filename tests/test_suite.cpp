@@ -242,7 +242,7 @@ TEST_F(FolderSuite, EveryMatchingFileIsAScene) {
   const std::string necks = cagebench::read_file(out + "/necks.csv");
   EXPECT_NE(necks.find("\ncube,"), std::string::npos) << necks;
   EXPECT_NE(necks.find(",as is\n"), std::string::npos) << necks;
-  EXPECT_NE(necks.find("\nlid,-,-,-,-,-,-,-,-,-,-,\"refused ("), std::string::npos) << necks;
+  EXPECT_NE(necks.find("\nlid,-,-,-,-,-,-,-,-,-,-,-,\"refused ("), std::string::npos) << necks;
   const std::string tables = cagebench::read_file(out + "/tables.md");
   EXPECT_NE(tables.find("### Refused objects\n\n- lid: "), std::string::npos) << tables;
   EXPECT_EQ(tables.find("### Errors"), std::string::npos) << tables;
