@@ -124,9 +124,13 @@ DiscNeckSearch find_disc_ended_necks(const TetMesh& mesh, const SurfaceQueries& 
   const double min_w = options.min_d >= 0 ? options.min_d : 0.25 * max_w;
   auto disc_like = [&](int node) { return r[node] >= options.disc_dominance * d[node]; };
   std::vector<const PersistencePair*> kept;
+  // A disc blocks only loops narrower than itself, and a loop around the narrow part is at
+  // least twice as wide as the narrow part: pairs that merge above half their birth width could
+  // never be certified by their discs (and on a thin curved shell such pairs are the sampling's
+  // noise), so the persistence asked for is at least half the birth.
+  const double relative = std::max(options.min_relative_persistence, 0.5);
   for (const PersistencePair& pair : width.pairs)
-    if (pair.birth >= min_w &&
-        pair.birth - pair.death >= options.min_relative_persistence * pair.birth &&
+    if (pair.birth >= min_w && pair.birth - pair.death >= relative * pair.birth &&
         (disc_like(pair.birth_vertex) || disc_like(pair.elder_vertex)))
       kept.push_back(&pair);
   out.candidates = kept.size();

@@ -121,7 +121,9 @@ NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options = {
 // w = max(d, R), d its distance to `surface` and R the flat disc about it normal to the direction
 // to its nearest surface point (the normal of a thin part there). The wide parts are the
 // superlevel components of w; each persistence pair with birth >= min_d (default: a quarter of
-// the largest w) and enough persistence (as for necks) whose birth or elder end has
+// the largest w) and persistence at least half its birth (a disc blocks only loops narrower than
+// itself, and a loop around the narrow part is at least twice as wide; or more when
+// min_relative_persistence asks for more) whose birth or elder end has
 // R >= disc_dominance * d gives a neck: its path the maximin path of d between the two ends
 // through the dual graph (the bottleneck path of the distance field), d the smaller end distance
 // and epsilon the certified distance along the path. The ends' widest discs are then searched

@@ -279,6 +279,32 @@ TEST(DiscEndedNecks, PlateDumbbellHasOneAlongItsBar) {
   expect_disc_neck_between_the_ends(make_procedural("plate_dumbbell"), "plate_thickness");
 }
 
+TEST(DiscEndedNecks, WineGlassStemJoinsFootAndBowlBottom) {
+  const ProceduralObject o = make_procedural("wineglass");
+  const NeckReport report = find_necks(o.mesh);
+  // The first (most persistent) disc-ended neck joins foot and bowl; others reach into the wall.
+  const std::vector<std::size_t> discs = disc_ended(report);
+  ASSERT_FALSE(discs.empty());
+  const Neck& neck = report.necks[discs[0]];
+  const NeckDetail& detail = report.details[discs[0]];
+  const double foot = o.sizes.at("stem_bottom"), bowl = o.sizes.at("stem_top");
+  const double low = std::min(neck.path.front().z(), neck.path.back().z());
+  const double high = std::max(neck.path.front().z(), neck.path.back().z());
+  EXPECT_LT(low, foot);   // in the foot
+  EXPECT_GT(high, bowl);  // in the bowl's flat bottom
+  EXPECT_LT(high, bowl + o.sizes.at("wall_thickness"));
+  EXPECT_GT(detail.narrow_point.z(), foot);
+  EXPECT_LT(detail.narrow_point.z(), bowl);
+  const SurfaceGraph graph(o.mesh);
+  const SurfaceQueries surface(o.mesh);
+  CagingLoopOptions options;
+  options.start = detail.narrow_point;
+  const FeatureLoop loop = neck_caging_loop(graph, surface, neck, options);
+  ASSERT_TRUE(loop.found) << loop.reason;
+  EXPECT_EQ(to_string(loop.certificate.theorem), "Theorem 2 (disc)");
+  EXPECT_LT(loop.certificate.diam_S, 3 * o.sizes.at("stem_radius"));
+}
+
 TEST(DiscEndedNecks, BallEndedNecksAreTheSameWithOrWithoutThem) {
   for (const std::string recipe : {"dumbbell", "queen"}) {
     const SurfaceMesh mesh = make_procedural(recipe).mesh;

@@ -39,9 +39,10 @@ std::pair<double, double> radius_range(const SurfaceMesh& mesh, double z0, doubl
   return {lo, hi};
 }
 
-const std::map<std::string, int> kGenus{
-    {"dumbbell", 0}, {"torus", 1},   {"bottle", 0}, {"queen", 0}, {"goblet", 0},
-    {"table", 0},    {"monitor", 0}, {"mug", 1},    {"spool", 0}, {"plate_dumbbell", 0}};
+const std::map<std::string, int> kGenus{{"dumbbell", 0},  {"torus", 1},         {"bottle", 0},
+                                        {"queen", 0},     {"goblet", 0},        {"table", 0},
+                                        {"monitor", 0},   {"mug", 1},           {"spool", 0},
+                                        {"wineglass", 0}, {"plate_dumbbell", 0}};
 
 class EveryRecipe : public ::testing::TestWithParam<std::string> {};
 

@@ -343,8 +343,9 @@ TEST(StageResults, TablesLeaveOutWhatAStageDidNotGive) {
   e.rigid = e.deformable = e.control_rigid = e.control_deformable = std::nullopt;
   const std::vector<Table> tables = suite_tables({s});
   ASSERT_EQ(tables.size(), 2u);  // no double fork, no synthesis rows
-  EXPECT_EQ(tables[0].rows.at(0), (std::vector<std::string>{"toy", "1234", "500", "0", "-", "-",
-                                                            "12.5", "300.3", "-", "-", "-", "-"}));
+  EXPECT_EQ(tables[0].rows.at(0),
+            (std::vector<std::string>{"toy", "1234", "500", "0", "-", "-", "12.5", "300.3", "-",
+                                      "-", "-", "-", "-"}));
   EXPECT_EQ(tables[1].rows.at(0),
             (std::vector<std::string>{"toy", "none", "-", "-", "-", "-", "-", "-", "-", "-"}));
 }
@@ -510,7 +511,7 @@ TEST_F(SceneFiles, ARefusedObjectIsListedInTablesMd) {
       << tables;
   const std::string necks = read_file(dir_ + "/out/necks.csv");
   EXPECT_NE(
-      necks.find("\nlid,-,-,-,-,-,-,-,-,-,-,\"refused (" + *refused.intake->refused + ")\"\n"),
+      necks.find("\nlid,-,-,-,-,-,-,-,-,-,-,-,\"refused (" + *refused.intake->refused + ")\"\n"),
       std::string::npos)
       << necks;
   // A wrong intake kind names the file and the field.

@@ -24,7 +24,7 @@ struct Scene {
 const Scene& scene() {
   static const Scene s = [] {
     Scene out;
-    out.object = cagebench::make_procedural("spool", {}, 136);
+    out.object = cagebench::make_procedural("spool", {}, 114);
     out.surface = std::make_unique<cagebench::SurfaceQueries>(out.object.mesh);
     out.surface->bvh();
     const auto& size = out.object.sizes;
