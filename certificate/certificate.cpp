@@ -220,10 +220,10 @@ std::string check_disc_condition(const SurfaceQueries& object, const Neck& neck,
     }
     if (object.contains(ends[e])) {
       const std::optional<Disc>& known = options.end_discs[e];
-      c.end_discs[e] = known && known->centre == ends[e] &&
-                               known->half_thickness == search.half_thickness
-                           ? *known
-                           : largest_disc(object, ends[e], search);
+      c.end_discs[e] =
+          known && known->centre == ends[e] && known->half_thickness == search.half_thickness
+              ? *known
+              : largest_disc(object, ends[e], search);
       c.end_disc_searched[e] = true;
       if (c.end_discs[e].radius > c.disc_needed) {
         c.end_block[e] = EndBlock::kDisc;

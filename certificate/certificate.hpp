@@ -132,7 +132,7 @@ struct Certificate {
   std::array<double, 2> end_d{0, 0};  // each end's ball radius (as d_measured, per end)
   std::array<Disc, 2> end_discs;      // the largest disc found about each end
   std::array<bool, 2> end_disc_searched{false, false};  // end_discs[e] was searched for
-  double disc_needed = 0;             // a disc must be wider than diam(S(l)) + gap / 2
+  double disc_needed = 0;  // a disc must be wider than diam(S(l)) + gap / 2
 
   // The feature's sizes: `d` and `epsilon` are those the conditions use, the smaller of the
   // feature's claim and what the mesh shows.
