@@ -39,9 +39,10 @@ std::pair<double, double> radius_range(const SurfaceMesh& mesh, double z0, doubl
   return {lo, hi};
 }
 
-const std::map<std::string, int> kGenus{{"dumbbell", 0}, {"torus", 1},  {"bottle", 0},
-                                        {"queen", 0},    {"goblet", 0}, {"table", 0},
-                                        {"monitor", 0},  {"mug", 1},    {"two_rings", 2}};
+const std::map<std::string, int> kGenus{{"dumbbell", 0}, {"torus", 1},     {"bottle", 0},
+                                        {"queen", 0},    {"goblet", 0},    {"table", 0},
+                                        {"monitor", 0},  {"mug", 1},       {"two_rings", 2},
+                                        {"spool", 0},    {"wineglass", 0}, {"plate_dumbbell", 0}};
 
 class EveryRecipe : public ::testing::TestWithParam<std::string> {};
 
@@ -105,10 +106,11 @@ TEST_P(EveryRecipe, RejectsBadParameters) {
 
 INSTANTIATE_TEST_SUITE_P(Recipes, EveryRecipe, ::testing::ValuesIn(procedural_recipes()));
 
-TEST(Procedural, KnowsNineRecipesAndRejectsOthers) {
+TEST(Procedural, KnowsTwelveRecipesAndRejectsOthers) {
   EXPECT_EQ(procedural_recipes(),
             (std::vector<std::string>{"dumbbell", "torus", "bottle", "queen", "goblet", "table",
-                                      "monitor", "mug", "two_rings"}));
+                                      "monitor", "mug", "two_rings", "spool", "wineglass",
+                                      "plate_dumbbell"}));
   EXPECT_THROW(make_procedural("teapot"), InputError);
   EXPECT_THROW(procedural_defaults("teapot"), InputError);
 }
