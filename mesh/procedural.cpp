@@ -629,167 +629,168 @@ void build_two_rings(const Params& p, int segments, ProceduralObject& o) {
   o.analytic_volume = 2 * profile_volume(profile) - ring_overlap_volume(R, a, s);
   o.sizes = {{"major_radius", R},    {"minor_radius", a}, {"neck_radius", a},
              {"hole_radius", R - a}, {"spacing", s},      {"height", 2 * a}};
+}
 
-  // ---------------------------------------------------------------------------------------------
-  // Thin wide parts: objects whose wide ends hold large flat discs but only small balls.
+// ---------------------------------------------------------------------------------------------
+// Thin wide parts: objects whose wide ends hold large flat discs but only small balls.
 
-  // A spool: a barrel (radius barrel_radius, length barrel_length between the flanges) between two
-  // flanges of radius flange_radius and thickness flange_thickness, on the z axis; hole_radius > 0
-  // bores an axial hole through it (0: solid).
-  void build_spool(const Params& p, int segments, ProceduralObject& o) {
-    require_less(p, "spool", "barrel_radius", "flange_radius");
-    const double rb = p.at("barrel_radius"), L = p.at("barrel_length");
-    const double rf = p.at("flange_radius"), t = p.at("flange_thickness"), h = p.at("hole_radius");
-    require_condition(h >= 0 && h < rb, "spool",
-                      "hole_radius must be 0 (no hole) or between 0 and barrel_radius");
-    const double height = 2 * t + L;
-    std::vector<ProfileSegment> profile;
-    if (h > 0) {
-      const std::vector<Vec2> corners{{h, 0},      {rf, 0},     {rf, t},      {rb, t},
-                                      {rb, t + L}, {rf, t + L}, {rf, height}, {h, height}};
-      for (std::size_t i = 0; i < corners.size(); ++i)
-        profile.push_back(line_segment(corners[i], corners[(i + 1) % corners.size()]));
-      o.mesh = revolve_profile(profile, true, segments, "spool");
-    } else {
-      const std::vector<Vec2> corners{{0, 0},      {rf, 0},     {rf, t},      {rb, t},
-                                      {rb, t + L}, {rf, t + L}, {rf, height}, {0, height}};
-      for (std::size_t i = 0; i + 1 < corners.size(); ++i)
-        profile.push_back(line_segment(corners[i], corners[i + 1]));
-      o.mesh = revolve_profile(profile, false, segments, "spool");
-    }
-    o.analytic_volume = profile_volume(profile);
-    // The largest flat disc in a flange: about its centre in its mid-plane (radius flange_radius)
-    // for a solid spool; with a hole, about a point midway across the annulus.
-    const double disc = h > 0 ? (rf - h) / 2 : rf;
-    o.sizes = {{"barrel_radius", rb}, {"neck_radius", rb},           {"barrel_length", L},
-               {"flange_radius", rf}, {"flange_thickness", t},       {"hole_radius", h},
-               {"disc_radius", disc}, {"disc_centre_height", t / 2}, {"ball_radius", t / 2},
-               {"height", height}};
+// A spool: a barrel (radius barrel_radius, length barrel_length between the flanges) between two
+// flanges of radius flange_radius and thickness flange_thickness, on the z axis; hole_radius > 0
+// bores an axial hole through it (0: solid).
+void build_spool(const Params& p, int segments, ProceduralObject& o) {
+  require_less(p, "spool", "barrel_radius", "flange_radius");
+  const double rb = p.at("barrel_radius"), L = p.at("barrel_length");
+  const double rf = p.at("flange_radius"), t = p.at("flange_thickness"), h = p.at("hole_radius");
+  require_condition(h >= 0 && h < rb, "spool",
+                    "hole_radius must be 0 (no hole) or between 0 and barrel_radius");
+  const double height = 2 * t + L;
+  std::vector<ProfileSegment> profile;
+  if (h > 0) {
+    const std::vector<Vec2> corners{{h, 0},      {rf, 0},     {rf, t},      {rb, t},
+                                    {rb, t + L}, {rf, t + L}, {rf, height}, {h, height}};
+    for (std::size_t i = 0; i < corners.size(); ++i)
+      profile.push_back(line_segment(corners[i], corners[(i + 1) % corners.size()]));
+    o.mesh = revolve_profile(profile, true, segments, "spool");
+  } else {
+    const std::vector<Vec2> corners{{0, 0},      {rf, 0},     {rf, t},      {rb, t},
+                                    {rb, t + L}, {rf, t + L}, {rf, height}, {0, height}};
+    for (std::size_t i = 0; i + 1 < corners.size(); ++i)
+      profile.push_back(line_segment(corners[i], corners[i + 1]));
+    o.mesh = revolve_profile(profile, false, segments, "spool");
   }
+  o.analytic_volume = profile_volume(profile);
+  // The largest flat disc in a flange: about its centre in its mid-plane (radius flange_radius)
+  // for a solid spool; with a hole, about a point midway across the annulus.
+  const double disc = h > 0 ? (rf - h) / 2 : rf;
+  o.sizes = {{"barrel_radius", rb}, {"neck_radius", rb},           {"barrel_length", L},
+             {"flange_radius", rf}, {"flange_thickness", t},       {"hole_radius", h},
+             {"disc_radius", disc}, {"disc_centre_height", t / 2}, {"ball_radius", t / 2},
+             {"height", height}};
+}
 
-  // A bar (radius bar_radius, length bar_length between the plates) between two square plates
-  // (side plate_width, thickness plate_thickness) normal to the z axis.
-  void build_plate_dumbbell(const Params& p, int segments, ProceduralObject& o) {
-    const double r = p.at("bar_radius"), L = p.at("bar_length");
-    const double w = p.at("plate_width"), t = p.at("plate_thickness");
-    require_condition(2 * r < w, "plate_dumbbell", "2 bar_radius must be smaller than plate_width");
-    const double height = 2 * t + L;
-    const double cell = std::max(w, height) / (segments / 2.0);
-    std::vector<SurfaceMesh> parts{grid_box({-w / 2, -w / 2, 0}, {w / 2, w / 2, t}, cell),
-                                   grid_box({-w / 2, -w / 2, t + L}, {w / 2, w / 2, height}, cell),
-                                   cylinder(0, 0, r, t / 2, t + L + t / 2, segments, cell / 2)};
-    o.mesh = mesh_union(parts);
-    o.analytic_volume = 2 * w * w * t + kPi * r * r * L;
-    o.sizes = {{"bar_radius", r},
-               {"neck_radius", r},
-               {"bar_length", L},
-               {"plate_width", w},
-               {"plate_thickness", t},
-               {"disc_radius", w / 2},  // the square's inscribed circle, in the plate's mid-plane
-               {"disc_centre_height", t / 2},
-               {"ball_radius", t / 2},
-               {"height", height}};
-  }
+// A bar (radius bar_radius, length bar_length between the plates) between two square plates
+// (side plate_width, thickness plate_thickness) normal to the z axis.
+void build_plate_dumbbell(const Params& p, int segments, ProceduralObject& o) {
+  const double r = p.at("bar_radius"), L = p.at("bar_length");
+  const double w = p.at("plate_width"), t = p.at("plate_thickness");
+  require_condition(2 * r < w, "plate_dumbbell", "2 bar_radius must be smaller than plate_width");
+  const double height = 2 * t + L;
+  const double cell = std::max(w, height) / (segments / 2.0);
+  std::vector<SurfaceMesh> parts{grid_box({-w / 2, -w / 2, 0}, {w / 2, w / 2, t}, cell),
+                                 grid_box({-w / 2, -w / 2, t + L}, {w / 2, w / 2, height}, cell),
+                                 cylinder(0, 0, r, t / 2, t + L + t / 2, segments, cell / 2)};
+  o.mesh = mesh_union(parts);
+  o.analytic_volume = 2 * w * w * t + kPi * r * r * L;
+  o.sizes = {{"bar_radius", r},
+             {"neck_radius", r},
+             {"bar_length", L},
+             {"plate_width", w},
+             {"plate_thickness", t},
+             {"disc_radius", w / 2},  // the square's inscribed circle, in the plate's mid-plane
+             {"disc_centre_height", t / 2},
+             {"ball_radius", t / 2},
+             {"height", height}};
+}
 
-  const std::vector<Recipe>& recipes() {
-    static const std::vector<Recipe> table{
-        {"dumbbell", {{"R", 0.05}, {"r", 0.015}, {"L", 0.1}}, build_dumbbell},
-        {"torus", {{"major_radius", 0.08}, {"minor_radius", 0.02}}, build_torus},
-        {"bottle",
-         {{"body_radius", 0.04},
-          {"body_height", 0.17},
-          {"shoulder_height", 0.05},
-          {"neck_radius", 0.014},
-          {"neck_length", 0.07}},
-         build_bottle},
-        {"queen",
-         {{"base_radius", 0.05},
-          {"base_height", 0.025},
-          {"waist_radius", 0.016},
-          {"waist_bottom", 0.1},
-          {"waist_top", 0.14},
-          {"crown_radius", 0.04},
-          {"crown_bottom", 0.2},
-          {"crown_top", 0.225},
-          {"height", 0.25}},
-         build_queen},
-        {"goblet",
-         {{"foot_radius", 0.04},
-          {"foot_thickness", 0.006},
-          {"stem_radius", 0.01},
-          {"stem_top", 0.08},
-          {"bowl_radius", 0.045},
-          {"bowl_height", 0.08},
-          {"wall_thickness", 0.004}},
-         build_goblet},
-        {"table",
-         {{"top_width", 0.5},
-          {"top_depth", 0.35},
-          {"top_thickness", 0.03},
-          {"height", 0.4},
-          {"leg_width", 0.03},
-          {"leg_spacing_x", 0.42},
-          {"leg_spacing_y", 0.27}},
-         build_table},
-        {"monitor",
-         {{"screen_width", 0.45},
-          {"screen_height", 0.28},
-          {"screen_depth", 0.03},
-          {"screen_bottom", 0.16},
-          {"column_radius", 0.012},
-          {"column_x", 0},
-          {"column_y", 0},
-          {"base_width", 0.24},
-          {"base_depth", 0.18},
-          {"base_thickness", 0.015}},
-         build_monitor},
-        {"mug",
-         {{"body_radius", 0.042},
-          {"body_height", 0.1},
-          {"wall_thickness", 0.012},
-          {"bottom_thickness", 0.01},
-          {"handle_radius", 0.03},
-          {"handle_thickness", 0.012},
-          {"handle_depth", 0.003},
-          {"handle_z", 0.05}},
-         build_mug},
-        {"two_rings",
-         {{"major_radius", 0.035}, {"minor_radius", 0.008}, {"spacing", 0.074}},
-         build_two_rings},
-        // Thin wide parts (flat-disc ends).
-        {"spool",
-         {{"barrel_radius", 0.01},
-          {"barrel_length", 0.04},
-          {"flange_radius", 0.03},
-          {"flange_thickness", 0.001},
-          {"hole_radius", 0}},
-         build_spool},
-        {"wineglass",
-         {{"foot_radius", 0.035},
-          {"foot_thickness", 0.003},
-          {"stem_radius", 0.005},
-          {"stem_top", 0.08},
-          {"bowl_radius", 0.04},
-          {"bowl_height", 0.09},
-          {"wall_thickness", 0.0015}},
-         build_goblet},
-        {"plate_dumbbell",
-         {{"bar_radius", 0.01},
-          {"bar_length", 0.08},
-          {"plate_width", 0.08},
-          {"plate_thickness", 0.004}},
-         build_plate_dumbbell},
-    };
-    return table;
-  }
+const std::vector<Recipe>& recipes() {
+  static const std::vector<Recipe> table{
+      {"dumbbell", {{"R", 0.05}, {"r", 0.015}, {"L", 0.1}}, build_dumbbell},
+      {"torus", {{"major_radius", 0.08}, {"minor_radius", 0.02}}, build_torus},
+      {"bottle",
+       {{"body_radius", 0.04},
+        {"body_height", 0.17},
+        {"shoulder_height", 0.05},
+        {"neck_radius", 0.014},
+        {"neck_length", 0.07}},
+       build_bottle},
+      {"queen",
+       {{"base_radius", 0.05},
+        {"base_height", 0.025},
+        {"waist_radius", 0.016},
+        {"waist_bottom", 0.1},
+        {"waist_top", 0.14},
+        {"crown_radius", 0.04},
+        {"crown_bottom", 0.2},
+        {"crown_top", 0.225},
+        {"height", 0.25}},
+       build_queen},
+      {"goblet",
+       {{"foot_radius", 0.04},
+        {"foot_thickness", 0.006},
+        {"stem_radius", 0.01},
+        {"stem_top", 0.08},
+        {"bowl_radius", 0.045},
+        {"bowl_height", 0.08},
+        {"wall_thickness", 0.004}},
+       build_goblet},
+      {"table",
+       {{"top_width", 0.5},
+        {"top_depth", 0.35},
+        {"top_thickness", 0.03},
+        {"height", 0.4},
+        {"leg_width", 0.03},
+        {"leg_spacing_x", 0.42},
+        {"leg_spacing_y", 0.27}},
+       build_table},
+      {"monitor",
+       {{"screen_width", 0.45},
+        {"screen_height", 0.28},
+        {"screen_depth", 0.03},
+        {"screen_bottom", 0.16},
+        {"column_radius", 0.012},
+        {"column_x", 0},
+        {"column_y", 0},
+        {"base_width", 0.24},
+        {"base_depth", 0.18},
+        {"base_thickness", 0.015}},
+       build_monitor},
+      {"mug",
+       {{"body_radius", 0.042},
+        {"body_height", 0.1},
+        {"wall_thickness", 0.012},
+        {"bottom_thickness", 0.01},
+        {"handle_radius", 0.03},
+        {"handle_thickness", 0.012},
+        {"handle_depth", 0.003},
+        {"handle_z", 0.05}},
+       build_mug},
+      {"two_rings",
+       {{"major_radius", 0.035}, {"minor_radius", 0.008}, {"spacing", 0.074}},
+       build_two_rings},
+      // Thin wide parts (flat-disc ends).
+      {"spool",
+       {{"barrel_radius", 0.01},
+        {"barrel_length", 0.04},
+        {"flange_radius", 0.03},
+        {"flange_thickness", 0.001},
+        {"hole_radius", 0}},
+       build_spool},
+      {"wineglass",
+       {{"foot_radius", 0.035},
+        {"foot_thickness", 0.003},
+        {"stem_radius", 0.005},
+        {"stem_top", 0.08},
+        {"bowl_radius", 0.04},
+        {"bowl_height", 0.09},
+        {"wall_thickness", 0.0015}},
+       build_goblet},
+      {"plate_dumbbell",
+       {{"bar_radius", 0.01},
+        {"bar_length", 0.08},
+        {"plate_width", 0.08},
+        {"plate_thickness", 0.004}},
+       build_plate_dumbbell},
+  };
+  return table;
+}
 
-  const Recipe& find_recipe(const std::string& name) {
-    for (const auto& r : recipes())
-      if (r.name == name) return r;
-    std::string known;
-    for (const auto& r : recipes()) known += (known.empty() ? "" : ", ") + r.name;
-    throw InputError("unknown procedural recipe '" + name + "' (known: " + known + ")");
-  }
+const Recipe& find_recipe(const std::string& name) {
+  for (const auto& r : recipes())
+    if (r.name == name) return r;
+  std::string known;
+  for (const auto& r : recipes()) known += (known.empty() ? "" : ", ") + r.name;
+  throw InputError("unknown procedural recipe '" + name + "' (known: " + known + ")");
+}
 
 }  // namespace
 
