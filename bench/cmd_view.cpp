@@ -8,6 +8,7 @@
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/viewer.hpp"
 #include "cagebench/render/render.hpp"
+#include "cagebench/robots/gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,7 @@ const CommandRegistration registration{Command{
         std::string out;
         std::string object;
         std::string png;
+        std::string gripper;
         RepairRequest repair;
         bool json = false;
       };
@@ -43,6 +45,9 @@ const CommandRegistration registration{Command{
       app.add_option("--png", o->png,
                      "Also write the off-screen image (render) of the page's first scene with "
                      "the page's camera, without caption");
+      app.add_option("--gripper", o->gripper,
+                     "Gripper description a synthesis result's poses are of (default: the "
+                     "scene's first gripper, else the PR2)");
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o]() {
@@ -51,6 +56,7 @@ const CommandRegistration registration{Command{
         if (!o->png.empty() && std::filesystem::path(o->png).extension() != ".png")
           throw InputError("--png: the image file must end in .png: " + o->png);
         std::vector<std::string> inputs{o->result};
+        if (!o->gripper.empty()) load_gripper(o->gripper);  // refused before anything is written
         if (!o->object.empty()) {
           const auto files = object_argument_files(o->object);
           inputs.insert(inputs.end(), files.begin(), files.end());
@@ -82,7 +88,9 @@ const CommandRegistration registration{Command{
             name = d["scene"].get<std::string>();
           else if (d.is_object() && d.contains("object") && d["object"].is_string())
             name = d["object"].get<std::string>();
-          std::string note;
+          std::string note, gripper_path = !o->gripper.empty() ? o->gripper
+                                           : given             ? viewer_gripper_path(o->object)
+                                                               : default_gripper_path();
           if (!given) {
             const std::string file = d.is_object() && d.contains("file") && d["file"].is_string()
                                          ? d["file"].get<std::string>()
@@ -90,12 +98,13 @@ const CommandRegistration registration{Command{
             if (file.empty())
               throw InputError(o->result + ": names no scene file; give the object with --object");
             const auto scene_file = find_viewer_scene_file(file, result_dir);
-            if (scene_file)
+            if (scene_file) {
               object = load_object_argument(*scene_file, RepairRequest{}).mesh;
-            else
+              if (o->gripper.empty()) gripper_path = viewer_gripper_path(*scene_file);
+            } else
               note = "the object is not shown: scene file " + file + " not found";
           }
-          ViewerScene scene = viewer_scene(d, o->result, name, object);
+          ViewerScene scene = viewer_scene(d, o->result, name, object, gripper_path);
           scene.note = note;
           scenes.push_back(std::move(scene));
         }
@@ -117,6 +126,7 @@ const CommandRegistration registration{Command{
                                    {"paths", s.drawing.paths.size()},
                                    {"loops", s.drawing.loops.size()},
                                    {"boxes", s.drawing.boxes.size()},
+                                   {"meshes", s.drawing.meshes.size()},
                                    {"escape_copies", s.drawing.copies.size()}});
           if (!o->png.empty()) j["png"] = o->png;
           std::cout << j.dump(2) << '\n';

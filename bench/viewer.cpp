@@ -6,8 +6,10 @@
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/plan_json.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/robots/urdf_gripper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -143,8 +145,11 @@ json scene_json(const ViewerScene& scene) {
                      {"colour", colour_json(b.colour)}});
   }
   j["boxes"] = boxes;
-  const bool drawable =
-      !d.object.vertices.empty() || !d.paths.empty() || !d.loops.empty() || !d.boxes.empty();
+  json meshes = json::array();  // a gripper's visual meshes, in world coordinates
+  for (const render::ColouredMesh& m : d.meshes) meshes.push_back(mesh_json(m.mesh, m.colour));
+  j["meshes"] = meshes;
+  const bool drawable = !d.object.vertices.empty() || !d.paths.empty() || !d.loops.empty() ||
+                        !d.boxes.empty() || !d.meshes.empty();
   if (drawable) {
     render::RenderOptions options;  // the result images' size, one view
     render::RenderScene framed = d;
@@ -233,12 +238,14 @@ void add_surface_loops(ViewerScene& scene, const json& report, const std::string
 
 // A synthesis result (`synth --json`, or one method of a suite scene's "synthesis"): the
 // grippers at their poses and the caging loop.
-void add_synthesis(ViewerScene& scene, const json& s, const std::string& file) {
+void add_synthesis(ViewerScene& scene, const json& s, const std::string& file,
+                   const std::string& gripper_path) {
   const JsonField f(s, file);
   if (s.contains("poses") && s["poses"].is_array() && !s["poses"].empty()) {
-    const GripperModel model = load_gripper(default_gripper_path());
+    const GripperModel model = load_gripper(gripper_path);
+    const std::vector<LinkMesh> visuals = load_gripper_visuals(gripper_path);
     for (const JsonField& pose : f.member("poses").elements())
-      render::add_gripper(scene.drawing, model, pose_from_result(pose));
+      render::add_gripper(scene.drawing, model, pose_from_result(pose), visuals);
   }
   if (s.contains("loop") && s["loop"].is_object())
     render::add_loop(scene.drawing, loop_from_json(f.member("loop")), render::LoopKind::kCaging);
@@ -375,6 +382,7 @@ const char* kPageScript = R"JS(
       box.matrix.copy(t);
       groups.grippers.add(box);
     });
+    s.meshes.forEach(function (m) { groups.grippers.add(meshOf(m, m.colour)); });
     layers.forEach(function (name) {
       var box = document.getElementById('layer-' + name);
       groups[name].visible = box.checked;
@@ -532,8 +540,13 @@ std::optional<std::string> find_viewer_scene_file(const std::string& file,
   return std::nullopt;
 }
 
+std::string viewer_gripper_path(const std::string& scene_file) {
+  const std::string ext = std::filesystem::path(scene_file).extension().string();
+  return ext == ".json" ? scene_gripper_path(load_scene(scene_file)) : default_gripper_path();
+}
+
 ViewerScene viewer_scene(const json& document, const std::string& file, const std::string& name,
-                         const SurfaceMesh& object) {
+                         const SurfaceMesh& object, const std::string& gripper_path) {
   if (!document.is_object()) throw InputError(file + ": expected a JSON object (a result)");
   ViewerScene scene;
   scene.name = name;
@@ -559,10 +572,11 @@ ViewerScene viewer_scene(const json& document, const std::string& file, const st
   }
   if (document.contains("synthesis") && document["synthesis"].is_object() &&
       document["synthesis"].contains("methods") && document["synthesis"]["methods"].is_array()) {
-    for (const json& method : document["synthesis"]["methods"]) add_synthesis(scene, method, file);
+    for (const json& method : document["synthesis"]["methods"])
+      add_synthesis(scene, method, file, gripper_path);
     shown = true;
   } else if (document.contains("poses") && document.contains("certificate")) {
-    add_synthesis(scene, document, file);
+    add_synthesis(scene, document, file, gripper_path);
     shown = true;
   }
   const bool plan_output = document.contains("results") ||
@@ -658,19 +672,21 @@ bool write_suite_viewer(const std::string& out_dir, const std::string& suite_nam
     const std::string name = document.value("scene", std::string("scene"));
     const std::string file = document.value("file", std::string());
     SurfaceMesh object;
-    std::string note;
+    std::string note, gripper_path = default_gripper_path();
     const std::optional<std::string> scene_file = find_viewer_scene_file(file, out_dir);
     if (!scene_file) {
       note = "the object is not shown: scene file " + file + " not found";
     } else {
       try {
         object = load_object_argument(*scene_file, RepairRequest{}).mesh;
+        gripper_path = viewer_gripper_path(*scene_file);
       } catch (const std::exception& e) {
         note = std::string("the object is not shown: ") + e.what();
       }
     }
     try {
-      ViewerScene scene = viewer_scene(document, out_dir + "/results.json", name, object);
+      ViewerScene scene =
+          viewer_scene(document, out_dir + "/results.json", name, object, gripper_path);
       scene.note = note;
       scenes.push_back(std::move(scene));
     } catch (const InputError& e) {

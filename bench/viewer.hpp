@@ -31,10 +31,16 @@ struct ViewerScene {
 // The scene a result document shows, drawn on `object` (may be empty): a scene result of a
 // suite (its "features", "loops" and "synthesis": necks, forks, the surface loops, the gripper(s)
 // at their poses and the caging loop read off them), or the JSON of `necks`, `forks`, `loops`,
-// `synth` or `plan` (its escape path) --json. Throws InputError naming `file` for a document that
-// is none of these or is malformed.
+// `synth` or `plan` (its escape path) --json. The grippers are those of `gripper_path` (a
+// description file, drawn with its visual meshes when it has them). Throws InputError naming
+// `file` for a document that is none of these or is malformed.
 ViewerScene viewer_scene(const nlohmann::json& document, const std::string& file,
-                         const std::string& name, const SurfaceMesh& object);
+                         const std::string& name, const SurfaceMesh& object,
+                         const std::string& gripper_path);
+
+// The gripper description a scene file's synthesis used (its first gripper's), the packaged
+// PR2's for a mesh file.
+std::string viewer_gripper_path(const std::string& scene_file);
 
 // The page: `title`, the tables, and one 3D view per scene (a list to pick one; the URL's
 // ?scene=NAME shows that one first, ?camera=render sizes the view to the image's and keeps its

@@ -261,3 +261,16 @@ def test_view_of_a_plan_shows_the_escape_path(tmp_path):
     assert drawn["escape_copies"] >= 1
     (page,) = page_data(tmp_path / "plan.html")["scenes"]
     assert [p["layer"] for p in page["paths"]] == ["escape"] and page["copies"]
+
+
+def test_view_draws_each_hand_as_its_scene_describes_it(tmp_path):
+    # The PR2 of a JSON description is drawn as its link boxes; a hand described in URDF with
+    # its visual meshes, at the poses its own synthesis found.
+    for name, boxes, meshes in (("dumbbell", True, False), ("dumbbell_parallel_jaw", False, True)):
+        cage = cagebench.synth(scene(name))
+        assert cage.caged, name
+        result = cagebench.view(cage, str(tmp_path / (name + ".html")), object=scene(name))
+        (drawn,) = result.to_dict()["scenes"]
+        assert (drawn["boxes"] > 0) == boxes and (drawn["meshes"] > 0) == meshes, (name, drawn)
+        (page,) = page_data(tmp_path / (name + ".html"))["scenes"]
+        assert (len(page["meshes"]) > 0) == meshes, name
