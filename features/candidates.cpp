@@ -24,8 +24,16 @@ double feature_epsilon(const CagingFeature& feature) {
 std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
                                              const FeatureSearch& search) {
   std::vector<CagingFeature> features;
-  if (search.necks && analysis.necks)
-    for (const Neck& neck : analysis.necks->necks) features.emplace_back(neck);
+  if (search.necks && analysis.necks) {
+    // The necks with ball ends (the paper's); the disc-ended ones only when there is none, as the
+    // forks come only without necks: their sites would otherwise go first among the thinnest.
+    const NeckReport& report = *analysis.necks;
+    for (int disc_ended = 0; disc_ended < 2 && features.empty(); ++disc_ended)
+      for (std::size_t i = 0; i < report.necks.size(); ++i) {
+        const bool disc = i < report.details.size() && report.details[i].disc_ended;
+        if (disc == (disc_ended == 1)) features.emplace_back(report.necks[i]);
+      }
+  }
   if (!features.empty() || !search.forks || !analysis.forks) return features;
   const DoubleForkAnalysis& forks = *analysis.forks;
   if (search.fork_min_d < 0) {

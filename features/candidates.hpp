@@ -33,16 +33,16 @@ struct FeatureSearch {
   std::size_t max_forks = 16;
 };
 
-// The candidate features of `object`: every neck find_necks reports, in its order; when there is
-// none (or necks are not searched), the double forks of analyze_double_forks (see
-// FeatureSearch::fork_min_d). Empty when neither exists. `object` must be a closed surface
-// (InputError otherwise).
+// The candidate features of `object`: every neck with ball ends find_necks reports, in its
+// order; when there is none, its disc-ended necks; when there is no neck (or necks are not
+// searched), the double forks of analyze_double_forks (see FeatureSearch::fork_min_d). Empty when
+// none exists. `object` must be a closed surface (InputError otherwise).
 std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
                                                   const FeatureSearch& search = {});
 
 // The candidate features of an analysis already made, as detect_caging_features selects them:
-// every neck of analysis.necks (when searched); without necks, the double forks of
-// analysis.forks (see FeatureSearch::fork_min_d).
+// the necks of analysis.necks with ball ends, else its disc-ended ones (when searched); without
+// necks, the double forks of analysis.forks (see FeatureSearch::fork_min_d).
 std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
                                              const FeatureSearch& search);
 

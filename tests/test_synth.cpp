@@ -109,6 +109,18 @@ TEST(Synth, QueenWaistIsCaged) {
   expect_certified_cage(p, synthesize(p, 1));
 }
 
+TEST(Synth, DiscEndedNecksAreCandidatesOnlyWithoutNecksWithBallEnds) {
+  // The queen's base holds a flat disc too (a disc-ended neck beside the waist's): the waist
+  // alone is the candidate, caged at the first attempt as before disc ends were looked for.
+  const Prepared queen = prepare("queen");
+  ASSERT_EQ(queen.features.size(), 1u);
+  EXPECT_EQ(synthesize(queen, 1).synthesis.result.attempts.size(), 1u);
+  // The spool has only its disc-ended barrel neck: its ball ends are the flanges' half thickness.
+  const Prepared spool = prepare("spool");
+  ASSERT_EQ(spool.features.size(), 1u);
+  EXPECT_LT(feature_d(spool.features.front()), 0.001);
+}
+
 TEST(Synth, MonitorColumnIsCagedByTwoHands) {
   const Prepared p = prepare("monitor_two_hands");
   ASSERT_EQ(p.scene.grippers.front().hands, 2);
