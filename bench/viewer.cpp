@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -678,8 +679,19 @@ bool write_suite_viewer(const std::string& out_dir, const std::string& suite_nam
       note = "the object is not shown: scene file " + file + " not found";
     } else {
       try {
-        object = load_object_argument(*scene_file, RepairRequest{}).mesh;
-        gripper_path = viewer_gripper_path(*scene_file);
+        if (scene_file->size() > 11 &&
+            scene_file->compare(scene_file->size() - 11, 11, ".suite.json") == 0) {
+          // A scene defined in the suite file (inline, or one of its "objects" globs).
+          const Suite suite = load_suite(*scene_file);
+          const auto it = std::find_if(suite.scenes.begin(), suite.scenes.end(),
+                                       [&](const Scene& sc) { return sc.name == name; });
+          if (it == suite.scenes.end()) throw InputError(*scene_file + ": has no scene " + name);
+          object = scene_object_mesh(*it);
+          gripper_path = scene_gripper_path(*it);
+        } else {
+          object = load_object_argument(*scene_file, RepairRequest{}).mesh;
+          gripper_path = viewer_gripper_path(*scene_file);
+        }
       } catch (const std::exception& e) {
         note = std::string("the object is not shown: ") + e.what();
       }

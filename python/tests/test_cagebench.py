@@ -274,3 +274,17 @@ def test_view_draws_each_hand_as_its_scene_describes_it(tmp_path):
         assert (drawn["boxes"] > 0) == boxes and (drawn["meshes"] > 0) == meshes, (name, drawn)
         (page,) = page_data(tmp_path / (name + ".html"))["scenes"]
         assert (len(page["meshes"]) > 0) == meshes, name
+
+
+def test_suite_page_shows_scenes_defined_inside_the_suite_file(tmp_path):
+    suite_file = tmp_path / "inline.suite.json"
+    suite_file.write_text(json.dumps({
+        "name": "inline",
+        "scenes": [{"name": "inline_dumbbell", "object": {"recipe": "dumbbell"},
+                    "features": {"find": ["necks"]}}],
+        "stages": ["features"]}))
+    out = tmp_path / "out"
+    cagebench.suite(str(suite_file), str(out), quiet=True)
+    (page,) = page_data(out / "index.html")["scenes"]
+    assert page["name"] == "inline_dumbbell"
+    assert page["object"] and not page["note"], page["note"]
