@@ -286,7 +286,14 @@ const char* kPageScript = R"JS(
     var path = new THREE.CurvePath();
     for (var i = 1; i < points.length; i++) path.add(new THREE.LineCurve3(vec(points[i - 1]), vec(points[i])));
     var g = new THREE.TubeGeometry(path, Math.max(1, points.length - 1), radius, 6, false);
-    return new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: colour(c) }));
+    // Drawn opaque, then again half transparent after the translucent surfaces (which write no
+    // depth), as the off-screen renderer does: lines inside a hand or the object keep their colour.
+    var group = new THREE.Group();
+    group.add(new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: colour(c) })));
+    var overlay = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: colour(c), transparent: true, opacity: 0.55, depthWrite: false }));
+    overlay.renderOrder = 2;
+    group.add(overlay);
+    return group;
   }
   function lineOf(points, c, dashed) {
     if (points.length < 2) return new THREE.Group();

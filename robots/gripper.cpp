@@ -332,10 +332,10 @@ GapFunction read_gap_function(const JsonField& g) {
 
 std::string default_gripper_path() {
   if (const char* dir = std::getenv("CAGEBENCH_ROBOTS_DIR"); dir && *dir)
-    return std::string(dir) + "/pr2_gripper.json";
-  const std::string source = std::string(CAGEBENCH_ROBOTS_DIR) + "/pr2_gripper.json";
+    return std::string(dir) + "/pr2_gripper.urdf.json";
+  const std::string source = std::string(CAGEBENCH_ROBOTS_DIR) + "/pr2_gripper.urdf.json";
   if (std::filesystem::exists(source)) return source;
-  return std::string(CAGEBENCH_INSTALLED_ROBOTS_DIR) + "/pr2_gripper.json";
+  return std::string(CAGEBENCH_INSTALLED_ROBOTS_DIR) + "/pr2_gripper.urdf.json";
 }
 
 GripperModel load_gripper(const std::string& path) {

@@ -101,8 +101,9 @@ struct LinkBox {
   OrientedBox box;
 };
 
-// The packaged PR2 gripper description: $CAGEBENCH_ROBOTS_DIR/pr2_gripper.json when that
-// variable is set, else robots/pr2_gripper.json of the source tree, else the installed copy.
+// The packaged PR2 gripper, read from its URDF: $CAGEBENCH_ROBOTS_DIR/pr2_gripper.urdf.json when
+// that variable is set, else robots/pr2_gripper.urdf.json of the source tree, else the installed
+// copy. (robots/pr2_gripper.json describes the same model with boxes only.)
 std::string default_gripper_path();
 
 // Reads and validates a gripper description: a JSON description ("cagebench-gripper-1") or a

@@ -98,7 +98,8 @@ def main():
                           "--out", page, "--png", ref, "--json"], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     drawn = json.loads(out.stdout)["scenes"][0]
-    assert drawn["loops"] == 1 and drawn["boxes"] > 0 and drawn["object_faces"] > 0, drawn
+    # The packaged PR2 is drawn with its link meshes (its URDF's visual geometry).
+    assert drawn["loops"] == 1 and drawn["meshes"] > 0 and drawn["object_faces"] > 0, drawn
     shot = os.path.join(tmp, "shot.png")
     width, height, rows = read_png(ref)
     run = subprocess.run(

@@ -264,15 +264,21 @@ def test_view_of_a_plan_shows_the_escape_path(tmp_path):
 
 
 def test_view_draws_each_hand_as_its_scene_describes_it(tmp_path):
-    # The PR2 of a JSON description is drawn as its link boxes; a hand described in URDF with
-    # its visual meshes, at the poses its own synthesis found.
-    for name, boxes, meshes in (("dumbbell", True, False), ("dumbbell_parallel_jaw", False, True)):
+    # The packaged PR2 (read from its URDF) and a hand described in URDF are drawn with their
+    # visual meshes, at the poses their own synthesis found; the PR2's box-only JSON description
+    # is drawn as its link boxes.
+    box_pr2 = os.path.join(SOURCE, "robots", "pr2_gripper.json")
+    for name, gripper, boxes, meshes in (("dumbbell", None, False, True),
+                                         ("dumbbell", box_pr2, True, False),
+                                         ("dumbbell_parallel_jaw", None, False, True)):
         cage = cagebench.synth(scene(name))
         assert cage.caged, name
-        result = cagebench.view(cage, str(tmp_path / (name + ".html")), object=scene(name))
+        page_file = str(tmp_path / (name + ("_boxes" if gripper else "") + ".html"))
+        extra = {"gripper": gripper} if gripper else {}
+        result = cagebench.view(cage, page_file, object=scene(name), **extra)
         (drawn,) = result.to_dict()["scenes"]
         assert (drawn["boxes"] > 0) == boxes and (drawn["meshes"] > 0) == meshes, (name, drawn)
-        (page,) = page_data(tmp_path / (name + ".html"))["scenes"]
+        (page,) = page_data(page_file)["scenes"]
         assert (len(page["meshes"]) > 0) == meshes, name
 
 
