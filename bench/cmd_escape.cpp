@@ -1,6 +1,7 @@
 // `cagebench escape SCENE` (the scene's cage synthesised, certified or not) or `cagebench escape
-// OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json`: escape trials in Bullet
-// with the caging tools held fixed, and the same trials with the tools opened (a control).
+// OBJECT --boxes BOXES.json --loop LOOP.json` / `--grippers POSES.json` / `--wire LOOP.json`:
+// escape trials in Bullet with the caging tools held fixed, and the same trials with the tools
+// opened (a control).
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
@@ -17,6 +18,7 @@
 #include "cagebench/bench/tool_files.hpp"
 #include "cagebench/geometry/json_points.hpp"
 #include "cagebench/mesh/tet_mesh.hpp"
+#include "cagebench/plan/wires.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/escape.hpp"
 
@@ -70,7 +72,7 @@ constexpr double kLargestTimeStep = 1.0 / 480.0;
 const IntegerRange kTrialSeedRange{0, std::numeric_limits<std::uint64_t>::max(), std::nullopt};
 
 struct Options {
-  std::string object, boxes, open_boxes, loop, neck, fork, grippers, gripper;
+  std::string object, boxes, open_boxes, loop, neck, fork, grippers, gripper, wire;
   bool open_gripper = false;
   std::size_t loop_index = 0;
   RepairRequest repair;
@@ -198,19 +200,26 @@ int run_files(const Options& o, const ObjectInput& object) {
   setup.object = object.mesh;
   std::optional<GripperModel> model;
   std::vector<GripperPose> poses;
+  std::optional<WireTools> wire;
   if (!o.grippers.empty()) {
     model = load_gripper(o.gripper.empty() ? default_gripper_path() : o.gripper);
     poses = poses_from_json(read_json_file(o.grippers), *model, o.grippers);
     setup.obstacles = gripper_obstacles(*model, poses);
+  } else if (!o.wire.empty()) {
+    setup.loop = loop_from_json(read_json_file(o.wire), o.wire, o.loop_index);
+    wire = wire_tools(setup.loop, object.mesh);
+    setup.obstacles = wire_boxes(*wire);
   } else {
     setup.obstacles = boxes_from_json(read_json_file(o.boxes), o.boxes);
   }
-  if (!o.loop.empty())
-    setup.loop = loop_from_json(read_json_file(o.loop), o.loop, o.loop_index);
-  else if (poses.size() == 1)
-    setup.loop = caging_loop(*model, poses[0]);
-  else
-    throw InputError("escape: give the caging loop with --loop");
+  if (!wire) {  // a wire is its own loop
+    if (!o.loop.empty())
+      setup.loop = loop_from_json(read_json_file(o.loop), o.loop, o.loop_index);
+    else if (poses.size() == 1)
+      setup.loop = caging_loop(*model, poses[0]);
+    else
+      throw InputError("escape: give the caging loop with --loop");
+  }
   setup.features = kept_features_from_files(o.neck, o.fork);
   const std::vector<OrientedBox> open_boxes =
       o.open_boxes.empty() ? std::vector<OrientedBox>{}
@@ -223,11 +232,19 @@ int run_files(const Options& o, const ObjectInput& object) {
   const TimedEscapeReport caged = run_timed_escape_trials(setup, o.e);
   nlohmann::json j = {
       {"object", object.name}, {"tets", setup.tets.tets.size()}, {"caged", to_json(caged)}};
+  if (wire)
+    j["wire"] = {{"radius", wire->radius},
+                 {"largest_offset", wire->largest_offset},
+                 {"boxes", setup.obstacles.size()}};
   std::optional<TimedEscapeReport> control;
-  if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper)) {
+  if (!o.no_control && (!o.open_boxes.empty() || o.open_gripper || wire)) {
     EscapeSetup open_setup = setup;
-    open_setup.obstacles =
-        o.open_gripper ? gripper_obstacles(*model, opened(*model, poses)) : open_boxes;
+    if (wire)  // the opened loop: the last half of each tool curve left out
+      open_setup.obstacles =
+          wire_boxes(wire_tools(opened_loop(setup.loop), object.mesh, wire->radius));
+    else
+      open_setup.obstacles =
+          o.open_gripper ? gripper_obstacles(*model, opened(*model, poses)) : open_boxes;
     control = run_timed_escape_trials(open_setup, o.e);
     j["opened"] = to_json(*control);
   }
@@ -235,6 +252,9 @@ int run_files(const Options& o, const ObjectInput& object) {
     std::cout << j.dump(2) << '\n';
   } else {
     std::printf("%s: %zu tetrahedra\n", object.name.c_str(), setup.tets.tets.size());
+    if (wire)
+      std::printf("wire of radius %.3g mm as %zu boxes; loop moved out by up to %.3g mm\n",
+                  1e3 * wire->radius, setup.obstacles.size(), 1e3 * wire->largest_offset);
     print_report("tools as given", caged);
     if (control) print_report("tools opened (control)", *control);
   }
@@ -254,6 +274,11 @@ const CommandRegistration registration{Command{
       auto* grippers = app.add_option("--grippers", o->grippers,
                                       "Caging tools: gripper poses JSON (docs/cli.md)")
                            ->excludes(boxes);
+      app.add_option("--wire", o->wire,
+                     "Caging tool: a loop (JSON, e.g. a surface loop of `loops`) as a wire, "
+                     "moved clear of the surface as the planner's; control: half of it left out")
+          ->excludes(boxes)
+          ->excludes(grippers);
       app.add_option("--gripper", o->gripper,
                      "Gripper description (JSON) or URDF annotation (default: the scene's "
                      "gripper, else the PR2)");
@@ -317,21 +342,28 @@ const CommandRegistration registration{Command{
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
       return [o, &app]() {
-        const bool files = !o->boxes.empty() || !o->grippers.empty();
+        const bool files = !o->boxes.empty() || !o->grippers.empty() || !o->wire.empty();
+        if (!o->wire.empty())
+          for (const char* name : {"--loop", "--open-boxes", "--gripper", "--open-gripper"})
+            if (app.count(name) > 0)
+              throw InputError(std::string("escape: ") + name +
+                               " is not for --wire: the wire is its own loop and its control "
+                               "leaves half of it out");
         if (!files) {
           for (const char* name : {"--neck", "--fork", "--loop", "--loop-index", "--open-boxes"})
             if (app.count(name) > 0)
               throw InputError(std::string("escape: ") + name +
-                               " is for tools given with --boxes or --grippers; a scene's "
+                               " is for tools given with --boxes, --grippers or --wire; a scene's "
                                "cage, loop and kept feature come from its synthesis");
         } else if (scene_synthesis_options_given(app)) {
           throw InputError(
               "escape: --method, --hands, --synth-seed and --tries synthesise a scene's cage; "
-              "not with --boxes or --grippers");
+              "not with --boxes, --grippers or --wire");
         }
         const ObjectInput object = load_object_argument(o->object, o->repair);
         if (!files && !object.scene)
-          throw InputError("escape: give a scene, or the caging tools with --boxes or --grippers");
+          throw InputError(
+              "escape: give a scene, or the caging tools with --boxes, --grippers or --wire");
         o->e.seed = o->seed ? *o->seed : (files || !object.scene ? 1 : object.scene->seed);
         return files ? run_files(*o, object) : run_scene(*o, object);
       };

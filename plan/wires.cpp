@@ -4,6 +4,7 @@
 #include "cagebench/geometry/surface_queries.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 
@@ -132,6 +133,28 @@ WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius)
                   "mm); give a smaller --wire-radius",
                   first * 1000);
   throw InputError(text);
+}
+
+std::vector<OrientedBox> wire_boxes(const WireTools& wire) {
+  std::vector<OrientedBox> boxes;
+  boxes.reserve(wire.wires.size());
+  for (const Capsule& c : wire.wires) {
+    const Vec3 axis = c.b - c.a;
+    const double length = axis.norm();
+    if (!(length > 0)) continue;
+    const Vec3 u = axis / length;
+    const Vec3 across = std::abs(u.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    const Vec3 t = u.cross(across).normalized();
+    OrientedBox box;
+    box.center = 0.5 * (c.a + c.b);
+    box.rotation.col(0) = u;
+    box.rotation.col(1) = t;
+    box.rotation.col(2) = u.cross(t);
+    const double side = c.radius / std::sqrt(2.0);
+    box.half_extents = Vec3(0.5 * length, side, side);
+    boxes.push_back(box);
+  }
+  return boxes;
 }
 
 Loop opened_loop(const Loop& loop, double fraction) {

@@ -2,6 +2,7 @@
 // A caging loop made a tool for the planner: its tool curves as a wire of capsules (its gaps stay
 // open), started clear of the object's surface.
 
+#include "cagebench/geometry/oriented_box.hpp"
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/plan/collision.hpp"
 
@@ -24,6 +25,11 @@ struct WireTools {
 // Throws InputError when a loop point lies inside the object (the loop passes through it), for a
 // loop without tool segments, or when no clear wire results.
 WireTools wire_tools(const Loop& loop, const SurfaceMesh& object, double radius = 0);
+
+// The wire as boxes for a physics engine's fixed tools: per capsule the box around its segment
+// (the segment's length) with the square cross-section inscribed in the capsule's circle, so
+// that no box reaches outside the wire the planner checks. Zero-length capsules give no box.
+std::vector<OrientedBox> wire_boxes(const WireTools& wire);
 
 // The loop with the last `fraction` of each tool curve's length left out: an opened loop, the
 // control of a loop's planning. A curve keeps at least its first two points.

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 
 using namespace cagebench;
 
@@ -276,6 +277,32 @@ TEST(EscapeCli, PR2GripperAroundTheBarCagesAndOpenedLetsGo) {
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["caged"]["escapes"], 0);
   EXPECT_GE(j["opened"]["escapes"], 2);
+}
+
+// The wine glass's surface loop around its stem, certified by the disc condition (the foot and
+// the bowl's flat bottom hold discs wider than the loop can pass), made a wire: it holds the
+// glass under the shakes, and the same wire with half of it left out lets the glass go.
+TEST(EscapeCli, WineGlassDiscCertifiedLoopAsAWireHoldsAndOpenedLetsGo) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("escape_wire");
+  const std::string mesh = cagebench::testing::shell_quote(dir + "/wineglass.off");
+  ASSERT_EQ(cagebench::testing::run_cagebench("object wineglass --out " + mesh).exit_code, 0);
+  const auto loops = cagebench::testing::run_cagebench("loops " + mesh + " --json");
+  ASSERT_EQ(loops.exit_code, 0) << loops.err;
+  write_text(dir + "/loops.json", loops.out);
+  const auto report = nlohmann::json::parse(loops.out);
+  std::optional<std::size_t> disc;
+  for (std::size_t i = 0; i < report["loops"].size() && !disc; ++i)
+    if (report["loops"][i]["certificate"]["theorem"] == "Theorem 2 (disc)") disc = i;
+  ASSERT_TRUE(disc) << "no loop certified by the disc condition";
+  const auto run = cagebench::testing::run_cagebench(
+      "escape " + mesh + " --wire " + cagebench::testing::shell_quote(dir + "/loops.json") +
+      " --loop-index " + std::to_string(*disc) + " --trials 3 --sim-time 1 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["caged"]["escapes"], 0);
+  EXPECT_EQ(j["caged"]["initial_overlap"], 0);  // the wire starts clear of the surface
+  EXPECT_GE(j["opened"]["escapes"], 2);
+  EXPECT_GT(j["wire"]["radius"].get<double>(), 0);
 }
 
 TEST(EscapeCli, SynthJsonIsAPosesFileForTheScenesObject) {

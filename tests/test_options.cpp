@@ -448,17 +448,22 @@ TEST(NumericOptionCases, OptionsTheModeIgnoresAreRefused) {
   const std::string mesh = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/missing.off";
   const std::vector<std::pair<std::string, std::string>> cases{
       {"escape " + shell_quote(scene) + " --neck n.json",
-       "escape: --neck is for tools given with --boxes or --grippers; a scene's cage, loop and "
+       "escape: --neck is for tools given with --boxes, --grippers or --wire; a scene's cage, loop "
+       "and "
        "kept feature come from its synthesis"},
       {"escape " + shell_quote(scene) + " --loop l.json",
-       "escape: --loop is for tools given with --boxes or --grippers; a scene's cage, loop and "
+       "escape: --loop is for tools given with --boxes, --grippers or --wire; a scene's cage, loop "
+       "and "
        "kept feature come from its synthesis"},
       {"plan " + shell_quote(scene) + " --core --fork f.json",
        "plan: --fork is for tools given with --boxes, --grippers or --loop; a scene's cage and "
        "kept feature come from its synthesis"},
       {"escape " + shell_quote(mesh) + " --boxes b.json --synth-seed 3",
        "escape: --method, --hands, --synth-seed and --tries synthesise a scene's cage; not with "
-       "--boxes or --grippers"},
+       "--boxes, --grippers or --wire"},
+      {"escape " + shell_quote(mesh) + " --wire w.json --loop l.json",
+       "escape: --loop is not for --wire: the wire is its own loop and its control leaves half of "
+       "it out"},
       {"plan " + shell_quote(mesh) + " --loop l.json --hands 2",
        "plan: --method, --hands, --synth-seed and --tries synthesise a scene's cage; not with "
        "--boxes, --grippers or --loop"},

@@ -507,7 +507,7 @@ def synth(scene, **options):
 
 def escape(obj, *, name=None, **options):
     """Escape trials in Bullet (``cagebench escape``): a scene, or an object with tools given
-    as files or dicts (boxes=, loop=, grippers=)."""
+    as files or dicts (boxes=, loop=, grippers=, wire=)."""
     return _command("escape", lambda c: [c.object_path(obj, name)], options, EscapeResult)
 
 
