@@ -113,8 +113,11 @@ int print_replay(const Options& o, const EscapeSetup& setup) {
 
 std::string feature_text(const CagingFeature& f) {
   char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "%s (d %.4g m, epsilon %.4g m)",
-                to_string(feature_kind(f)).c_str(), feature_d(f), feature_epsilon(f));
+  if (is_handle(f))
+    std::snprintf(buffer, sizeof buffer, "handle (epsilon_h %.4g m)", feature_epsilon(f));
+  else
+    std::snprintf(buffer, sizeof buffer, "%s (d %.4g m, epsilon %.4g m)", feature_name(f).c_str(),
+                  feature_d(f), feature_epsilon(f));
   return buffer;
 }
 

@@ -31,10 +31,13 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
   const CertifiedSynthesis& s = scene.synthesis;
   const CagingFeature& feature = *scene.feature();
   const SynthesisResult& r = s.result;
-  std::cout << name << ": " << to_string(feature_kind(feature)) << " (d " << feature_d(feature)
-            << ", epsilon " << feature_epsilon(feature) << "), " << scene.features.size()
-            << " candidate feature(s), " << to_string(scene.method) << " method, " << scene.hands
-            << " hand(s)\n";
+  std::cout << name << ": " << feature_name(feature);
+  if (is_handle(feature))
+    std::cout << " (epsilon_h " << feature_epsilon(feature) << ")";
+  else
+    std::cout << " (d " << feature_d(feature) << ", epsilon " << feature_epsilon(feature) << ")";
+  std::cout << ", " << scene.features.size() << " candidate feature(s), " << to_string(scene.method)
+            << " method, " << scene.hands << " hand(s)\n";
   if (r.caged) {
     std::cout << "caged by " << to_string(s.certificate.theorem) << " after " << r.attempts.size()
               << " attempts\n";
@@ -51,7 +54,10 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
     std::cout << "  loop: " << r.loop.tools.size() << " tool curve(s), gap epsilon' "
               << s.certificate.gap << ", epsilon " << s.certificate.epsilon;
     if (s.certificate.reach_checked) std::cout << ", rho(l) <= " << s.certificate.rho;
-    std::cout << ", d " << s.certificate.d << '\n';
+    if (s.certificate.is_handle())
+      std::cout << ", lk(l, h) " << s.certificate.handle.lk << '\n';
+    else
+      std::cout << ", d " << s.certificate.d << '\n';
   } else if (r.attempts.empty() && !main_failure_reason(s).empty()) {
     std::cout << "not caged: ruled out before the search, no attempt made\n";
   } else if (r.stopped) {
@@ -95,7 +101,8 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
 const CommandRegistration registration{Command{
     "synth",
     "Find a gripper configuration that cages the scene's object around its neck or double "
-    "fork, certified (Algorithms 4, 5, 6).",
+    "fork, or through a handle when the scene's features find handles, certified (Algorithms "
+    "4, 5, 6; Handle linking).",
     70, [](CLI::App& app) {
       struct Options {
         std::string scene, gripper, method = "region";
@@ -149,7 +156,10 @@ const CommandRegistration registration{Command{
           j["gripper"] = model.name;
           std::cout << j.dump(2) << '\n';
         } else if (s.features.empty()) {
-          std::cout << object.name << ": no neck and no double fork found; nothing to cage\n";
+          std::cout << object.name
+                    << (scene.features.handles ? ": no handle, neck or double fork found"
+                                               : ": no neck and no double fork found")
+                    << "; nothing to cage\n";
         } else {
           print_text(object.name, model, s);
         }

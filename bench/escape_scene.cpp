@@ -21,6 +21,13 @@ std::vector<GripperPose> released(const GripperModel& model, std::vector<Gripper
 }
 
 std::vector<KeptFeature> kept_features(const CagingFeature& feature) {
+  // A handle: the material about h (within its clearance) moves rigidly, so h stays a closed
+  // curve in the object (the deformations the linking certificate covers).
+  if (const auto* handle = std::get_if<HandleFeature>(&feature)) {
+    Polyline ring = handle->interior.points;
+    if (!ring.empty()) ring.push_back(ring.front());
+    return {KeptFeature{ring, handle->interior.clearance, 0}};
+  }
   if (const Neck* neck = std::get_if<Neck>(&feature))
     return {KeptFeature{neck->path, neck->epsilon, neck->d}};
   const DoubleFork& fork = std::get<DoubleFork>(feature);

@@ -28,7 +28,8 @@ std::vector<GripperPose> opened(const GripperModel& model, std::vector<GripperPo
 std::vector<GripperPose> released(const GripperModel& model, std::vector<GripperPose> poses);
 
 // What a deformable object keeps for `feature`: a neck's path with thickness epsilon and wide
-// parts of radius d; a fork's two paths with thickness epsilon.
+// parts of radius d; a fork's two paths with thickness epsilon; a handle's h (closed) with
+// thickness epsilon_h.
 std::vector<KeptFeature> kept_features(const CagingFeature& feature);
 
 // The configuration a synthesis' escape trials test: the certified cage, or, when none

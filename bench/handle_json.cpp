@@ -22,6 +22,16 @@ std::string to_string(SurfaceLoopKind kind) {
   return "";
 }
 
+json to_json(const HandleFeature& handle) {
+  const SurfaceHomologyLoop& l = handle.surface;
+  return {{"interior_loop", to_json(handle.interior.points)},
+          {"inside", handle.interior.inside},
+          {"clearance", handle.interior.clearance},
+          {"lk_handle_loop", handle.interior.lk_handle_loop},
+          {"surface_loop",
+           {{"kind", to_string(l.kind)}, {"length", l.length}, {"points", to_json(l.points)}}}};
+}
+
 json to_json(const HandleAnalysis& a) {
   json loops = json::array(), handles = json::array();
   for (const SurfaceHomologyLoop& l : a.loops)

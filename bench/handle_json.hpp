@@ -2,6 +2,7 @@
 // JSON forms of the handle analysis (`cagebench handles`) and of the interior loop h that
 // `cagebench verify --handle` reads. Points are [x, y, z] arrays in metres.
 
+#include "cagebench/features/candidates.hpp"
 #include "cagebench/features/handles.hpp"
 #include "cagebench/geometry/types.hpp"
 
@@ -18,6 +19,10 @@ std::string to_string(SurfaceLoopKind kind);
 //  "mixed_loops", "surface_loops": [{"kind", "length", "points"}], "handles": [{"interior_loop",
 //  "surface_loop", "inside", "clearance", "lk_handle_loop"}]} (docs/cli.md, handles).
 nlohmann::json to_json(const HandleAnalysis& analysis);
+
+// A handle as a caging candidate: {"interior_loop", "inside", "clearance", "lk_handle_loop",
+// "surface_loop": {"kind", "length", "points"}}; readable by handle_from_json.
+nlohmann::json to_json(const HandleFeature& handle);
 
 // The interior loop h of a handle: {"interior_loop": [...]} (closed implicitly), or a report of
 // `cagebench handles` from whose list "handles" entry `index` is taken; at least three points.

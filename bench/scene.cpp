@@ -185,8 +185,10 @@ SceneFeatures parse_features(const Field& f) {
   if (f.has("find")) {
     features.necks = features.forks = false;
     for (const Field& item : f.member("find").elements(true)) {
-      const std::string kind = item.one_of({"necks", "forks"});
-      bool& flag = kind == "necks" ? features.necks : features.forks;
+      const std::string kind = item.one_of({"necks", "forks", "handles"});
+      bool& flag = kind == "necks"   ? features.necks
+                   : kind == "forks" ? features.forks
+                                     : features.handles;
       if (flag) item.fail("\"" + kind + "\" listed twice");
       flag = true;
     }

@@ -70,7 +70,8 @@ std::string scene_gripper_path(const SceneGripper& gripper);
 struct SceneFeatures {
   bool necks = true;
   bool forks = true;
-  std::optional<double> d;          // distance threshold d (metres); unset: the detector's default
+  bool handles = false;     // "handles" in "find": the object's holes are caging candidates too
+  std::optional<double> d;  // distance threshold d (metres); unset: the detector's default
   std::optional<double> cell_size;  // grid cell size (metres); unset: the detector's default
 };
 

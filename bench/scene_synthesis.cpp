@@ -2,6 +2,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/handle_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/scene_features.hpp"
 #include "cagebench/bench/timer.hpp"
@@ -32,6 +33,7 @@ FeatureSearch scene_feature_search(const Scene& scene, const GripperModel& model
   search.cell_size = options.neck.tet.cell_size;
   search.cell_size_name = options.neck.tet.cell_size_name;
   search.fork_min_d = closed_loop_diameter(model);
+  search.handles = scene.features.handles;
   return search;
 }
 
@@ -220,7 +222,7 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   j["hands"] = s.hands;
   j["seed"] = s.seed;
   j["candidates"] = s.features.size();
-  j["feature"] = feature ? to_string(feature_kind(*feature)) : "none";
+  j["feature"] = feature ? feature_name(*feature) : "none";
   if (feature) j["feature_value"] = std::visit([](const auto& f) { return to_json(f); }, *feature);
   j["caged"] = c.result.caged;
   j["stopped"] = c.result.stopped;

@@ -9,16 +9,38 @@
 
 namespace cagebench {
 
+bool is_handle(const CagingFeature& feature) {
+  return std::holds_alternative<HandleFeature>(feature);
+}
+
 FeatureKind feature_kind(const CagingFeature& feature) {
-  return std::holds_alternative<Neck>(feature) ? FeatureKind::kNeck : FeatureKind::kDoubleFork;
+  return std::holds_alternative<DoubleFork>(feature) ? FeatureKind::kDoubleFork
+                                                     : FeatureKind::kNeck;
+}
+
+std::string feature_name(const CagingFeature& feature) {
+  if (is_handle(feature)) return "handle";
+  return std::holds_alternative<Neck>(feature) ? "neck" : "double fork";
 }
 
 double feature_d(const CagingFeature& feature) {
-  return std::visit([](const auto& f) { return f.d; }, feature);
+  if (is_handle(feature)) return 0;
+  return std::holds_alternative<Neck>(feature) ? std::get<Neck>(feature).d
+                                               : std::get<DoubleFork>(feature).d;
 }
 
 double feature_epsilon(const CagingFeature& feature) {
-  return std::visit([](const auto& f) { return f.epsilon; }, feature);
+  if (const auto* handle = std::get_if<HandleFeature>(&feature)) return handle->interior.clearance;
+  return std::holds_alternative<Neck>(feature) ? std::get<Neck>(feature).epsilon
+                                               : std::get<DoubleFork>(feature).epsilon;
+}
+
+std::vector<CagingFeature> handle_candidates(const HandleAnalysis& analysis) {
+  std::vector<CagingFeature> features;
+  for (const InteriorLoop& h : analysis.interior)
+    if (h.inside && h.surface_loop < analysis.loops.size())
+      features.emplace_back(HandleFeature{h, analysis.loops[h.surface_loop]});
+  return features;
 }
 
 std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
@@ -58,6 +80,13 @@ std::vector<CagingFeature> caging_candidates(const FeatureAnalysis& analysis,
 
 std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
                                                   const FeatureSearch& search) {
+  std::vector<CagingFeature> handles;
+  if (search.handles) {
+    HandleOptions options;
+    options.min_tunnel_size = search.min_tunnel_size;
+    handles = handle_candidates(find_handles(object, options));
+  }
+  if (!search.necks && !search.forks) return handles;
   FeatureAnalysis analysis;
   if (search.necks) {
     NeckOptions options;
@@ -68,7 +97,9 @@ std::vector<CagingFeature> detect_caging_features(const SurfaceMesh& object,
   }
   const bool found_necks = analysis.necks && !analysis.necks->necks.empty();
   if (!found_necks && search.forks) analysis.forks = analyze_double_forks(object);
-  return caging_candidates(analysis, search);
+  std::vector<CagingFeature> others = caging_candidates(analysis, search);
+  handles.insert(handles.end(), others.begin(), others.end());
+  return handles;
 }
 
 }  // namespace cagebench

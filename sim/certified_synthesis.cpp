@@ -25,6 +25,8 @@ Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
   CertificateOptions options;
   options.path_epsilons = path_epsilons;
   options.paper_gap = paper_gap;
+  if (const auto* handle = std::get_if<HandleFeature>(&feature))
+    return verify_handle(object, loop, handle->interior.points);
   if (const Neck* neck = std::get_if<Neck>(&feature)) {
     options.reach_tolerance = 0.05 * neck->d;
     return verify_neck(object, loop, *neck, options);
@@ -34,6 +36,13 @@ Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
 
 std::vector<double> feature_path_epsilons(const SurfaceQueries& object,
                                           const CagingFeature& feature) {
+  if (const auto* handle = std::get_if<HandleFeature>(&feature)) {
+    // h's distance to the surface as verify_handle measures it (its epsilon_h).
+    Polyline ring = handle->interior.points;
+    if (ring.empty()) return {0.0};
+    ring.push_back(ring.front());
+    return {proven_path_epsilon(object, ring, 0)};
+  }
   if (const Neck* neck = std::get_if<Neck>(&feature))
     return {proven_path_epsilon(object, neck->path, neck->epsilon)};
   const DoubleFork& fork = std::get<DoubleFork>(feature);
@@ -55,10 +64,13 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
     const double reach = gap_reach(loop);
     if (reach >= epsilon || (paper_gap && longest_gap(loop) >= epsilon)) {
       const bool neck = std::holds_alternative<Neck>(feature);
-      const std::string result = neck ? "Corollary 1" : "Proposition 2";
+      const bool handle = is_handle(feature);
+      const std::string result = handle ? "Handle linking" : neck ? "Corollary 1" : "Proposition 2";
       Certificate refused;
       refused.feature = feature_kind(feature);
-      refused.theorem.kind = neck ? TheoremKind::kCorollary1 : TheoremKind::kProposition2;
+      refused.theorem.kind = handle ? TheoremKind::kHandleLinking
+                             : neck ? TheoremKind::kCorollary1
+                                    : TheoremKind::kProposition2;
       refused.gap = longest_gap(loop);
       refused.gap_reach = reach;
       refused.paper_gap = paper_gap;
@@ -158,14 +170,30 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
 // check_cageability for the feature with its paths' proven epsilons.
 Cageability cageability_of(const GripperModel& model, const CagingFeature& feature,
                            const std::vector<double>& path_epsilons, int hands) {
+  if (is_handle(feature)) {
+    // The cageability bound is proved for the neck and fork certificates only: not checked.
+    Cageability c;
+    c.epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
+    return c;
+  }
   Cageability c = check_cageability(
       model, *std::min_element(path_epsilons.begin(), path_epsilons.end()), hands);
   c.feature = feature_kind(feature);
   return c;
 }
 
-// The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
+// h of a handle as an open path whose last point repeats its first.
+Polyline closed_path(const HandleFeature& handle) {
+  Polyline path = handle.interior.points;
+  if (!path.empty()) path.push_back(path.front());
+  return path;
+}
+
+// The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges, the
+// edges of a handle's h (closed).
 std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
+  if (const auto* handle = std::get_if<HandleFeature>(&f))
+    return cageable_edges(closed_path(*handle), {});
   if (const Neck* neck = std::get_if<Neck>(&f)) return cageable_edges(neck->path, {});
   const DoubleFork& fork = std::get<DoubleFork>(f);
   return cageable_edges(fork.p, fork.p_prime);
@@ -173,8 +201,16 @@ std::vector<std::pair<Vec3, Vec3>> feature_edges(const CagingFeature& f) {
 
 // The sites around which the region-based method closes the gripper: the edges G_c, a neck's
 // cut into pieces no longer than epsilon / 2, each turned to its path's direction at the scale
-// of the feature (smoothed_edge: d for a neck, epsilon for a fork).
+// of the feature (smoothed_edge: d for a neck, epsilon for a fork). A handle's sites are the edges
+// of h, each turned to h's direction over twice epsilon_h (about the tube's diameter): the
+// gripper closes around the material with its window crossed by h, a finger through the hole.
 std::vector<std::pair<Vec3, Vec3>> region_sites(const CagingFeature& f) {
+  if (const auto* handle = std::get_if<HandleFeature>(&f)) {
+    const Polyline path = closed_path(*handle);
+    auto edges = cageable_edges(path, {});
+    for (auto& e : edges) e = smoothed_edge(path, e, 2 * handle->interior.clearance);
+    return edges;
+  }
   if (const Neck* neck = std::get_if<Neck>(&f)) {
     const Polyline path = refined_path(neck->path, neck->epsilon / 2);
     auto edges = cageable_edges(path, {});
@@ -225,16 +261,19 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   }
   // Thinnest first. A neck site's thickness is the object's over the slab the fingertips fill
   // about the site's plane, where the pads close: the largest distance to the surface at the
-  // site's middle and at half the fingertips' thickness either way along the neck. A fork site's is
-  // its cross-section width (a fork's central edges lie in a junction, where the distance to the
-  // surface says little). Neck sites come first; ties keep their order.
+  // site's middle and at half the fingertips' thickness either way along the neck. A fork or
+  // handle site's is its cross-section width (a fork's central edges lie in a junction, where the
+  // distance to the surface says little; along a handle it is least on the free tube, away from
+  // where it joins the body). Handle sites come first, then neck sites, then fork sites; ties keep
+  // their order.
   const double slab = fingertip_half_thickness(world.model());
-  std::vector<std::tuple<bool, double, std::size_t>> keyed;
+  std::vector<std::tuple<int, double, std::size_t>> keyed;
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const auto& [a, b] = edges[i];
-    const bool fork = feature_kind(features[edge_feature[i]]) != FeatureKind::kNeck;
+    const CagingFeature& f = features[edge_feature[i]];
+    const int group = is_handle(f) ? 0 : std::holds_alternative<Neck>(f) ? 1 : 2;
     double key = 0;
-    if (fork) {
+    if (group != 1) {
       key = cross_section_width(world, a, b);
     } else {
       const Vec3 middle = 0.5 * (a + b);
@@ -242,7 +281,7 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
       for (double offset : {0.0, slab, -slab})
         key = std::max(key, object.distance(middle + offset * along));
     }
-    keyed.emplace_back(fork, key, i);
+    keyed.emplace_back(group, key, i);
   }
   std::stable_sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) {
     return std::tie(std::get<0>(x), std::get<1>(x)) < std::tie(std::get<0>(y), std::get<1>(y));
@@ -296,6 +335,9 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
       break;
     }
     const CagingFeature& f = features[k];
+    // Algorithm 4 needs a surface caging loop around a neck or a fork; a handle is caged by the
+    // region-based method only.
+    if (is_handle(f)) continue;
     // The surface loop grows around the middle of the feature's narrowest cageable edge, where
     // the gripper is likeliest to close tightly (as in the region-based order).
     const auto edges = feature_edges(f);

@@ -17,20 +17,22 @@
 
 namespace cagebench {
 
-// The certificate of `loop` for `feature`: verify_neck or verify_fork. `path_epsilons`, when
-// given, are the feature's paths' proven_path_epsilon values; `paper_gap` holds gaps to the
-// paper's epsilon' < epsilon (CertificateOptions).
+// The certificate of `loop` for `feature`: verify_neck, verify_fork, or for a handle verify_handle
+// with its interior loop h (the handle linking certificate). `path_epsilons`, when given, are the
+// feature's paths' proven_path_epsilon values; `paper_gap` holds gaps to the paper's
+// epsilon' < epsilon (CertificateOptions); neither applies to a handle.
 Certificate certify_loop(const SurfaceQueries& object, const Loop& loop,
                          const CagingFeature& feature,
                          const std::vector<double>& path_epsilons = {}, bool paper_gap = false);
 
 // The proven_path_epsilon of each of the feature's paths (neck: p; fork: p, p'), as the
-// certificate uses them; the least is the epsilon its conditions hold gaps and clearances to.
+// certificate uses them; the least is the epsilon its conditions hold gaps and clearances to. A
+// handle: {epsilon_h}, h's distance to the surface as verify_handle measures it.
 std::vector<double> feature_path_epsilons(const SurfaceQueries& object,
                                           const CagingFeature& feature);
 
 // check_cageability of the world's gripper for the feature, with the least of its proven path
-// epsilons.
+// epsilons. A handle is not checked (kNotChecked: the bound is proved for necks and forks).
 Cageability feature_cageability(const GripperModel& model, const SurfaceQueries& object,
                                 const CagingFeature& feature, int hands);
 
@@ -59,7 +61,8 @@ struct CertifiedSynthesis {
 // longer than epsilon / 2, and the cageable edges of every fork, each turned to its path's
 // direction over the feature's size (raw skeleton paths zig-zag); they are pooled and tried
 // nearest the surface first (the thinnest part, where a gripper leaves the smallest gaps; sites
-// index that order), with one random stream seeded by options.seed. Features that
+// index that order), with one random stream seeded by options.seed. A handle's sites are the
+// edges of its h, tried before any neck's, thinnest cross-section first. Features that
 // feature_cageability rules out for options.hands give no site. Deterministic for a given seed.
 CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const SurfaceQueries& object,
                                               const std::vector<CagingFeature>& features,
@@ -82,7 +85,7 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceQu
 // of the feature's narrowest cageable edge by cross_section_width) is the approximate loop of
 // Algorithm 4; the first feature that gives a certified cage ends the search. Sites are loop
 // vertices; site_feature gives each site's feature. Features that feature_cageability rules out
-// are skipped.
+// are skipped, and so are handles (no surface caging loop: the region-based method cages them).
 CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMesh& object_mesh,
                                             const SurfaceQueries& object,
                                             const std::vector<CagingFeature>& features,

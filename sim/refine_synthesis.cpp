@@ -13,6 +13,13 @@ double failing_margin(const Certificate& c) {
   if (c.caged()) return 0;
   double margin = 0;
   if (c.gap > 0) margin += std::max(0.0, c.gap_reach - c.epsilon);
+  if (c.is_handle()) {
+    if (c.handle.points == 0) return margin + 1.0;  // refused by its gap before the certificate
+    if (c.handle.curves_intersect || c.handle.lk == 0) margin += 0.05;
+    if (!c.handle.inside_object) margin += 0.05;
+    if (c.penetrates) margin += 0.01;
+    return std::max(margin, 1e-9);
+  }
   if (c.paths.empty()) return margin + 1.0;  // refused by its gap before the full certificate
   const bool neck = c.feature == FeatureKind::kNeck;
   const double size = neck && c.reach_checked ? std::min(c.rho, c.diam_S) : c.diam_S;
@@ -148,7 +155,9 @@ CertifiedSynthesis refine_certified_synthesis(GripperWorld& world, const Surface
     const double epsilon = *std::min_element(epsilons.begin(), epsilons.end());
     // A gap-refused start has no full certificate: certify it first for its real margin.
     double margin = margins[i];
-    if (s.certificates[s.certificate_of[i]].paths.empty()) margin = r.evaluate(start.poses);
+    const Certificate& first = s.certificates[s.certificate_of[i]];
+    if (first.is_handle() ? first.handle.points == 0 : first.paths.empty())
+      margin = r.evaluate(start.poses);
     if (s.result.caged || r.descend(start.poses, margin, epsilon)) {
       s.feature = k;
       break;

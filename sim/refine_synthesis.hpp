@@ -19,6 +19,8 @@ namespace cagebench {
 // diam(S(l))) - d or (fork) diam(S(l)) - d, plus fixed penalties for the conditions without one:
 // 0.05 for a path not linked (or met by the loop) and for a loop that is not simple, 0.02 for an
 // end point inside S(l), 0.01 for a tool curve meeting the object, 1 when only the gap was checked.
+// A handle certificate: the gap excess, 0.05 for lk(l, h) = 0 (or l meeting h) and for h not
+// inside, 0.01 for a tool curve meeting the object.
 double failing_margin(const Certificate& c);
 
 // Refinement: a region-based search (region_certified_synthesis) with at most `seed_tries`
