@@ -5,14 +5,17 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
+#include "cagebench/base/json_read.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
+#include "cagebench/bench/handle_json.hpp"
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
 #include "cagebench/bench/pipeline.hpp"
 #include "cagebench/bench/plan_json.hpp"
 #include "cagebench/certificate/loop.hpp"
+#include "cagebench/geometry/json_points.hpp"
 #include "cagebench/render/render.hpp"
 
 #include <nlohmann/json.hpp>
@@ -60,7 +63,7 @@ const CommandRegistration registration{Command{
         std::string out;
         render::RenderOptions render;
         std::string up = "z";
-        std::vector<std::string> necks, forks, loops, caption;
+        std::vector<std::string> necks, forks, loops, handles, caption;
         RepairRequest repair;
         bool json = false;
         bool grippers = false;
@@ -95,6 +98,9 @@ const CommandRegistration registration{Command{
                      "Double fork JSON (a fork, or a report with a list 'forks'); repeatable");
       app.add_option("--loop", o->loops,
                      "Loop JSON (a loop, or a report with a list 'loops'); repeatable");
+      app.add_option("--handle", o->handles,
+                     "Handle JSON (an interior loop, or a report of `handles --json`: every "
+                     "interior loop, red, and the surface loop around its hole, blue); repeatable");
       app.add_option("--caption", o->caption,
                      "Caption line (repeatable; default: the object and the features drawn)");
       app.add_flag("--grippers", o->grippers,
@@ -125,7 +131,7 @@ const CommandRegistration registration{Command{
         if (std::filesystem::path(o->out).extension() != ".png")
           throw InputError("--out: the image file must end in .png: " + o->out);
         std::vector<std::string> inputs = object_argument_files(o->object);
-        for (const auto* files : {&o->necks, &o->forks, &o->loops})
+        for (const auto* files : {&o->necks, &o->forks, &o->loops, &o->handles})
           inputs.insert(inputs.end(), files->begin(), files->end());
         if (!o->escape_path.empty()) inputs.push_back(o->escape_path);
         require_safe_output("--out", o->out, inputs);
@@ -146,6 +152,7 @@ const CommandRegistration registration{Command{
         nlohmann::json drawn = {{"necks", nlohmann::json::array()},
                                 {"forks", nlohmann::json::array()},
                                 {"loops", nlohmann::json::array()}};
+        if (!o->handles.empty()) drawn["handles"] = nlohmann::json::array();
         for (const std::string& file : o->necks) {
           const nlohmann::json j = read_json_file(file);
           for (std::size_t i = 0, n = entry_count(j, "necks", {"path"}); i < n; ++i) {
@@ -182,6 +189,27 @@ const CommandRegistration registration{Command{
                             std::to_string(loop.tools.size()) + " tool curve(s), gap " +
                             number(gap) + (augmented ? " (violet, gaps dashed green)" : " (blue)"));
             drawn["loops"].push_back({{"file", file}, {"index", i}, {"gap", gap}});
+          }
+        }
+        for (const std::string& file : o->handles) {
+          const nlohmann::json j = read_json_file(file);
+          for (std::size_t i = 0, n = entry_count(j, "handles", {"interior_loop"}); i < n; ++i) {
+            const Polyline h = handle_from_json(j, file, i);
+            // A report names the surface loop each interior loop came from.
+            Polyline surface;
+            if (!j.contains("interior_loop") && j.contains("surface_loops")) {
+              const JsonField top(j, file);
+              const JsonField entry = top.member("handles").element(i);
+              if (entry.has("surface_loop")) {
+                const auto k = static_cast<std::size_t>(entry.member("surface_loop").integer());
+                surface = read_polyline(top.member("surface_loops").element(k).member("points"));
+              }
+            }
+            render::add_handle(scene, h, surface);
+            lines.push_back("handle " + std::to_string(drawn["handles"].size() + 1) +
+                            ": interior loop h, " + std::to_string(h.size()) + " points (red)" +
+                            (surface.empty() ? "" : ", surface loop around the hole (blue)"));
+            drawn["handles"].push_back({{"file", file}, {"index", i}, {"points", h.size()}});
           }
         }
         nlohmann::json synthesis;
@@ -251,6 +279,9 @@ const CommandRegistration registration{Command{
                     << o->render.views << (o->render.views == 1 ? " view" : " views") << ", "
                     << drawn["necks"].size() << " necks, " << drawn["forks"].size()
                     << " double forks, " << drawn["loops"].size() << " loops"
+                    << (drawn.contains("handles")
+                            ? ", " + std::to_string(drawn["handles"].size()) + " handles"
+                            : std::string())
                     << (drawn.contains("escape_path")
                             ? ", escape path with " + drawn["escape_path"]["copies"].dump() +
                                   " copies"

@@ -65,6 +65,17 @@ void features_stage(PipelineState& state, int repeat, json& result) {
     forks.forks_ms = median(forks_ms);
     f.forks = std::move(forks);
   }
+  if (state.scene.features.handles) {
+    std::vector<double> handles_ms;
+    for (int r = 0; r < std::max(1, repeat); ++r) {
+      const Stopwatch watch;
+      HandleAnalysis h = find_handles(state.mesh);
+      handles_ms.push_back(watch.elapsed_ms());
+      if (r == 0) state.handles = std::move(h);
+    }
+    f.handles = handle_stage_result(*state.handles);
+    f.handles->handles_ms = median(handles_ms);
+  }
   result["features"] = to_json(f);
 }
 
@@ -178,7 +189,10 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
   m.success_rate = static_cast<double>(caged) / o.seeds;
   m.attempts = static_cast<std::int64_t>(median(attempts));
   if (!cage_ms.empty()) m.time_per_cage_ms = median(cage_ms);
-  if (const CagingFeature* feature = primary.feature()) m.feature = feature_kind(*feature);
+  if (const CagingFeature* feature = primary.feature()) {
+    m.handle = is_handle(*feature);
+    if (!m.handle) m.feature = feature_kind(*feature);
+  }
   m.seed = primary.seed;
   m.caged = result.caged;
   if (!result.caged) m.failure_reason = main_failure_reason(primary.synthesis);
@@ -206,9 +220,15 @@ void synthesis_stage(PipelineState& state, int repeat, json& result) {
   // The candidates come from the features stage when it ran (its time is the features stage's);
   // the synthesis time below never includes feature detection.
   const Stopwatch candidates_watch;
-  const std::vector<CagingFeature> candidates = state.features
-                                                    ? caging_candidates(*state.features, search)
-                                                    : detect_caging_features(state.mesh, search);
+  std::vector<CagingFeature> candidates;
+  if (state.features) {
+    // Handles first, as detect_caging_features orders them.
+    if (search.handles && state.handles) candidates = handle_candidates(*state.handles);
+    const std::vector<CagingFeature> others = caging_candidates(*state.features, search);
+    candidates.insert(candidates.end(), others.begin(), others.end());
+  } else {
+    candidates = detect_caging_features(state.mesh, search);
+  }
   const double candidates_ms = candidates_watch.elapsed_ms();
   SynthesisStageResult synthesis;
   synthesis.candidates_from_features = state.features.has_value();
@@ -440,6 +460,11 @@ void images_stage(PipelineState& state, int, json& result) {
       add_fork(scene, state.features->forks->forks.at(shown));
     }
   }
+  // The holes, unless the synthesis drew the one it caged.
+  if (state.handles && !(caged && is_handle(*caged)))
+    for (const InteriorLoop& h : state.handles->interior)
+      if (h.inside && h.surface_loop < state.handles->loops.size())
+        add_handle(scene, h.points, state.handles->loops[h.surface_loop].points);
   for (const FeatureLoop& l : state.loops)
     if (!l.loop.tools.empty() && l.found) add_loop(scene, l.loop, LoopKind::kSurface);
   if (!synthesis_drawn) {
@@ -484,13 +509,17 @@ bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,
   render::add_loop(scene, loop, render::LoopKind::kCaging);
   if (const Neck* neck = c.feature ? std::get_if<Neck>(c.feature) : nullptr)
     render::add_neck(scene, *neck);
+  else if (const auto* handle = c.feature ? std::get_if<HandleFeature>(c.feature) : nullptr)
+    render::add_handle(scene, handle->interior.points, handle->surface.points);
   else if (c.feature)
     render::add_fork(scene, std::get<DoubleFork>(*c.feature));
   caption.verdict = c.certified ? to_string(c.certificate->verdict) : "not caged";
   caption.theorem = to_string(c.certificate->theorem);
-  caption.d = c.certificate->d;
+  if (!c.certificate->is_handle()) {  // a handle certificate asks for no d and no S(l)
+    caption.d = c.certificate->d;
+    caption.diam_s = c.certificate->diam_S;
+  }
   caption.epsilon = c.certificate->epsilon;
-  caption.diam_s = c.certificate->diam_S;
   caption.gap = c.certificate->gap;
   if (c.certificate->augmented) caption.gap_reach = c.certificate->gap_reach;
   caption.object += " (" + to_string(synthesis.method) + " synthesis, " +

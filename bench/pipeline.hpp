@@ -6,6 +6,7 @@
 #include "cagebench/bench/suite.hpp"
 #include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/analysis.hpp"
+#include "cagebench/features/handles.hpp"
 #include "cagebench/render/render.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/robots/urdf_gripper.hpp"
@@ -29,6 +30,7 @@ struct PipelineState {
   IntakeReport intake;                        // how its file came in (scene_object)
   std::string out_dir;                        // the suite's result folder
   std::optional<FeatureAnalysis> features;    // "features"
+  std::optional<HandleAnalysis> handles;      // "features", when the scene finds handles
   std::vector<FeatureLoop> loops;             // "loops": necks first, then forks
   std::vector<FeatureIndex> feature_of_loop;  // the feature of each loop
   const Suite* suite = nullptr;               // the suite's stage options (defaults when null)
@@ -50,8 +52,9 @@ std::map<std::string, StageFunction> pipeline_stages();
 
 // Draws a synthesis into `scene`: the grippers in their final configuration (the certified
 // cage, else the last attempt that reached the verifier), the caging loop read off them (gaps
-// dashed), the feature caged; fills the caption's verdict, theorem, d, epsilon, diam_S and gap
-// from that configuration's certificate. Returns false (drawing nothing) when no attempt
+// dashed), the feature caged (a handle: its h and surface loop, add_handle); fills the caption's
+// verdict, theorem, d, epsilon, diam_S and gap from that configuration's certificate (a handle
+// certificate: no d, no diam_S). Returns false (drawing nothing) when no attempt
 // reached the verifier. The grippers are drawn with `visuals` (load_gripper_visuals) when given,
 // else as their link boxes.
 bool draw_synthesis(render::RenderScene& scene, render::ResultCaption& caption,

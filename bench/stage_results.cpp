@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <limits>
 
 namespace cagebench::cli {
@@ -56,6 +57,9 @@ constexpr const char* kIntakeRefused = "refused";
 
 // "none" stands for no feature.
 constexpr const char* kNoFeature = "none";
+
+// A synthesis that caged (or tried) a handle: not one of the FeatureKinds.
+constexpr const char* kHandleFeature = "handle";
 
 // The synthesis stage's "candidates_from": the features stage's candidates, or detected anew.
 constexpr const char* kCandidatesFromFeatures = "features stage";
@@ -125,6 +129,24 @@ IntakeStageResult intake_stage_from_json(const JsonField& f) {
   return r;
 }
 
+HandleStageResult handle_stage_result(const HandleAnalysis& a) {
+  HandleStageResult h;
+  h.genus = a.genus;
+  h.handle_loops = a.count(SurfaceLoopKind::kHandle);
+  h.tunnel_loops = a.count(SurfaceLoopKind::kTunnel);
+  h.mixed_loops = a.count(SurfaceLoopKind::kMixed);
+  h.spurious_loops = a.spurious_loops;
+  h.min_tunnel_size = a.min_tunnel_size;
+  for (const InteriorLoop& l : a.interior)
+    if (l.inside) {
+      ++h.interior_inside;
+      h.clearance = h.clearance ? std::min(*h.clearance, l.clearance) : l.clearance;
+    }
+  for (const SurfaceHomologyLoop& l : a.loops)
+    h.shortest_loop = h.shortest_loop ? std::min(*h.shortest_loop, l.length) : l.length;
+  return h;
+}
+
 json to_json(const FeaturesStageResult& f) {
   json j = {{"surface_vertices", f.surface_vertices}, {"surface_faces", f.surface_faces}};
   json timing = json::object();
@@ -140,6 +162,19 @@ json to_json(const FeaturesStageResult& f) {
     j["skeleton_vertices"] = f.forks->skeleton_vertices;
     timing["skeleton"] = f.forks->skeleton_ms;
     timing["forks"] = f.forks->forks_ms;
+  }
+  if (f.handles) {
+    const HandleStageResult& h = *f.handles;
+    j["handles"] = {{"genus", h.genus},
+                    {"handle_loops", h.handle_loops},
+                    {"tunnel_loops", h.tunnel_loops},
+                    {"mixed_loops", h.mixed_loops},
+                    {"spurious_loops", h.spurious_loops},
+                    {"min_tunnel_size", h.min_tunnel_size},
+                    {"interior_inside", h.interior_inside},
+                    {"clearance", h.clearance ? json(*h.clearance) : json()},
+                    {"shortest_loop", h.shortest_loop ? json(*h.shortest_loop) : json()}};
+    timing["handles"] = h.handles_ms;
   }
   j["timing_ms"] = timing;
   return j;
@@ -166,6 +201,23 @@ FeaturesStageResult features_stage_from_json(const JsonField& f) {
     d.skeleton_ms = timing.member("skeleton").number();
     d.forks_ms = timing.member("forks").number();
     r.forks = std::move(d);
+  }
+  if (const auto handles = f.optional_member("handles")) {
+    HandleStageResult h;
+    h.genus = read_int(handles->member("genus"));
+    h.handle_loops = read_count(handles->member("handle_loops"));
+    h.tunnel_loops = read_count(handles->member("tunnel_loops"));
+    h.mixed_loops = read_count(handles->member("mixed_loops"));
+    h.spurious_loops = read_count(handles->member("spurious_loops"));
+    h.min_tunnel_size = handles->member("min_tunnel_size").number();
+    h.interior_inside = read_count(handles->member("interior_inside"));
+    for (auto [key, value] :
+         {std::pair{"clearance", &h.clearance}, std::pair{"shortest_loop", &h.shortest_loop}}) {
+      const JsonField field = handles->member(key);
+      if (!field.value().is_null()) *value = field.number();
+    }
+    h.handles_ms = timing.member("handles").number();
+    r.handles = std::move(h);
   }
   return r;
 }
@@ -230,7 +282,9 @@ json to_json(const SynthesisMethodResult& m) {
             {"success_rate", m.success_rate},
             {"attempts", m.attempts},
             {"time_per_cage_ms", m.time_per_cage_ms ? json(*m.time_per_cage_ms) : json()},
-            {"feature", m.feature ? to_string(*m.feature) : kNoFeature},
+            {"feature", m.handle    ? kHandleFeature
+                        : m.feature ? to_string(*m.feature)
+                                    : kNoFeature},
             {"seed", m.seed},
             {"caged", m.caged}};
   if (m.certificate) j["certificate"] = to_json(*m.certificate);
@@ -252,8 +306,10 @@ SynthesisMethodResult synthesis_method_from_json(const JsonField& f) {
   if (!time_per_cage.value().is_null()) m.time_per_cage_ms = time_per_cage.number();
   std::vector<std::string> features = feature_kind_names();
   features.push_back(kNoFeature);
+  features.push_back(kHandleFeature);
   const std::string feature = f.member("feature").one_of(features);
-  if (feature != kNoFeature) m.feature = feature_kind_from_string(feature);
+  m.handle = feature == kHandleFeature;
+  if (feature != kNoFeature && !m.handle) m.feature = feature_kind_from_string(feature);
   m.seed = read_seed(f.member("seed"));
   m.caged = f.member("caged").boolean();
   if (m.caged) {

@@ -51,12 +51,30 @@ struct ForkStageResult {
   double forks_ms = 0;  // the search on the skeleton
 };
 
+// The features stage's handles (find_handles, features/handles.hpp): the genus, the kept loops of
+// the basis by kind, the spurious ones left out, the interior loops checked inside (the handle
+// candidates of synthesis), and the timing (median).
+struct HandleStageResult {
+  int genus = 0;
+  std::size_t handle_loops = 0, tunnel_loops = 0, mixed_loops = 0;
+  std::size_t spurious_loops = 0;
+  double min_tunnel_size = 0;
+  std::size_t interior_inside = 0;      // interior loops checked inside
+  std::optional<double> clearance;      // the least clearance of those (none when none)
+  std::optional<double> shortest_loop;  // the shortest kept loop's length (none when none)
+  double handles_ms = 0;
+};
+
+// The handle summary of an analysis (timing not set).
+HandleStageResult handle_stage_result(const HandleAnalysis& analysis);
+
 // The "features" object of a scene result.
 struct FeaturesStageResult {
   std::size_t surface_vertices = 0;
   std::size_t surface_faces = 0;
-  std::optional<NeckStageResult> necks;  // when necks were searched
-  std::optional<ForkStageResult> forks;  // when double forks were searched
+  std::optional<NeckStageResult> necks;      // when necks were searched
+  std::optional<ForkStageResult> forks;      // when double forks were searched
+  std::optional<HandleStageResult> handles;  // when handles were searched
 };
 
 // One surface loop of the loops stage, grown around the feature_index-th neck or fork.
@@ -100,6 +118,7 @@ struct SynthesisMethodResult {
   // The run shown (the first caged seed, else the first seed): its feature (none without
   // candidates), seed, outcome, and when caged its certificate and penetration.
   std::optional<FeatureKind> feature;
+  bool handle = false;  // that feature is a handle (then `feature` is unset)
   std::uint64_t seed = 0;
   bool caged = false;
   std::optional<CertificateSummary> certificate;  // exactly when caged

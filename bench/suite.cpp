@@ -262,6 +262,11 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
               {"model", "skeleton vertices", "mesh vertices", "forks", "d", "double forks ms",
                "skeleton ms", "loop construction ms", "loop verdict", "loop theorem", "intake"},
               {}};
+  Table handles{
+      "Handles",
+      {"model", "genus", "handle loops", "tunnel loops", "mixed loops", "spurious loops",
+       "min tunnel size", "interior loops", "clearance", "shortest loop", "handles ms", "intake"},
+      {}};
   Table synthesis{"Cage synthesis (PR2)",
                   {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
                    "time per cage ms", "verdict", "theorem", "gap", "gap reach", "epsilon",
@@ -317,6 +322,15 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                             loop ? to_string(loop->certificate.verdict) : kNoValue,
                             certified_by(loop), intake_cell(s.intake)});
     }
+    if (s.features && s.features->handles) {
+      const HandleStageResult& h = *s.features->handles;
+      handles.rows.push_back(
+          {model, value_cell(h.genus), value_cell(h.handle_loops), value_cell(h.tunnel_loops),
+           value_cell(h.mixed_loops), value_cell(h.spurious_loops), value_cell(h.min_tunnel_size),
+           value_cell(h.interior_inside), h.clearance ? value_cell(*h.clearance) : kNoValue,
+           h.shortest_loop ? value_cell(*h.shortest_loop) : kNoValue, value_cell(h.handles_ms),
+           intake_cell(s.intake)});
+    }
     if (s.synthesis)
       for (const SynthesisMethodResult& m : s.synthesis->methods) {
         const CertificateSummary* c = m.certificate ? &*m.certificate : nullptr;
@@ -329,11 +343,13 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
         if (m.caged) verdict = c ? to_string(c->verdict) : kNoValue;
         synthesis.rows.push_back(
             {model, to_string(m.method), value_cell(m.hands),
-             m.feature ? to_string(*m.feature) : std::string("none"), value_cell(m.seeds.size()),
-             value_cell(m.success_rate), value_cell(m.attempts), value_cell(m.time_per_cage_ms),
-             verdict, c ? to_string(c->theorem) : kNoValue, c ? value_cell(c->gap) : kNoValue,
-             c ? value_cell(c->gap_reach) : kNoValue, c ? value_cell(c->epsilon) : kNoValue,
-             value_cell(m.penetration_mm),
+             m.handle    ? std::string("handle")
+             : m.feature ? to_string(*m.feature)
+                         : std::string("none"),
+             value_cell(m.seeds.size()), value_cell(m.success_rate), value_cell(m.attempts),
+             value_cell(m.time_per_cage_ms), verdict, c ? to_string(c->theorem) : kNoValue,
+             c ? value_cell(c->gap) : kNoValue, c ? value_cell(c->gap_reach) : kNoValue,
+             c ? value_cell(c->epsilon) : kNoValue, value_cell(m.penetration_mm),
              m.caged || m.failure_reason.empty() ? kNoValue : m.failure_reason});
       }
     if (s.escape) {
@@ -358,7 +374,7 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
          value_cell(a.escapes) + "/" + value_cell(a.runs),
          a.trials ? value_cell(a.trial_escapes) + "/" + value_cell(*a.trials) : kNoValue});
   std::vector<Table> tables;
-  for (Table* t : {&necks, &forks, &synthesis, &escape, &planning, &agree})
+  for (Table* t : {&necks, &forks, &handles, &synthesis, &escape, &planning, &agree})
     if (!t->rows.empty()) tables.push_back(*t);
   return tables;
 }

@@ -431,6 +431,17 @@ void add_fork(RenderScene& scene, const DoubleFork& fork) {
   scene.paths.push_back({fork.p_prime, palette::fork_p_prime, 3, true});
 }
 
+void add_handle(RenderScene& scene, const Polyline& interior_loop, const Polyline& surface_loop) {
+  auto closed = [](Polyline points) {
+    if (!points.empty()) points.push_back(points.front());
+    return points;
+  };
+  if (!interior_loop.empty())
+    scene.paths.push_back({closed(interior_loop), palette::neck, 3, false});
+  if (!surface_loop.empty())
+    scene.paths.push_back({closed(surface_loop), palette::surface_loop, 2, false});
+}
+
 void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose,
                  const std::vector<LinkMesh>& visuals) {
   if (visuals.empty()) return add_gripper(scene, model, pose);

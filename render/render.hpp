@@ -94,6 +94,10 @@ void add_neck(RenderScene& scene, const Neck& neck);
 // Adds a double fork's paths p (magenta) and p' (teal), end points u, v, u', v' marked.
 void add_fork(RenderScene& scene, const DoubleFork& fork);
 
+// Adds a hole of the object: the interior loop h (closed, as a red path with no end marks) around
+// which the material closes, and the surface loop around the hole it came from (closed, blue).
+// Either may be empty.
+void add_handle(RenderScene& scene, const Polyline& interior_loop, const Polyline& surface_loop);
 // Adds a gripper at `pose`: every link box (link_boxes) in translucent steel grey, so that the
 // caging loop inside the fingers shows.
 void add_gripper(RenderScene& scene, const GripperModel& model, const GripperPose& pose);

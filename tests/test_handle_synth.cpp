@@ -1,10 +1,13 @@
-// Cages through a handle: the mug scene's hole is a synthesis candidate, one PR2 hand closes
-// its fingertips inside the hole around the handle's tube, and the handle linking certificate
-// (verify_handle, unchanged) certifies the loop read off the hand: lk(l, h) = +-1 with the
-// interior loop h. The same hand pulled back out of the handle is undecided (lk = 0), no attempt
-// with lk = 0 is ever certified, and in the shake trials the certified cage holds the mug while
-// the opened gripper and the pulled-back hand let it go.
+// Handles in synthesis, suites and images. Cages through a handle: the mug scene's hole is a
+// synthesis candidate, one PR2 hand closes its fingertips inside the hole around the handle's tube,
+// and the handle linking certificate (verify_handle, unchanged) certifies the loop read off the
+// hand: lk(l, h) = +-1 with the interior loop h. The same hand pulled back out of the handle is
+// undecided (lk = 0), no attempt with lk = 0 is ever certified, and in the shake trials the
+// certified cage holds the mug while the opened gripper and the pulled-back hand let it go. Scenes
+// name "handles" among their feature kinds, the suite's tables get handle rows, and render draws a
+// handles report.
 
+#include "cagebench/base/error.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
@@ -20,6 +23,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace cagebench {
@@ -170,6 +176,97 @@ TEST(HandleSynth, CommandsReportTheHandleCage) {
   EXPECT_EQ(e["certified"], true);
   EXPECT_EQ(e["caged"]["escapes"], 0);
   EXPECT_EQ(e["opened"]["trials"], 2);
+}
+
+TEST(HandleSynth, SceneFilesNameHandlesAmongTheFeatureKinds) {
+  const std::string dir = testing::fresh_temp_dir("handle_scene");
+  const auto scene_with = [&](const nlohmann::json& find) {
+    const std::string path = dir + "/s.json";
+    std::ofstream(path)
+        << nlohmann::json{{"object", {{"recipe", "mug"}}}, {"features", {{"find", find}}}}.dump();
+    return path;
+  };
+  const Scene handles_only = load_scene(scene_with({"handles"}));
+  EXPECT_TRUE(handles_only.features.handles);
+  EXPECT_FALSE(handles_only.features.necks);
+  EXPECT_FALSE(handles_only.features.forks);
+  EXPECT_FALSE(load_scene(scene_with({"necks", "forks"})).features.handles);
+  EXPECT_THROW(load_scene(scene_with({"handles", "handles"})), InputError);
+  EXPECT_THROW(load_scene(scene_with({"holes"})), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The suite on the mug scene: a Handles table row (genus 1, one interior loop), a synthesis row
+// whose feature is the handle, certified by Handle linking, an image with the hand drawn, and
+// `table` regenerating the same tables from results.json.
+TEST(HandleSynth, SuiteTablesHoldTheHandleRows) {
+  const std::string dir = testing::fresh_temp_dir("handle_suite");
+  const std::string suite = dir + "/handle.suite.json";
+  std::ofstream(suite) << nlohmann::json{
+      {"name", "handle"},
+      {"scenes", {std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/mug_handle.json"}},
+      {"stages", {"features", "synthesis", "images"}},
+      {"synthesis",
+       {{"methods", {"region"}},
+        {"seeds", 1}}}}.dump();
+  const auto run = testing::run_cagebench("suite " + testing::shell_quote(suite) + " --out " +
+                                          testing::shell_quote(dir + "/out") + " --jobs 1");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto results = nlohmann::json::parse(read_text(dir + "/out/results.json"));
+  const auto& scene = results["scenes"][0];
+  EXPECT_EQ(scene["features"]["handles"]["genus"], 1);
+  EXPECT_EQ(scene["features"]["handles"]["interior_inside"], 1);
+  EXPECT_EQ(scene["synthesis"]["methods"][0]["feature"], "handle");
+  EXPECT_EQ(scene["synthesis"]["methods"][0]["caged"], true);
+  EXPECT_EQ(scene["images"]["grippers"], true);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/out/images/mug_handle.png"));
+
+  const std::string tables = read_text(dir + "/out/tables.md");
+  EXPECT_NE(tables.find("### Handles"), std::string::npos);
+  EXPECT_NE(tables.find("| mug_handle | 1 | 1 | 1 | 0 | 0 |"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| mug_handle | region | 1 | handle | 1 | 1 |"), std::string::npos);
+  EXPECT_NE(tables.find("| caged | Handle linking (gap reach) |"), std::string::npos);
+  EXPECT_EQ(tables.find("### Necks"), std::string::npos);  // no neck searched
+
+  const auto again = testing::run_cagebench("table " + testing::shell_quote(dir + "/out") +
+                                            " --out " + testing::shell_quote(dir + "/again"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read_text(dir + "/again/tables.md"), tables);
+  std::filesystem::remove_all(dir);
+}
+
+// render --handle draws every interior loop of a handles report (two on the two-ring object),
+// and the image is not the one drawn without them.
+TEST(HandleSynth, RenderDrawsTheHandlesOfAReport) {
+  const std::string dir = testing::fresh_temp_dir("handle_render");
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/two_rings.json";
+  const auto report = testing::run_cagebench("handles " + testing::shell_quote(scene) + " --json");
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  std::ofstream(dir + "/h.json") << report.out;
+  const auto with = testing::run_cagebench("render " + testing::shell_quote(scene) + " --handle " +
+                                           testing::shell_quote(dir + "/h.json") + " --out " +
+                                           testing::shell_quote(dir + "/with.png") + " --json");
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  const auto j = nlohmann::json::parse(with.out);
+  ASSERT_EQ(j["drawn"]["handles"].size(), 2u);
+  for (const auto& h : j["drawn"]["handles"]) EXPECT_GE(h["points"].get<int>(), 3);
+  const auto without = testing::run_cagebench("render " + testing::shell_quote(scene) + " --out " +
+                                              testing::shell_quote(dir + "/without.png"));
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_NE(read_text(dir + "/with.png"), read_text(dir + "/without.png"));
+  const auto bad = testing::run_cagebench("render " + testing::shell_quote(scene) + " --handle " +
+                                          testing::shell_quote(dir + "/none.json") + " --out " +
+                                          testing::shell_quote(dir + "/bad.png"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.png"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ TEST(SceneFiles, EveryPackagedSceneLoads) {
     const Scene scene = load_scene(file.string());
     EXPECT_EQ(scene.name, file.stem().string());
     EXPECT_FALSE(scene.grippers.empty());
-    EXPECT_TRUE(scene.features.necks || scene.features.forks);
+    EXPECT_TRUE(scene.features.necks || scene.features.forks || scene.features.handles);
     names.insert(scene.name);
     if (!scene.object.recipe.empty()) {  // procedural scenes: the solid surface of the recipe
       const SurfaceMesh mesh = scene_object_mesh(scene);
