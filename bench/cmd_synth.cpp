@@ -60,6 +60,11 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
       std::cout << ", d " << s.certificate.d << '\n';
   } else if (r.attempts.empty() && !main_failure_reason(s).empty()) {
     std::cout << "not caged: ruled out before the search, no attempt made\n";
+  } else if (r.attempts.empty() && scene.method == SynthesisMethod::kLoop &&
+             std::all_of(scene.features.begin(), scene.features.end(),
+                         [](const CagingFeature& f) { return is_handle(f); })) {
+    std::cout << "not caged: the loop method builds no surface loop around a handle, no attempt "
+                 "made (--method region or refine cages through it)\n";
   } else if (r.stopped) {
     std::cout << "not caged: stopped at the time limit (" << scene.time_limit << " s) after "
               << r.attempts.size() << " attempts, none certified\n";
