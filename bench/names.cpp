@@ -197,6 +197,8 @@ std::string to_string(CageabilityVerdict verdict) {
       return "window too small";
     case CageabilityVerdict::kGapTooWide:
       return "gap too wide";
+    case CageabilityVerdict::kLoopTooWide:
+      return "loop too wide";
     case CageabilityVerdict::kNotChecked:
       return "not checked";
   }

@@ -159,6 +159,13 @@ std::string cageability_reason(const Cageability& c) {
              " mm clear of the tool curves, the gap reaches at least " + millimetres(c.gap_reach) +
              " mm from them (pads at least " + millimetres(c.gap) + " mm apart), needs below " +
              eps + " mm";
+    case CageabilityVerdict::kLoopTooWide:
+      if (c.feature == FeatureKind::kNeck)
+        return head + "every loop around its path reaches at least " + eps +
+               " mm from its tool curves (rho(l) >= epsilon), needs below d " + millimetres(c.d) +
+               " mm";
+      return head + "every loop around its paths spans at least " + millimetres(c.loop_size) +
+             " mm (diam(S(l)) >= sqrt(8/3) epsilon), needs below d " + millimetres(c.d) + " mm";
     case CageabilityVerdict::kPossible:
     case CageabilityVerdict::kNotChecked:
       break;
@@ -250,7 +257,11 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
                 {"verdict", to_string(check.verdict)},
                 {"ruled_out", check.ruled_out()},
                 {"epsilon", check.epsilon}};
-    if (check.ruled_out()) {
+    if (check.verdict == CageabilityVerdict::kLoopTooWide) {
+      one["d"] = check.d;
+      one["loop_size"] = check.loop_size;
+      one["reason"] = cageability_reason(check);
+    } else if (check.ruled_out()) {
       one["window_reach"] = check.window_reach;
       if (std::isfinite(check.gap_reach)) one["gap_reach"] = check.gap_reach;
       one["gap"] = check.gap;

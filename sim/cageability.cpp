@@ -307,4 +307,32 @@ Cageability check_cageability(const GripperModel& model, double epsilon, int han
   return c;
 }
 
+Cageability check_loop_size(FeatureKind feature, double epsilon, double d) {
+  Cageability c;
+  c.feature = feature;
+  c.epsilon = epsilon;
+  c.d = d;
+  if (!(epsilon > 0)) return c;
+  // rho(l) >= epsilon for a neck (the reach version is never harder than diam(S(l)) < d);
+  // diam(S(l)) >= sqrt(8/3) epsilon for a fork.
+  c.loop_size = feature == FeatureKind::kNeck ? epsilon : std::sqrt(8.0 / 3.0) * epsilon;
+  // Without a claimed d the certificate measures its own: nothing is ruled out.
+  c.verdict = !(d > 0) || d > c.loop_size ? CageabilityVerdict::kPossible
+                                          : CageabilityVerdict::kLoopTooWide;
+  return c;
+}
+
+Cageability check_cageability(const GripperModel& model, FeatureKind feature, double epsilon,
+                              double d, int hands) {
+  Cageability size = check_loop_size(feature, epsilon, d);
+  if (hands != 1 && hands != 2) size.verdict = CageabilityVerdict::kNotChecked;
+  if (hands != 1 || size.ruled_out() || size.verdict == CageabilityVerdict::kNotChecked)
+    return size;
+  Cageability c = check_cageability(model, epsilon, hands);
+  c.feature = feature;
+  c.d = d;
+  c.loop_size = size.loop_size;
+  return c;
+}
+
 }  // namespace cagebench

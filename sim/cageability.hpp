@@ -1,8 +1,8 @@
 #pragma once
-// Cageability before search: what one gripper hand cannot certify whatever its pose, decided from
-// the hand's box geometry and the epsilon the certificate will use (docs/conditions.md, section
-// "Cageability"). The check is sound: it rules a feature out only when every loop the hand can
-// form around it fails a condition the certificate checks.
+// Cageability before search: what one or two gripper hands cannot certify whatever their poses,
+// decided from the feature's epsilon and d (any loop) and, for one hand, the hand's box geometry
+// (docs/conditions.md, section "Cageability"). The check is sound: it rules a feature out only
+// when every loop the hand(s) can form around it fails a condition the certificate checks.
 
 #include "cagebench/geometry/types.hpp"
 #include "cagebench/robots/gripper.hpp"
@@ -16,7 +16,8 @@ enum class CageabilityVerdict {
   kPossible,        // no condition is refused at every finger angle: search
   kWindowTooSmall,  // no window holds a point epsilon clear of the tool curves (no linking)
   kGapTooWide,      // where the window could, the gap reaches epsilon or farther from the tools
-  kNotChecked,      // two hands: no bound here
+  kLoopTooWide,     // any loop around the path(s) reaches (neck) or spans (fork) at least d
+  kNotChecked,      // not decided (a hand count other than 1 or 2, no positive epsilon)
 };
 
 struct Cageability {
@@ -30,9 +31,14 @@ struct Cageability {
   // not refused (metres; infinity when every angle's window was refused).
   double gap_reach = 0;
   double gap = 0;  // lower bound on the pad-to-pad distance at those angles (metres)
+  double d = 0;    // the feature's d (metres; 0 when the check was given none)
+  // Lower bound, over every loop the certificate could accept for the linking and clearance, on
+  // what it compares with d: rho(l) for a neck, diam(S(l)) for a double fork (metres).
+  double loop_size = 0;
   bool ruled_out() const {
     return verdict == CageabilityVerdict::kWindowTooSmall ||
-           verdict == CageabilityVerdict::kGapTooWide;
+           verdict == CageabilityVerdict::kGapTooWide ||
+           verdict == CageabilityVerdict::kLoopTooWide;
   }
 };
 
@@ -53,5 +59,22 @@ double box_speed_bound(const GripperModel& model);
 // for every x that can lie inside the loop. `hands` other than 1: kNotChecked. Deterministic;
 // milliseconds.
 Cageability check_cageability(const GripperModel& model, double epsilon, int hands);
+
+// The bound every loop obeys, whatever forms it (one hand, two hands' joins): a loop the
+// certificate accepts has a point x of the path in S(l) = Conv(l) with dist(x, tool curves) >=
+// epsilon, so rho(l) >= epsilon and, since S(l) is the hull of the tool curves and x lies within
+// their smallest enclosing ball's radius R of them, diam(S(l)) >= sqrt(8/3) R >= sqrt(8/3)
+// epsilon (Jung's theorem). A neck needs min(rho(l), diam(S(l))) < d, a double fork diam(S(l)) <
+// d (the certificate's d is at most the feature's when the feature gives one): kLoopTooWide when
+// d is positive and not above that bound, else kPossible. Constant time.
+Cageability check_loop_size(FeatureKind feature, double epsilon, double d);
+
+// The whole check for `hands` hands: check_loop_size, then for one hand the window and gap check
+// above. Two hands are bounded by check_loop_size alone: their joins are gaps whose length and
+// place the poses choose, and two opposed hands whose pad corners lie on a circle of radius
+// epsilon about the path, joined across it, leave joins shorter than 2 epsilon (reach below
+// epsilon) around a disc of any radius, so no bound from the hands' size is sound.
+Cageability check_cageability(const GripperModel& model, FeatureKind feature, double epsilon,
+                              double d, int hands);
 
 }  // namespace cagebench

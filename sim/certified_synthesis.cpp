@@ -158,10 +158,9 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
 // check_cageability for the feature with its paths' proven epsilons.
 Cageability cageability_of(const GripperModel& model, const CagingFeature& feature,
                            const std::vector<double>& path_epsilons, int hands) {
-  Cageability c = check_cageability(
-      model, *std::min_element(path_epsilons.begin(), path_epsilons.end()), hands);
-  c.feature = feature_kind(feature);
-  return c;
+  const double d = std::visit([](const auto& f) { return f.d; }, feature);
+  return check_cageability(model, feature_kind(feature),
+                           *std::min_element(path_epsilons.begin(), path_epsilons.end()), d, hands);
 }
 
 // The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.

@@ -1,12 +1,14 @@
 // The cageability check (sim/cageability.hpp): its bounds hold for the loops the PR2 hand
 // actually forms at many finger angles, it lets through what the hand does cage, and it rules
-// out a neck thicker than any window and a hand that cannot close.
+// out a neck thicker than any window and a hand that cannot close; for two hands, features whose
+// d no loop can undercut, and not a neck that two opposed hands do close around.
 
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/robots/gripper.hpp"
 #include "cagebench/sim/cageability.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -96,10 +98,101 @@ TEST(Cageability, ThinNecksThePr2CagesPass) {
         << epsilon;
 }
 
-TEST(Cageability, TwoHandsAreNotChecked) {
+TEST(Cageability, TheWindowCheckAloneLeavesTwoHandsUnchecked) {
   const Cageability c = cagebench::check_cageability(pr2(), 0.2, 2);
   EXPECT_EQ(c.verdict, CageabilityVerdict::kNotChecked);
   EXPECT_FALSE(c.ruled_out());
+}
+
+// Two hands are bounded by the loop's size against d: a neck whose d is not above its epsilon and
+// a fork whose d is not above sqrt(8/3) epsilon are ruled out, with their figures; just above,
+// they are not.
+TEST(Cageability, TwoHandsRuleOutAFeatureWhoseDNoLoopCanUndercut) {
+  const Cageability neck =
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kNeck, 0.04, 0.035, 2);
+  ASSERT_EQ(neck.verdict, CageabilityVerdict::kLoopTooWide);
+  EXPECT_TRUE(neck.ruled_out());
+  EXPECT_DOUBLE_EQ(neck.loop_size, 0.04);
+  EXPECT_DOUBLE_EQ(neck.d, 0.035);
+  EXPECT_EQ(
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kNeck, 0.04, 0.041, 2).verdict,
+      CageabilityVerdict::kPossible);
+
+  const Cageability fork =
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kDoubleFork, 0.03, 0.048, 2);
+  ASSERT_EQ(fork.verdict, CageabilityVerdict::kLoopTooWide);
+  EXPECT_NEAR(fork.loop_size, 0.03 * std::sqrt(8.0 / 3.0), 1e-12);
+  EXPECT_EQ(
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kDoubleFork, 0.03, 0.0495, 2)
+          .verdict,
+      CageabilityVerdict::kPossible);
+  // A feature without a claimed d (the certificate measures its own) is never ruled out by it.
+  EXPECT_FALSE(
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kNeck, 0.04, 0, 2).ruled_out());
+  // The same bound holds for one hand, before its window check.
+  EXPECT_EQ(
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kNeck, 0.01, 0.009, 1).verdict,
+      CageabilityVerdict::kLoopTooWide);
+}
+
+// The fork bound diam(S(l)) >= sqrt(8/3) max dist(x, tool curves) over x in S(l) holds for the
+// loops the hand forms.
+TEST(Cageability, EveryLoopSpansAtLeastTheForkBound) {
+  for (int i = 0; i <= 20; ++i) {
+    GripperPose pose;
+    pose.phi = pr2().phi_min + (pr2().phi_max - pr2().phi_min) * i / 20;
+    const Polyline tool = cagebench::caging_loop(pr2(), pose).tools.front();
+    double diam = 0;
+    for (const Vec3& a : tool)
+      for (const Vec3& b : tool) diam = std::max(diam, (a - b).norm());
+    EXPECT_GE(diam, std::sqrt(8.0 / 3.0) * measured_window_reach(pr2(), pose.phi)) << pose.phi;
+  }
+}
+
+// Why two hands get no bound from their size: two open PR2 hands facing each other across a
+// disc of radius 150 mm (three times what one hand's window could ever hold), their pad corners
+// just outside it, form a loop around its centre whose tool curves stay 150 mm clear of the centre
+// while both joins reach less than 150 mm. The check lets such a neck through for two hands and
+// rules it out for one.
+TEST(Cageability, TwoOpposedHandsCloseAroundADiscOfAnyRadius) {
+  const double epsilon = 0.15;
+  GripperPose a, b;
+  a.phi = b.phi = pr2().phi_max;
+  // The fingertips' reach along the palm's x axis, and how far apart the pads are there.
+  a.palm.translation() = Vec3(-1, 0, 0);
+  b.palm.linear() = Eigen::AngleAxisd(3.14159265358979323846, Vec3::UnitZ()).toRotationMatrix();
+  b.palm.translation() = Vec3(1, 0, 0);
+  const Loop far = cagebench::two_hand_loop(pr2(), a, b);
+  double tip = -1e9, half_gap = 0;
+  for (const Vec3& p : far.tools.front()) {
+    if (p.x() + 1 > tip) tip = p.x() + 1;
+  }
+  for (const Vec3& p : far.tools.front())
+    if (std::abs(p.x() + 1 - tip) < 1e-9) half_gap = std::max(half_gap, std::abs(p.y()));
+  ASSERT_GT(half_gap, 0.02);
+  ASSERT_LT(half_gap, epsilon);
+  const double s = tip + 1.001 * std::sqrt(epsilon * epsilon - half_gap * half_gap);
+  a.palm.translation() = Vec3(-s, 0, 0);
+  b.palm.translation() = Vec3(s, 0, 0);
+  const Loop loop = cagebench::two_hand_loop(pr2(), a, b);
+  ASSERT_EQ(loop.tools.size(), 2u);
+  double clearance = std::numeric_limits<double>::infinity();
+  Polyline polygon;
+  for (const Polyline& tool : loop.tools) {
+    for (std::size_t i = 0; i + 1 < tool.size(); ++i)
+      clearance = std::min(clearance, point_segment_distance(Vec3::Zero(), tool[i], tool[i + 1]));
+    polygon.insert(polygon.end(), tool.begin(), tool.end());
+  }
+  EXPECT_GE(clearance, epsilon);
+  EXPECT_LT(cagebench::gap_reach(loop), epsilon);
+  EXPECT_TRUE(inside(polygon, 0, 0));
+  EXPECT_EQ(
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kNeck, epsilon, 2 * epsilon, 2)
+          .verdict,
+      CageabilityVerdict::kPossible);
+  EXPECT_TRUE(
+      cagebench::check_cageability(pr2(), cagebench::FeatureKind::kNeck, epsilon, 2 * epsilon, 1)
+          .ruled_out());
 }
 
 TEST(Cageability, ANeckThickerThanAnyWindowIsRuledOutWithASoundFigure) {

@@ -210,6 +210,37 @@ TEST(Synth, ThePackagedOneHandScenesPassTheCageabilityCheck) {
   }
 }
 
+// Two hands: the packaged two-hand scenes pass the check (every candidate possible) and are still
+// caged; the bear's neck given a d below its epsilon is ruled out before any attempt, the figures
+// in the reason.
+TEST(Synth, TwoHandScenesPassTheCheckAndAnUndercutDIsRuledOut) {
+  for (const char* name : {"monitor_two_hands", "bear_synth"}) {
+    const Prepared p = prepare(name);
+    const SceneSynthesis s = synthesize(p, 1);
+    EXPECT_EQ(s.hands, 2) << name;
+    ASSERT_EQ(s.synthesis.cageability.size(), p.features.size()) << name;
+    for (const Cageability& c : s.synthesis.cageability)
+      EXPECT_EQ(c.verdict, CageabilityVerdict::kPossible) << name;
+    EXPECT_TRUE(s.synthesis.result.caged) << name;
+  }
+  Prepared p = prepare("bear_synth");
+  ASSERT_TRUE(std::holds_alternative<Neck>(p.features.front()));
+  for (CagingFeature& f : p.features)
+    if (Neck* neck = std::get_if<Neck>(&f)) neck->d = 0.03;  // epsilon is about 38 mm
+  const SceneSynthesis s = synthesize(p, 1);
+  EXPECT_FALSE(s.synthesis.result.caged);
+  EXPECT_TRUE(s.synthesis.result.attempts.empty());
+  const Cageability& c = s.synthesis.cageability.front();
+  EXPECT_EQ(c.verdict, CageabilityVerdict::kLoopTooWide);
+  EXPECT_GT(c.epsilon, 0.03);
+  const std::string why = main_failure_reason(s.synthesis);
+  EXPECT_TRUE(std::regex_search(
+      why, std::regex("^neck epsilon 3[0-9.]+ mm: every loop around its path reaches at least "
+                      "3[0-9.]+ mm from its tool curves \\(rho\\(l\\) >= epsilon\\), needs "
+                      "below d 30 mm$")))
+      << why;
+}
+
 // A failed search explains itself per feature: the attempts counted by reason add up, and the
 // best gap reach reached is a failed attempt's, above its epsilon.
 TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
