@@ -158,9 +158,9 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
 // check_cageability for the feature with its paths' proven epsilons.
 Cageability cageability_of(const GripperModel& model, const CagingFeature& feature,
                            const std::vector<double>& path_epsilons, int hands) {
-  const double d = std::visit([](const auto& f) { return f.d; }, feature);
   return check_cageability(model, feature_kind(feature),
-                           *std::min_element(path_epsilons.begin(), path_epsilons.end()), d, hands);
+                           *std::min_element(path_epsilons.begin(), path_epsilons.end()),
+                           feature_d(feature), hands);
 }
 
 // The edges G_c of Algorithm 5 for the feature: a neck's path edges, a fork's cageable edges.
