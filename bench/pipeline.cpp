@@ -125,10 +125,30 @@ bool listed(const std::vector<std::string>& stages, const std::string& stage) {
   return std::find(stages.begin(), stages.end(), stage) != stages.end();
 }
 
-// One synthesis method over the suite's seeds: success rate, attempts, time per cage (medians),
-// and the certificate of the first caged seed. `primary` receives that run (else the first),
-// `details` its poses, and when caged its loop and every number of its certificate.
-SynthesisMethodResult synthesis_method(const PipelineState& state,
+// The hands the synthesis stage tries on the scene, in order: the suite's synthesis.grippers
+// (hands 0: the scene's hand count), else the scene's grippers; each description and hand count
+// once.
+std::vector<SceneGripper> synthesis_grippers(const PipelineState& state) {
+  const std::vector<SceneGripper>& suite = suite_of(state).synthesis.grippers;
+  const std::vector<SceneGripper>& listed = suite.empty() ? state.scene.grippers : suite;
+  const int scene_hands = state.scene.grippers.empty() ? 1 : state.scene.grippers.front().hands;
+  std::vector<SceneGripper> out;
+  for (SceneGripper g : listed) {
+    if (g.hands == 0) g.hands = scene_hands;
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const SceneGripper& o) {
+      return o.hands == g.hands && scene_gripper_path(o) == scene_gripper_path(g);
+    });
+    if (!seen) out.push_back(g);
+  }
+  if (out.empty()) out.push_back(SceneGripper{});
+  return out;
+}
+
+// One synthesis method with one hand over the suite's seeds: success rate, attempts, time per
+// cage (medians), and the certificate of the first caged seed. `primary` receives that run (else
+// the first), `details` its poses, and when caged its loop and every number of its certificate.
+SynthesisMethodResult synthesis_method(const PipelineState& state, const GripperModel& model,
+                                       const SceneGripper& gripper,
                                        const std::vector<CagingFeature>& candidates,
                                        SynthesisMethod method, int repeat, SceneSynthesis& primary,
                                        json& details) {
@@ -143,11 +163,11 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
     options.seed = static_cast<std::int64_t>(state.scene.seed) + k;
     options.tries_per_edge = o.tries_per_edge;
     options.time_limit = o.time_limit;
+    options.hands = gripper.hands;
     std::vector<double> ms;
     SceneSynthesis run;
     for (int r = 0; r < std::max(1, repeat); ++r) {
-      SceneSynthesis s =
-          synthesize_features(state.scene, state.mesh, *state.gripper, candidates, options);
+      SceneSynthesis s = synthesize_features(state.scene, state.mesh, model, candidates, options);
       ms.push_back(s.synthesis_ms);
       if (r == 0) run = std::move(s);
     }
@@ -172,6 +192,7 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
   }
   const SynthesisResult& result = primary.synthesis.result;
   m.method = method;
+  m.gripper = scene_gripper_label(gripper);
   m.hands = primary.hands;
   m.candidates = candidates.size();
   m.caged_seeds = caged;
@@ -182,7 +203,11 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
   m.seed = primary.seed;
   m.caged = result.caged;
   if (!result.caged) m.failure_reason = main_failure_reason(primary.synthesis);
-  const json full = to_json(*state.gripper, primary);
+  const auto& checks = primary.synthesis.cageability;
+  m.ruled_out =
+      !result.caged && result.attempts.empty() && !checks.empty() &&
+      std::all_of(checks.begin(), checks.end(), [](const Cageability& c) { return c.ruled_out(); });
+  const json full = to_json(model, primary);
   details = {{"poses", full["poses"]}};
   if (result.caged) {
     m.certificate = certificate_summary(primary.synthesis.certificate);
@@ -196,33 +221,48 @@ SynthesisMethodResult synthesis_method(const PipelineState& state,
 void synthesis_stage(PipelineState& state, int repeat, json& result) {
   const SuiteSynthesisOptions& o = suite_of(state).synthesis;
   if (!stage_runs_on(o.scenes, state.scene.name)) return;
-  for (const SceneGripper& g : state.scene.grippers)
-    if (scene_gripper_path(g) != scene_gripper_path(state.scene.grippers.front()))
-      throw InputError(state.scene.name +
-                       ": synthesis runs with one gripper description per scene");
-  state.gripper = load_gripper(scene_gripper_path(state.scene.grippers.front()));
-  state.gripper_visuals = load_gripper_visuals(scene_gripper_path(state.scene.grippers.front()));
-  const FeatureSearch search = scene_feature_search(state.scene, *state.gripper);
-  // The candidates come from the features stage when it ran (its time is the features stage's);
-  // the synthesis time below never includes feature detection.
-  const Stopwatch candidates_watch;
-  const std::vector<CagingFeature> candidates = state.features
-                                                    ? caging_candidates(*state.features, search)
-                                                    : detect_caging_features(state.mesh, search);
-  const double candidates_ms = candidates_watch.elapsed_ms();
   SynthesisStageResult synthesis;
   synthesis.candidates_from_features = state.features.has_value();
-  synthesis.candidates_ms = candidates_ms;
   json method_details = json::array();
-  for (const SynthesisMethod method : o.methods) {
-    SceneSynthesis primary;
-    json details;
-    synthesis.methods.push_back(
-        synthesis_method(state, candidates, method, repeat, primary, details));
-    method_details.push_back(details);
-    const bool better = !state.synthesis || (!state.synthesis->synthesis.result.caged &&
-                                             primary.synthesis.result.caged);
-    if (better) state.synthesis = std::move(primary);
+  // Candidates depend on the hand only through the search's fork threshold: detected once per
+  // threshold.
+  std::vector<std::pair<double, std::vector<CagingFeature>>> detected;
+  // Every hand with every method; the stages after this one test the best run (the first caged,
+  // else the first), with its hand.
+  for (const SceneGripper& gripper : synthesis_grippers(state)) {
+    const std::string path = scene_gripper_path(gripper);
+    GripperModel model = load_gripper(path);
+    const FeatureSearch search = scene_feature_search(state.scene, model);
+    // The candidates come from the features stage when it ran (its time is the features
+    // stage's); the synthesis time below never includes feature detection.
+    const Stopwatch candidates_watch;
+    std::vector<CagingFeature> candidates;
+    if (state.features) {
+      candidates = caging_candidates(*state.features, search);
+    } else {
+      auto known = std::find_if(detected.begin(), detected.end(),
+                                [&](const auto& d) { return d.first == search.fork_min_d; });
+      if (known == detected.end()) {
+        detected.emplace_back(search.fork_min_d, detect_caging_features(state.mesh, search));
+        known = detected.end() - 1;
+      }
+      candidates = known->second;
+    }
+    synthesis.candidates_ms += candidates_watch.elapsed_ms();
+    for (const SynthesisMethod method : o.methods) {
+      SceneSynthesis primary;
+      json details;
+      synthesis.methods.push_back(
+          synthesis_method(state, model, gripper, candidates, method, repeat, primary, details));
+      method_details.push_back(details);
+      const bool better = !state.synthesis || (!state.synthesis->synthesis.result.caged &&
+                                               primary.synthesis.result.caged);
+      if (better) {
+        state.synthesis = std::move(primary);
+        state.gripper = model;
+        state.gripper_visuals = load_gripper_visuals(path);
+      }
+    }
   }
   result["synthesis"] = merge_details(to_json(synthesis), {{"methods", method_details}});
 }

@@ -196,11 +196,13 @@ SceneFeatures parse_features(const Field& f) {
   return features;
 }
 
-std::vector<SceneGripper> parse_grippers(const Field& f) {
+// `default_hands` is the hand count of an entry without "hands".
+std::vector<SceneGripper> parse_grippers(const Field& f, int default_hands = 1) {
   std::vector<SceneGripper> grippers;
   for (const Field& g : f.elements(true)) {
     g.require_object({"kind", "hands", "description"});
     SceneGripper gripper;
+    gripper.hands = default_hands;
     gripper.kind = g.member("kind").one_of({"pr2", "file"});
     if (gripper.kind == "file") {
       const Field description = g.member("description");
@@ -230,6 +232,19 @@ std::vector<SceneGripper> parse_grippers(const Field& f) {
 
 std::string scene_gripper_path(const SceneGripper& gripper) {
   return gripper.kind == "file" ? gripper.description : default_gripper_path();
+}
+
+std::string scene_gripper_label(const SceneGripper& gripper) {
+  if (gripper.kind != "file") return gripper.kind;
+  std::string name = std::filesystem::path(gripper.description).filename().string();
+  for (const char* suffix : {".urdf.json", ".json", ".urdf"}) {
+    const std::string end(suffix);
+    if (name.size() > end.size() && name.compare(name.size() - end.size(), end.size(), end) == 0) {
+      name.resize(name.size() - end.size());
+      break;
+    }
+  }
+  return name;
 }
 
 std::string scene_gripper_path(const Scene& scene) {
@@ -450,7 +465,7 @@ Suite load_suite(const std::string& path) {
   auto count = [](const Field& field) { return static_cast<int>(field.integer_in(1, 100000)); };
   if (f.has("synthesis")) {
     const Field s = f.member("synthesis");
-    s.require_object({"methods", "seeds", "tries", "time_limit", "scenes"});
+    s.require_object({"methods", "seeds", "tries", "time_limit", "scenes", "grippers"});
     if (s.has("methods")) {
       suite.synthesis.methods.clear();
       for (const Field& item : s.member("methods").elements(true)) {
@@ -467,6 +482,7 @@ Suite load_suite(const std::string& path) {
     if (s.has("time_limit"))
       suite.synthesis.time_limit = s.member("time_limit").number_in(kSynthesisTimeRange);
     if (s.has("scenes")) suite.synthesis.scenes = scene_names(s.member("scenes"));
+    if (s.has("grippers")) suite.synthesis.grippers = parse_grippers(s.member("grippers"), 0);
   }
   if (f.has("escape")) {
     const Field e = f.member("escape");

@@ -60,11 +60,15 @@ struct SceneObject {
 struct SceneGripper {
   std::string kind = "pr2";
   std::string description;  // kind "file": the file's path, resolved against the naming file
-  int hands = 1;            // 1 or 2
+  int hands = 1;            // 1 or 2 (0 in a suite's synthesis.grippers: the scene's)
 };
 
 // The description file of a scene gripper: its own, or the packaged PR2's.
 std::string scene_gripper_path(const SceneGripper& gripper);
+
+// A short name of a scene gripper for tables: "pr2", or the description's file name without
+// ".urdf.json", ".json" or ".urdf" ("parallel_jaw").
+std::string scene_gripper_label(const SceneGripper& gripper);
 
 // Which features to look for and with which thresholds.
 struct SceneFeatures {
@@ -103,6 +107,9 @@ struct SuiteSynthesisOptions {
   int tries_per_edge = 50;  // Algorithm 6
   double time_limit = 10;   // seconds per synthesis run (per seed and method)
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
+  // The hands to try on every scene, in order ("grippers" as in a scene; hands 0: the scene's
+  // hand count); empty: each scene's own grippers.
+  std::vector<SceneGripper> grippers;
 };
 
 // Options of a suite's "escape" stage (suite key "escape").

@@ -236,6 +236,8 @@ json to_json(const SynthesisMethodResult& m) {
   if (m.certificate) j["certificate"] = to_json(*m.certificate);
   if (m.penetration_mm) j["penetration_mm"] = *m.penetration_mm;
   if (!m.failure_reason.empty()) j["failure_reason"] = m.failure_reason;
+  if (!m.gripper.empty()) j["gripper"] = m.gripper;
+  if (m.ruled_out) j["ruled_out"] = true;
   return j;
 }
 
@@ -261,6 +263,8 @@ SynthesisMethodResult synthesis_method_from_json(const JsonField& f) {
     m.penetration_mm = f.member("penetration_mm").number();
   }
   if (const auto reason = f.optional_member("failure_reason")) m.failure_reason = reason->string();
+  if (const auto gripper = f.optional_member("gripper")) m.gripper = gripper->non_empty_string();
+  if (const auto ruled_out = f.optional_member("ruled_out")) m.ruled_out = ruled_out->boolean();
   return m;
 }
 

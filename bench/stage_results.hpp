@@ -90,6 +90,7 @@ struct SynthesisSeedResult {
 // One synthesis method over the suite's seeds: the table's row.
 struct SynthesisMethodResult {
   SynthesisMethod method = SynthesisMethod::kRegion;
+  std::string gripper;  // the hand tried (scene_gripper_label); empty in results without it
   int hands = 1;
   std::size_t candidates = 0;  // candidate features
   std::vector<SynthesisSeedResult> seeds;
@@ -107,6 +108,8 @@ struct SynthesisMethodResult {
   // Why the shown run's attempts failed, when not caged (main_failure_reason); empty when caged
   // or no attempt was made.
   std::string failure_reason;
+  // The shown run made no attempt: the cageability check ruled every candidate out.
+  bool ruled_out = false;
 };
 
 // The "synthesis" object of a scene result: one entry per method of the suite.

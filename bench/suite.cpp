@@ -262,10 +262,10 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
               {"model", "skeleton vertices", "mesh vertices", "forks", "d", "double forks ms",
                "skeleton ms", "loop construction ms", "loop verdict", "loop theorem", "intake"},
               {}};
-  Table synthesis{"Cage synthesis (PR2)",
-                  {"model", "method", "hands", "feature", "seeds", "success rate", "attempts",
-                   "time per cage ms", "verdict", "theorem", "gap", "gap reach", "epsilon",
-                   "penetration mm", "why not caged"},
+  Table synthesis{"Cage synthesis",
+                  {"model", "method", "gripper", "hands", "feature", "seeds", "success rate",
+                   "attempts", "time per cage ms", "verdict", "theorem", "gap", "gap reach",
+                   "epsilon", "penetration mm", "why not caged"},
                   {}};
   Table escape{"Escape trials",
                {"model", "configuration", "rigid escapes", "deformable escapes", "deformed trials",
@@ -328,12 +328,12 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
                      " seeds stopped at the time limit)";
         if (m.caged) verdict = c ? to_string(c->verdict) : kNoValue;
         synthesis.rows.push_back(
-            {model, to_string(m.method), value_cell(m.hands),
-             m.feature ? to_string(*m.feature) : std::string("none"), value_cell(m.seeds.size()),
-             value_cell(m.success_rate), value_cell(m.attempts), value_cell(m.time_per_cage_ms),
-             verdict, c ? to_string(c->theorem) : kNoValue, c ? value_cell(c->gap) : kNoValue,
-             c ? value_cell(c->gap_reach) : kNoValue, c ? value_cell(c->epsilon) : kNoValue,
-             value_cell(m.penetration_mm),
+            {model, to_string(m.method), m.gripper.empty() ? kNoValue : m.gripper,
+             value_cell(m.hands), m.feature ? to_string(*m.feature) : std::string("none"),
+             value_cell(m.seeds.size()), value_cell(m.success_rate), value_cell(m.attempts),
+             value_cell(m.time_per_cage_ms), verdict, c ? to_string(c->theorem) : kNoValue,
+             c ? value_cell(c->gap) : kNoValue, c ? value_cell(c->gap_reach) : kNoValue,
+             c ? value_cell(c->epsilon) : kNoValue, value_cell(m.penetration_mm),
              m.caged || m.failure_reason.empty() ? kNoValue : m.failure_reason});
       }
     if (s.escape) {
@@ -357,10 +357,109 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
         {to_string(a.group), value_cell(a.configurations), value_cell(a.escaping),
          value_cell(a.escapes) + "/" + value_cell(a.runs),
          a.trials ? value_cell(a.trial_escapes) + "/" + value_cell(*a.trials) : kNoValue});
+  Table hands = to_table(gripper_object_table(scenes));
   std::vector<Table> tables;
-  for (Table* t : {&necks, &forks, &synthesis, &escape, &planning, &agree})
+  for (Table* t : {&necks, &forks, &synthesis, &hands, &escape, &planning, &agree})
     if (!t->rows.empty()) tables.push_back(*t);
   return tables;
+}
+
+std::string to_string(GripperOutcome outcome) {
+  switch (outcome) {
+    case GripperOutcome::kCertified:
+      return "certified";
+    case GripperOutcome::kRuledOut:
+      return "ruled out";
+    case GripperOutcome::kFailed:
+      return "failed";
+    case GripperOutcome::kNoCandidate:
+      return "no candidate";
+  }
+  return "unknown";
+}
+
+GripperObjectTable gripper_object_table(const std::vector<SceneResult>& scenes) {
+  GripperObjectTable t;
+  for (const SceneResult& s : scenes) {
+    if (!s.synthesis) continue;
+    GripperObjectRow row;
+    row.object = s.scene;
+    for (const SynthesisMethodResult& m : s.synthesis->methods) {
+      if (m.gripper.empty()) continue;  // results written before hands were named
+      const std::string hand = m.gripper + (m.hands == 2 ? " (2 hands)" : "");
+      auto column = std::find(t.grippers.begin(), t.grippers.end(), hand);
+      if (column == t.grippers.end()) column = t.grippers.insert(t.grippers.end(), hand);
+      const auto index = static_cast<std::size_t>(column - t.grippers.begin());
+      if (row.cells.size() <= index) row.cells.resize(index + 1);
+      // The first method that caged, else the first method.
+      std::optional<GripperObjectCell>& cell = row.cells[index];
+      if (cell && (cell->outcome == GripperOutcome::kCertified || !m.caged)) continue;
+      GripperObjectCell c;
+      c.method = m.method;
+      c.attempts = m.attempts;
+      c.caged_seeds = m.caged_seeds;
+      c.seeds = static_cast<int>(m.seeds.size());
+      c.outcome = m.caged             ? GripperOutcome::kCertified
+                  : m.ruled_out       ? GripperOutcome::kRuledOut
+                  : m.candidates == 0 ? GripperOutcome::kNoCandidate
+                                      : GripperOutcome::kFailed;
+      if (!m.caged) c.reason = m.failure_reason;
+      cell = c;
+    }
+    if (!row.cells.empty()) t.rows.push_back(std::move(row));
+  }
+  for (GripperObjectRow& row : t.rows) row.cells.resize(t.grippers.size());
+  return t;
+}
+
+std::string gripper_object_cell(const GripperObjectCell& c) {
+  const std::string attempts =
+      std::to_string(c.attempts) + (c.attempts == 1 ? " attempt" : " attempts");
+  switch (c.outcome) {
+    case GripperOutcome::kCertified:
+      return "certified" +
+             (c.seeds > 1 ? " " + std::to_string(c.caged_seeds) + " of " + std::to_string(c.seeds) +
+                                " seeds"
+                          : std::string()) +
+             " (" + to_string(c.method) + ", " + attempts + ")";
+    case GripperOutcome::kRuledOut:
+      return "ruled out: " + c.reason;
+    case GripperOutcome::kNoCandidate:
+      return "no candidate";
+    case GripperOutcome::kFailed:
+      return c.reason.empty() ? "failed (" + to_string(c.method) + ", " + attempts + ")"
+                              : "failed (" + to_string(c.method) + "): " + c.reason;
+  }
+  return kNoValue;
+}
+
+Table to_table(const GripperObjectTable& t) {
+  Table table{"Gripper x object", {"model"}, {}};
+  table.columns.insert(table.columns.end(), t.grippers.begin(), t.grippers.end());
+  for (const GripperObjectRow& row : t.rows) {
+    std::vector<std::string> cells{row.object};
+    for (const auto& c : row.cells) cells.push_back(c ? gripper_object_cell(*c) : kNoValue);
+    table.rows.push_back(std::move(cells));
+  }
+  return table;
+}
+
+json to_json(const GripperObjectTable& t) {
+  json rows = json::array();
+  for (const GripperObjectRow& row : t.rows) {
+    json cells = json::array();
+    for (std::size_t k = 0; k < row.cells.size(); ++k) {
+      if (!row.cells[k]) continue;
+      const GripperObjectCell& c = *row.cells[k];
+      json one = {{"gripper", t.grippers[k]},      {"outcome", to_string(c.outcome)},
+                  {"method", to_string(c.method)}, {"attempts", c.attempts},
+                  {"caged_seeds", c.caged_seeds},  {"seeds", c.seeds}};
+      if (!c.reason.empty()) one["reason"] = c.reason;
+      cells.push_back(one);
+    }
+    rows.push_back({{"object", row.object}, {"cells", cells}});
+  }
+  return {{"grippers", t.grippers}, {"objects", rows}};
 }
 
 SuiteRunCounts run_suite(const Suite& suite, const std::map<std::string, StageFunction>& stages,
@@ -513,6 +612,8 @@ std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::
       {"machine", {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}}},
       {"versions", versions},
       {"scenes", documents}};
+  const GripperObjectTable hands = gripper_object_table(scenes);
+  if (!hands.rows.empty()) results["gripper_object"] = to_json(hands);
   write_file_atomic(out_dir + "/results.json", results.dump(2) + "\n");
   // The interactive page of the tables and scenes (bench/viewer.hpp).
   write_suite_viewer(out_dir, suite_name, tables, documents);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -55,16 +56,63 @@ SuiteRunCounts run_suite(const Suite& suite, const std::map<std::string, StageFu
 
 // Merges the scene result files under each of `dirs` (shards of one suite; a later directory's
 // file for the same scene wins) and writes, into `out_dir`: per table NAME.csv and NAME.md,
-// tables.md with all of them, and results.json with every scene's numbers, the machine and the
+// tables.md with all of them, and results.json with every scene's numbers, the gripper x object
+// table ("gripper_object", when there are hands to compare), the machine and the
 // library versions. A complete scene file is read as a SceneResult (bench/stage_results.hpp):
 // InputError "FILE: FIELD: problem" when it lacks a key the tables read. Returns the number of
 // scenes merged.
 std::size_t write_suite_tables(const std::vector<std::string>& dirs, const std::string& out_dir);
 
-// The suite's tables, one row per scene (the synthesis table one per scene and method), scenes in
-// the order given: necks, double forks, cage synthesis (PR2), escape trials; a table without rows
+// The suite's tables, one row per scene (the synthesis table one per scene, hand and method),
+// scenes in the order given: necks, double forks, cage synthesis, gripper x object, escape
+// trials, escape planning, planner and trials; a table without rows
 // is left out. Cells with nothing to show (no loop, not caged, trials not run) are "-".
 std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes);
+
+// How one hand did on one object (the gripper x object table's cell).
+enum class GripperOutcome {
+  kCertified,    // some method caged it (certificate `caged`)
+  kRuledOut,     // the cageability check ruled every candidate out: nothing searched
+  kFailed,       // searched, nothing certified
+  kNoCandidate,  // the object has no candidate feature for it
+};
+
+std::string to_string(GripperOutcome outcome);  // "certified", "ruled out", ...
+
+// The synthesis results of one hand on one object, over the suite's methods: the first method
+// that caged, else the first method.
+struct GripperObjectCell {
+  GripperOutcome outcome = GripperOutcome::kFailed;
+  SynthesisMethod method = SynthesisMethod::kRegion;
+  std::int64_t attempts = 0;  // that method's (median over the seeds)
+  int caged_seeds = 0;
+  int seeds = 0;
+  std::string reason;  // when not certified: why (SynthesisMethodResult::failure_reason)
+};
+
+struct GripperObjectRow {
+  std::string object;                                   // the scene
+  std::vector<std::optional<GripperObjectCell>> cells;  // per column; none: not tried
+};
+
+// Rows the scenes with synthesis results (in order), columns the hands they name (in order of
+// first appearance; "LABEL (2 hands)" for two), from the stored results alone (results without
+// hand names are left out). Deterministic: no timings.
+struct GripperObjectTable {
+  std::vector<std::string> grippers;
+  std::vector<GripperObjectRow> rows;
+};
+
+GripperObjectTable gripper_object_table(const std::vector<SceneResult>& scenes);
+
+// Table "Gripper x object": a cell "certified (METHOD, N attempts)" (with "K of S seeds" for
+// several seeds), "ruled out: REASON", "failed (METHOD): REASON", "no candidate", or "-".
+Table to_table(const GripperObjectTable& table);
+
+// {"grippers": [...], "objects": [{"object", "cells": [{"gripper", "outcome", "method",
+// "attempts", "caged_seeds", "seeds", "reason" (when not certified)}]}]}: results.json's
+// "gripper_object".
+nlohmann::json to_json(const GripperObjectTable& table);
 
 // How a planned configuration was judged: certified caged, the opened control of a cage, or
 // anything else the planner ran on (a refused synthesis attempt, an unverified loop).

@@ -316,20 +316,77 @@ TEST(StageResults, TablesShowTheCellsOfAHandMadeScene) {
   EXPECT_EQ(tables[1].rows.at(0),
             (std::vector<std::string>{"toy", "77", "500", "1", "0.03", "0.375", "410", "4.25",
                                       "undecided", "-", "-"}));
-  EXPECT_EQ(tables[2].title, "Cage synthesis (PR2)");
+  EXPECT_EQ(tables[2].title, "Cage synthesis");
   ASSERT_EQ(tables[2].rows.size(), 2u);
+  // Results without hand names (written before hands were compared): "-", and no gripper x object
+  // table.
   EXPECT_EQ(tables[2].rows[0],
-            (std::vector<std::string>{"toy", "region", "2", "neck", "2", "0.5", "28", "103.5",
+            (std::vector<std::string>{"toy", "region", "-", "2", "neck", "2", "0.5", "28", "103.5",
                                       "caged", "Theorem 2 (reach) with Corollary 1 (gap reach)",
                                       "0.0025", "0.0011", "0.004", "0.75", "-"}));
   EXPECT_EQ(tables[2].rows[1],
-            (std::vector<std::string>{"toy", "loop", "1", "none", "1", "0", "702", "-", "not caged",
-                                      "-", "-", "-", "-", "-",
+            (std::vector<std::string>{"toy", "loop", "-", "1", "none", "1", "0", "702", "-",
+                                      "not caged", "-", "-", "-", "-", "-",
                                       "gap epsilon' # not below epsilon # (650 of 702 attempts)"}));
   EXPECT_EQ(tables[3].title, "Escape trials");
   EXPECT_EQ(tables[3].rows.at(0),
             (std::vector<std::string>{"toy", "certified cage", "0/8", "1/2", "1", "0.125", "8/8",
                                       "2/2", "130.3", "2500"}));
+}
+
+// The gripper x object table: rows the objects, columns the hands in order of first appearance,
+// each cell the first method that caged (else the first method) with its attempts, or why not.
+TEST(StageResults, TheGripperObjectTableCellsAreWhatTheMethodsSay) {
+  SceneResult a = full_scene();  // region caged (2 hands), loop not caged (no candidate)
+  a.synthesis->methods[0].gripper = "pr2";
+  a.synthesis->methods[1].gripper = "pr2";
+  a.synthesis->methods[1].hands = 2;
+  SynthesisMethodResult jaw_loop = uncaged_method();  // failed, then caged by region
+  jaw_loop.gripper = "parallel_jaw";
+  jaw_loop.candidates = 2;
+  SynthesisMethodResult jaw_region = caged_method();
+  jaw_region.gripper = "parallel_jaw";
+  jaw_region.hands = 1;
+  a.synthesis->methods.push_back(jaw_loop);
+  a.synthesis->methods.push_back(jaw_region);
+  SceneResult b = full_scene();
+  b.scene = "thick";
+  SynthesisMethodResult ruled = uncaged_method();
+  ruled.gripper = "three_finger";
+  ruled.candidates = 1;
+  ruled.attempts = 0;
+  ruled.ruled_out = true;
+  ruled.failure_reason = "neck epsilon 80 mm: no window of the hand holds a point 80 mm clear";
+  SynthesisMethodResult failed = uncaged_method();
+  failed.gripper = "parallel_jaw";
+  failed.candidates = 3;
+  b.synthesis->methods = {ruled, failed};
+  expect_round_trip(ruled, synthesis_method_from_json);
+
+  const GripperObjectTable t = gripper_object_table({a, b});
+  EXPECT_EQ(t.grippers,
+            (std::vector<std::string>{"pr2 (2 hands)", "parallel_jaw", "three_finger"}));
+  const Table table = to_table(t);
+  EXPECT_EQ(table.title, "Gripper x object");
+  ASSERT_EQ(table.rows.size(), 2u);
+  EXPECT_EQ(table.rows[0],
+            (std::vector<std::string>{"toy", "certified 1 of 2 seeds (region, 28 attempts)",
+                                      "certified 1 of 2 seeds (region, 28 attempts)", "-"}));
+  EXPECT_EQ(
+      table.rows[1],
+      (std::vector<std::string>{
+          "thick", "-", "failed (loop): gap epsilon' # not below epsilon # (650 of 702 attempts)",
+          "ruled out: neck epsilon 80 mm: no window of the hand holds a point 80 mm clear"}));
+  const json j = to_json(t);
+  EXPECT_EQ(j["objects"][1]["cells"][0]["gripper"], "parallel_jaw");
+  EXPECT_EQ(j["objects"][1]["cells"][0]["outcome"], "failed");
+  EXPECT_EQ(j["objects"][1]["cells"][0]["attempts"], 702);
+  EXPECT_EQ(j["objects"][1]["cells"][1]["outcome"], "ruled out");
+  // Between the synthesis and the escape tables.
+  const std::vector<Table> tables = suite_tables({a, b});
+  ASSERT_EQ(tables.size(), 5u);
+  EXPECT_EQ(tables[3].title, "Gripper x object");
+  EXPECT_EQ(tables[3].rows, table.rows);
 }
 
 TEST(StageResults, TablesLeaveOutWhatAStageDidNotGive) {

@@ -83,7 +83,7 @@ TEST_F(Suite, WritesTablesImagesAndResults) {
   EXPECT_EQ(dumbbell["loops"]["loops"][0]["certificate"]["verdict"], "caged");
   EXPECT_NE(reference_->find("dumbbell"), std::string::npos);
   // Synthesis (both methods) and escape trials on the dumbbell only, as the suite asks.
-  EXPECT_TRUE(fs::exists(dir + "/cage_synthesis_pr2.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/cage_synthesis.csv"));
   EXPECT_TRUE(fs::exists(dir + "/escape_trials.csv"));
   const auto& methods = dumbbell["synthesis"]["methods"];
   ASSERT_EQ(methods.size(), 2u);
@@ -107,9 +107,9 @@ TEST_F(Suite, WritesTablesImagesAndResults) {
   EXPECT_FALSE(queen.contains("escape"));
   EXPECT_FALSE(queen["images"]["grippers"].get<bool>());
   // The synthesis table has one row per method, the escape table one row.
-  const std::string synthesis = cagebench::read_file(dir + "/cage_synthesis_pr2.csv");
+  const std::string synthesis = cagebench::read_file(dir + "/cage_synthesis.csv");
   EXPECT_EQ(std::count(synthesis.begin(), synthesis.end(), '\n'), 3);
-  EXPECT_NE(synthesis.find("dumbbell,region,1,neck,1,1,"), std::string::npos) << synthesis;
+  EXPECT_NE(synthesis.find("dumbbell,region,pr2,1,neck,1,1,"), std::string::npos) << synthesis;
 }
 
 TEST_F(Suite, SameSeedSameTables) {
@@ -292,6 +292,71 @@ TEST_F(FolderSuite, AGlobWithoutMatchesIsBadInput) {
   EXPECT_NE(r.err.find(path + ": objects[0].glob: no file matches \"models/**/*.stl\""),
             std::string::npos)
       << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+// The gripper x object table of scenes/hands.suite.json (two dumbbells x the three packaged
+// hands): its cells are what each scene's result file says of that hand, the table is
+// byte-identical between runs, and `cagebench table` regenerates it from the stored results.
+TEST(SuiteHands, TheGripperObjectTableIsWhatTheSceneResultsSay) {
+  const std::string root = cagebench::testing::fresh_temp_dir("suite_hands");
+  const std::string suite = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/hands.suite.json";
+  for (const char* out : {"/a", "/b"}) {
+    const auto r = run_cagebench("suite " + suite + " --quiet --jobs 1 --out " + root + out, 600);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string table = cagebench::read_file(root + "/a/gripper_x_object.csv");
+  EXPECT_EQ(cagebench::read_file(root + "/b/gripper_x_object.csv"), table);
+  const auto regenerated = run_cagebench("table " + root + "/a --out " + root + "/c");
+  ASSERT_EQ(regenerated.exit_code, 0) << regenerated.err;
+  EXPECT_EQ(cagebench::read_file(root + "/c/gripper_x_object.csv"), table);
+  EXPECT_NE(cagebench::read_file(root + "/a/tables.md").find("### Gripper x object"),
+            std::string::npos);
+
+  const auto results = nlohmann::json::parse(cagebench::read_file(root + "/a/results.json"));
+  const auto& hands = results["gripper_object"];
+  EXPECT_EQ(hands["grippers"], nlohmann::json::array({"pr2", "parallel_jaw", "three_finger"}));
+  ASSERT_EQ(hands["objects"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& row = hands["objects"][k];
+    const auto& scene = results["scenes"][k];
+    EXPECT_EQ(row["object"], scene["scene"]);
+    const auto& methods = scene["synthesis"]["methods"];
+    ASSERT_EQ(methods.size(), 3u);  // one method, three hands
+    ASSERT_EQ(row["cells"].size(), 3u);
+    for (std::size_t h = 0; h < 3; ++h) {
+      const auto& m = methods[h];
+      const auto& cell = row["cells"][h];
+      EXPECT_EQ(cell["gripper"], m["gripper"]);
+      EXPECT_EQ(cell["attempts"], m["attempts"]);
+      const std::string outcome = m["caged"].get<bool>()            ? "certified"
+                                  : m.value("ruled_out", false)     ? "ruled out"
+                                  : m["candidates"].get<int>() == 0 ? "no candidate"
+                                                                    : "failed";
+      EXPECT_EQ(cell["outcome"], outcome) << row["object"] << " " << m["gripper"];
+      if (!m["caged"].get<bool>()) {
+        EXPECT_EQ(cell["reason"], m["failure_reason"]);
+      }
+    }
+  }
+  // Every hand cages the thin bar at the first attempt; the thick bar is ruled out for every
+  // hand before any attempt.
+  for (const auto& cell : hands["objects"][0]["cells"]) {
+    EXPECT_EQ(cell["outcome"], "certified");
+    EXPECT_EQ(cell["attempts"], 1);
+  }
+  for (const auto& cell : hands["objects"][1]["cells"]) {
+    EXPECT_EQ(cell["outcome"], "ruled out");
+    EXPECT_EQ(cell["attempts"], 0);
+    EXPECT_NE(cell["reason"].get<std::string>().find("no window of the hand holds"),
+              std::string::npos);
+  }
+  EXPECT_NE(table.find("dumbbell_thick,ruled out: neck epsilon 77.6 mm"), std::string::npos)
+      << table;
+  fs::remove_all(root);
 }
 
 }  // namespace
