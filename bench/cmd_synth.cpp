@@ -79,8 +79,8 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
     }
   } else {
     for (const FeatureFailures& f : feature_failures(s)) {
-      std::cout << "feature " << f.feature << ": " << f.attempts
-                << " failed attempts (# stands for the attempt's numbers):\n";
+      std::cout << "feature " << f.feature << ": " << f.attempts << " failed attempts in "
+                << f.time_ms << " ms (# stands for the attempt's numbers):\n";
       for (const auto& [why, n] : f.reasons) std::cout << "  " << n << "x " << why << '\n';
       for (const ConditionMargin& m : f.best)
         std::cout << "  best " << m.condition << ": " << m.value

@@ -55,6 +55,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   const Stopwatch watch;
   const double limit_ms = options.time_limit * 1000;
   synthesis.stop = [&watch, limit_ms] { return watch.elapsed_ms() >= limit_ms; };
+  synthesis.clock = [&watch] { return watch.elapsed_ms(); };
   const SurfaceQueries queries(mesh);
   // A scene whose every candidate the cageability check rules out is not searched at all.
   std::vector<Cageability> checks;
@@ -186,13 +187,17 @@ std::vector<FeatureFailures> feature_failures(const CertifiedSynthesis& s, doubl
       }
     f.best.push_back({condition, value, limit, attempt});
   };
+  double previous_end = 0;
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     const Attempt& a = attempts[i];
+    const double took = std::max(0.0, a.end_ms - previous_end);
+    previous_end = std::max(previous_end, a.end_ms);
     if (a.outcome == AttemptOutcome::kCaged) continue;
     const std::size_t feature = a.site < s.site_feature.size() ? s.site_feature[a.site] : 0;
     FeatureFailures& f = by_feature[feature];
     f.feature = feature;
     ++f.attempts;
+    f.time_ms += took;
     CertifiedSynthesis one;  // this attempt alone, to group its reason as the whole is grouped
     one.result.attempts = {a};
     const int k = i < s.certificate_of.size() ? s.certificate_of[i] : -1;
@@ -272,7 +277,10 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   if (!c.result.caged) {
     j["failures"] = json::array();
     for (const FeatureFailures& f : feature_failures(c)) {
-      json one = {{"feature", f.feature}, {"attempts", f.attempts}, {"reasons", f.reasons}};
+      json one = {{"feature", f.feature},
+                  {"attempts", f.attempts},
+                  {"reasons", f.reasons},
+                  {"time_ms", f.time_ms}};
       one["best"] = json::array();
       for (const ConditionMargin& m : f.best)
         one["best"].push_back({{"condition", m.condition},

@@ -83,11 +83,14 @@ struct ConditionMargin {
   std::size_t attempt = 0;  // index into the attempts
 };
 
-// A feature's failed attempts: how many, grouped by reason (as attempt_failure_reasons), and the
-// best margin reached on each condition that failed in some attempt.
+// A feature's failed attempts: how many, grouped by reason (as attempt_failure_reasons), the
+// best margin reached on each condition that failed in some attempt, and the time they took.
 struct FeatureFailures {
   std::size_t feature = 0;
   int attempts = 0;
+  // Summed over its attempts: the time from the previous attempt's end (the synthesis' start,
+  // with the cageability check, for the first attempt) to the attempt's end (Attempt::end_ms).
+  double time_ms = 0;
   std::map<std::string, int> reasons;
   std::vector<ConditionMargin> best;
 };

@@ -69,6 +69,7 @@ struct Refinement {
         s.result.loop = loop;
       }
     }
+    if (options.clock) a.end_ms = options.clock();
     s.result.attempts.push_back(a);
     return margin;
   }

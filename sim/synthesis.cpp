@@ -85,6 +85,7 @@ bool attempt(GripperWorld& world, const std::vector<Vec3>& v1, const std::vector
     }
   }
   a.outcome = why;
+  if (options.clock) a.end_ms = options.clock();
   result.attempts.push_back(a);
   return result.caged;
 }
@@ -255,6 +256,7 @@ SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approx
         skipped.v1 = v1;
         skipped.v2 = v2;
         skipped.outcome = AttemptOutcome::kNotOpposed;
+        if (options.clock) skipped.end_ms = options.clock();
         result.attempts.push_back(skipped);
         continue;
       }

@@ -35,6 +35,9 @@ struct SynthesisOptions {
   // Asked before each attempt; true ends the search there (a time budget, an interruption). None:
   // the search runs until a cage is found or every site is tried.
   std::function<bool()> stop;
+  // Read as each attempt ends (milliseconds from any fixed origin), into Attempt::end_ms; none:
+  // attempts carry no time. The caller's clock: the search itself measures nothing.
+  std::function<double()> clock;
 };
 
 // Why an attempt ended.
@@ -56,6 +59,7 @@ struct Attempt {
   std::vector<GripperPose> poses;  // final pose per hand (empty when no start was found)
   double penetration = 0;
   AttemptOutcome outcome = AttemptOutcome::kNoFreeStart;
+  double end_ms = 0;  // SynthesisOptions::clock when the attempt ended (0 without a clock)
 };
 
 struct SynthesisResult {

@@ -276,6 +276,20 @@ TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
   }
   EXPECT_EQ(total, static_cast<int>(s.synthesis.result.attempts.size()));
   EXPECT_TRUE(gap);
+  // The features' times split the synthesis up to its last attempt: each attempt ends after the
+  // one before, within the synthesis time, and the times add up to the last attempt's end.
+  double last = 0, spent = 0;
+  for (const Attempt& a : s.synthesis.result.attempts) {
+    EXPECT_GE(a.end_ms, last);
+    last = a.end_ms;
+  }
+  EXPECT_GT(last, 0);
+  EXPECT_LE(last, s.synthesis_ms);
+  for (const FeatureFailures& f : failures) {
+    EXPECT_GE(f.time_ms, 0);
+    spent += f.time_ms;
+  }
+  EXPECT_NEAR(spent, last, 1e-6 * last);
 }
 
 // With five approach directions per site the region method finds no two-hand cage around the
