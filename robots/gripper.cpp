@@ -4,6 +4,7 @@
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
 #include "cagebench/geometry/json_points.hpp"
+#include "cagebench/geometry/segment_distance.hpp"
 #include "cagebench/robots/urdf_gripper.hpp"
 
 #include <nlohmann/json.hpp>
@@ -681,28 +682,6 @@ std::size_t split_at_middle(Polyline& line) {
     walked += len;
   }
   return line.size() / 2;
-}
-
-// Closest points of the segments [p0, p1] and [q0, q1]: parameters (s, t) in [0, 1].
-std::pair<double, double> closest_segment_parameters(const Vec3& p0, const Vec3& p1, const Vec3& q0,
-                                                     const Vec3& q1) {
-  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  if (a <= 1e-24 && e <= 1e-24) return {0, 0};
-  if (a <= 1e-24) return {0, std::clamp(f / e, 0.0, 1.0)};
-  const double c = d1.dot(r);
-  if (e <= 1e-24) return {std::clamp(-c / a, 0.0, 1.0), 0};
-  const double b = d1.dot(d2), denom = a * e - b * b;
-  double s = denom > 1e-24 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-  double t = (b * s + f) / e;
-  if (t < 0) {
-    t = 0;
-    s = std::clamp(-c / a, 0.0, 1.0);
-  } else if (t > 1) {
-    t = 1;
-    s = std::clamp((b - c) / a, 0.0, 1.0);
-  }
-  return {s, t};
 }
 
 // A point on a polyline: segment index and parameter, and the point itself.

@@ -1,5 +1,7 @@
 #include "cagebench/sim/cageability.hpp"
 
+#include "cagebench/geometry/segment_distance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -93,34 +95,6 @@ double ray_entry(const OrientedBox& b, const Vec3& o, const Vec3& u, double grow
   return enter;
 }
 
-// The distance between segments [p0, p1] and [q0, q1].
-double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
-  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  if (a <= 1e-30 && e <= 1e-30) return r.norm();
-  if (a <= 1e-30) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 1e-30) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 1e-30 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return (p0 + s * d1 - (q0 + t * d2)).norm();
-}
-
 struct Square {
   double bound = 0;  // upper bound on dist(x, tool curves) for x in it inside the loop
   double x = 0, y = 0, half = 0;
@@ -154,10 +128,10 @@ SquareKind classify(const HandSection& s, double motion, const Square& sq, doubl
       seen = std::min(seen, ray_entry(b, c, u, margin));
       entry = std::min(entry, ray_entry(b, c, u, -(margin * (1 + 1e-9) + 1e-12)));
     }
-    if (!std::isfinite(seen) && segment_distance(c, c + far * u, s.c1, s.c2) > margin)
+    if (!std::isfinite(seen) && segment_segment_distance(c, c + far * u, s.c1, s.c2) > margin)
       return SquareKind::kOutsideLoop;
     // The ray from x enters box interior at x + entry u, through no gap point.
-    if (std::isfinite(entry) && segment_distance(c, c + entry * u, s.c1, s.c2) > margin)
+    if (std::isfinite(entry) && segment_segment_distance(c, c + entry * u, s.c1, s.c2) > margin)
       bound = std::min(bound, entry);
   }
   // The nearest points of the boxes shrunk by the motion bound (fixed points, reached from any x of
@@ -165,7 +139,8 @@ SquareKind classify(const HandSection& s, double motion, const Square& sq, doubl
   for (const OrientedBox& b : s.boxes) {
     Vec3 q;
     if (!nearest_in_shrunk(b, c, motion * (1 + 1e-9) + 1e-12, q)) continue;
-    if (segment_distance(c, q, s.c1, s.c2) > margin) bound = std::min(bound, (q - c).norm() + r);
+    if (segment_segment_distance(c, q, s.c1, s.c2) > margin)
+      bound = std::min(bound, (q - c).norm() + r);
   }
   // The gap's end points are points of the tool curves.
   bound = std::min(bound, std::min((c - s.c1).norm(), (c - s.c2).norm()) + r + motion);

@@ -4,6 +4,7 @@ include(GoogleTest)
 
 # What each test links beyond GoogleTest; a test not listed links the program's library.
 set(test_linking_LIBS cagebench_geometry)
+set(test_segment_distance_LIBS cagebench_geometry)
 set(test_mesh_io_LIBS cagebench_mesh)
 set(test_procedural_LIBS cagebench_mesh)
 set(test_packaged_meshes_LIBS cagebench_mesh)
