@@ -57,6 +57,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   const Stopwatch watch;
   const double limit_ms = options.time_limit * 1000;
   synthesis.stop = [&watch, limit_ms] { return watch.elapsed_ms() >= limit_ms; };
+  synthesis.clock = [&watch] { return watch.elapsed_ms(); };
   const SurfaceQueries queries(mesh);
   // A scene whose every candidate the cageability check rules out is not searched at all.
   std::vector<Cageability> checks;
@@ -161,6 +162,13 @@ std::string cageability_reason(const Cageability& c) {
              " mm clear of the tool curves, the gap reaches at least " + millimetres(c.gap_reach) +
              " mm from them (pads at least " + millimetres(c.gap) + " mm apart), needs below " +
              eps + " mm";
+    case CageabilityVerdict::kLoopTooWide:
+      if (c.feature == FeatureKind::kNeck)
+        return head + "every loop around its path reaches at least " + eps +
+               " mm from its tool curves (rho(l) >= epsilon), needs below d " + millimetres(c.d) +
+               " mm";
+      return head + "every loop around its paths spans at least " + millimetres(c.loop_size) +
+             " mm (diam(S(l)) >= sqrt(8/3) epsilon), needs below d " + millimetres(c.d) + " mm";
     case CageabilityVerdict::kPossible:
     case CageabilityVerdict::kNotChecked:
       break;
@@ -181,13 +189,17 @@ std::vector<FeatureFailures> feature_failures(const CertifiedSynthesis& s, doubl
       }
     f.best.push_back({condition, value, limit, attempt});
   };
+  double previous_end = 0;
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     const Attempt& a = attempts[i];
+    const double took = std::max(0.0, a.end_ms - previous_end);
+    previous_end = std::max(previous_end, a.end_ms);
     if (a.outcome == AttemptOutcome::kCaged) continue;
     const std::size_t feature = a.site < s.site_feature.size() ? s.site_feature[a.site] : 0;
     FeatureFailures& f = by_feature[feature];
     f.feature = feature;
     ++f.attempts;
+    f.time_ms += took;
     CertifiedSynthesis one;  // this attempt alone, to group its reason as the whole is grouped
     one.result.attempts = {a};
     const int k = i < s.certificate_of.size() ? s.certificate_of[i] : -1;
@@ -252,7 +264,11 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
                 {"verdict", to_string(check.verdict)},
                 {"ruled_out", check.ruled_out()},
                 {"epsilon", check.epsilon}};
-    if (check.ruled_out()) {
+    if (check.verdict == CageabilityVerdict::kLoopTooWide) {
+      one["d"] = check.d;
+      one["loop_size"] = check.loop_size;
+      one["reason"] = cageability_reason(check);
+    } else if (check.ruled_out()) {
       one["window_reach"] = check.window_reach;
       if (std::isfinite(check.gap_reach)) one["gap_reach"] = check.gap_reach;
       one["gap"] = check.gap;
@@ -263,7 +279,10 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   if (!c.result.caged) {
     j["failures"] = json::array();
     for (const FeatureFailures& f : feature_failures(c)) {
-      json one = {{"feature", f.feature}, {"attempts", f.attempts}, {"reasons", f.reasons}};
+      json one = {{"feature", f.feature},
+                  {"attempts", f.attempts},
+                  {"reasons", f.reasons},
+                  {"time_ms", f.time_ms}};
       one["best"] = json::array();
       for (const ConditionMargin& m : f.best)
         one["best"].push_back({{"condition", m.condition},

@@ -176,10 +176,9 @@ Cageability cageability_of(const GripperModel& model, const CagingFeature& featu
     c.epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
     return c;
   }
-  Cageability c = check_cageability(
-      model, *std::min_element(path_epsilons.begin(), path_epsilons.end()), hands);
-  c.feature = feature_kind(feature);
-  return c;
+  return check_cageability(model, feature_kind(feature),
+                           *std::min_element(path_epsilons.begin(), path_epsilons.end()),
+                           feature_d(feature), hands);
 }
 
 // h of a handle as an open path whose last point repeats its first.

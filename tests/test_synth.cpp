@@ -210,6 +210,37 @@ TEST(Synth, ThePackagedOneHandScenesPassTheCageabilityCheck) {
   }
 }
 
+// Two hands: the packaged two-hand scenes pass the check (every candidate possible) and are still
+// caged; the bear's neck given a d below its epsilon is ruled out before any attempt, the figures
+// in the reason.
+TEST(Synth, TwoHandScenesPassTheCheckAndAnUndercutDIsRuledOut) {
+  for (const char* name : {"monitor_two_hands", "bear_synth"}) {
+    const Prepared p = prepare(name);
+    const SceneSynthesis s = synthesize(p, 1);
+    EXPECT_EQ(s.hands, 2) << name;
+    ASSERT_EQ(s.synthesis.cageability.size(), p.features.size()) << name;
+    for (const Cageability& c : s.synthesis.cageability)
+      EXPECT_EQ(c.verdict, CageabilityVerdict::kPossible) << name;
+    EXPECT_TRUE(s.synthesis.result.caged) << name;
+  }
+  Prepared p = prepare("bear_synth");
+  ASSERT_TRUE(std::holds_alternative<Neck>(p.features.front()));
+  for (CagingFeature& f : p.features)
+    if (Neck* neck = std::get_if<Neck>(&f)) neck->d = 0.03;  // epsilon is about 38 mm
+  const SceneSynthesis s = synthesize(p, 1);
+  EXPECT_FALSE(s.synthesis.result.caged);
+  EXPECT_TRUE(s.synthesis.result.attempts.empty());
+  const Cageability& c = s.synthesis.cageability.front();
+  EXPECT_EQ(c.verdict, CageabilityVerdict::kLoopTooWide);
+  EXPECT_GT(c.epsilon, 0.03);
+  const std::string why = main_failure_reason(s.synthesis);
+  EXPECT_TRUE(std::regex_search(
+      why, std::regex("^neck epsilon 3[0-9.]+ mm: every loop around its path reaches at least "
+                      "3[0-9.]+ mm from its tool curves \\(rho\\(l\\) >= epsilon\\), needs "
+                      "below d 30 mm$")))
+      << why;
+}
+
 // A failed search explains itself per feature: the attempts counted by reason add up, and the
 // best gap reach reached is a failed attempt's, above its epsilon.
 TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
@@ -245,6 +276,20 @@ TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
   }
   EXPECT_EQ(total, static_cast<int>(s.synthesis.result.attempts.size()));
   EXPECT_TRUE(gap);
+  // The features' times split the synthesis up to its last attempt: each attempt ends after the
+  // one before, within the synthesis time, and the times add up to the last attempt's end.
+  double last = 0, spent = 0;
+  for (const Attempt& a : s.synthesis.result.attempts) {
+    EXPECT_GE(a.end_ms, last);
+    last = a.end_ms;
+  }
+  EXPECT_GT(last, 0);
+  EXPECT_LE(last, s.synthesis_ms);
+  for (const FeatureFailures& f : failures) {
+    EXPECT_GE(f.time_ms, 0);
+    spent += f.time_ms;
+  }
+  EXPECT_NEAR(spent, last, 1e-6 * last);
 }
 
 // With five approach directions per site the region method finds no two-hand cage around the
