@@ -6,6 +6,7 @@
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/robots/no_caging_loop.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -69,7 +70,14 @@ const CommandRegistration registration{Command{
           angle = phi_for_gap(model, *o->gap);
         }
         const GripperPose pose{Eigen::Isometry3d::Identity(), angle};
-        const Loop loop = caging_loop(model, pose);
+        // Angles between those checked as the description was loaded may leave the window open.
+        Loop loop;
+        try {
+          loop = caging_loop(model, pose);
+        } catch (const NoCagingLoop& e) {
+          throw InputError(path + ": caging_loop: " + e.problem() + " at phi = " +
+                           number_text(e.phi()) + " (" + (o->gap ? "--gap" : "--phi") + ")");
+        }
         const auto boxes = link_boxes(model, pose);
         if (o->json) {
           nlohmann::json jb = nlohmann::json::array();

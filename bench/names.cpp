@@ -181,6 +181,8 @@ std::string to_string(AttemptOutcome outcome) {
       return "hands collide";
     case AttemptOutcome::kNotOpposed:
       return "hands not opposed";
+    case AttemptOutcome::kNoCagingLoop:
+      return "no caging loop";
     case AttemptOutcome::kNotVerified:
       return "certificate refused";
     case AttemptOutcome::kCaged:

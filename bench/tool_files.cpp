@@ -5,6 +5,7 @@
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/geometry/json_points.hpp"
+#include "cagebench/robots/no_caging_loop.hpp"
 
 namespace cagebench {
 
@@ -40,7 +41,15 @@ std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const G
   for (const JsonField& g : list.elements()) {
     GripperPose pose;
     // Within the gripper's finger range ("expected a number in [0, 0.548], got 2.0").
-    pose.phi = g.member("phi").number_in(closed_range(model.phi_min, model.phi_max));
+    const JsonField phi = g.member("phi");
+    pose.phi = phi.number_in(closed_range(model.phi_min, model.phi_max));
+    // A finger angle between those checked as the description was loaded may still leave the
+    // window open: no caging loop, so no cage to test.
+    try {
+      caging_loop(model, pose);
+    } catch (const NoCagingLoop& e) {
+      phi.fail(e.what());
+    }
     // synth --json writes the palm's position and rotation beside phi, without "palm".
     const JsonField palm = g.has("palm") ? g.member("palm") : g;
     pose.palm.translation() = read_vec3(palm.member("position"));

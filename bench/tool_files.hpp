@@ -22,7 +22,8 @@ std::vector<OrientedBox> boxes_from_json(const nlohmann::json& document, const s
 // Gripper poses: a list, {"grippers": [...]} or synth's {"poses": [...]}; each {"palm":
 // {"position": [x,y,z], "rotation": [[row], [row], [row]]}, "phi": finger angle} (rotation
 // optional, identity; "palm" may be left out, its members beside "phi", as synth writes them), phi
-// within the model's finger range. Throws InputError naming `file` and the field otherwise.
+// within the model's finger range and with a caging loop there. Throws InputError naming `file`
+// and the field otherwise.
 std::vector<GripperPose> poses_from_json(const nlohmann::json& document, const GripperModel& model,
                                          const std::string& file);
 

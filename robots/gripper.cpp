@@ -3,7 +3,9 @@
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
 #include "cagebench/base/json_read.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/json_points.hpp"
+#include "cagebench/robots/no_caging_loop.hpp"
 #include "cagebench/robots/urdf_gripper.hpp"
 
 #include <nlohmann/json.hpp>
@@ -21,7 +23,16 @@ namespace cagebench {
 
 using nlohmann::json;
 
+NoCagingLoop::NoCagingLoop(const std::string& gripper, double phi, const std::string& problem)
+    : std::runtime_error("gripper " + gripper + " has no caging loop at phi = " + number_text(phi) +
+                         ": " + problem),
+      phi_(phi),
+      problem_(problem) {}
+
 namespace {
+
+// The window is checked at this many equal steps along the finger range (and both its ends).
+constexpr int kWindowChecks = 16;
 
 // URDF convention: R = Rz(yaw) * Ry(pitch) * Rx(roll).
 Eigen::Isometry3d read_frame(const JsonField& f) {
@@ -132,16 +143,17 @@ V2 window_point_palm(const GripperModel& model, double phi) {
   const V2 b = pad_corner_palm(model, fr, model.pad_corners[1]);
   const V2 m = 0.5 * (a + b);
   const double t = ray_to_rects(mid_plane_sections(model, phi), m, V2(-1, 0));
-  if (!std::isfinite(t))
-    throw std::runtime_error("caging loop: nothing behind the pad gap of gripper " + model.name);
+  if (!std::isfinite(t)) throw NoCagingLoop(model.name, phi, "nothing behind the pad gap");
   return m + 0.5 * t * V2(-1, 0);
 }
 
 // The boundary of the free window around `seed`: the union of the rectangles plus the virtual
 // wall from b to a, as a vertex cycle traversed with the window on the left (counter-clockwise).
 // Rectangle edges are split at every crossing; a piece is kept when exactly one of its sides is
-// occupied, and directed so that the free side is on its left.
-std::vector<V2> window_boundary(const std::vector<Rect>& rects, const V2& a, const V2& b,
+// occupied, and directed so that the free side is on its left. Throws NoCagingLoop (of `model`
+// at `phi`) when the boundary does not close around the seed.
+std::vector<V2> window_boundary(const GripperModel& model, double phi,
+                                const std::vector<Rect>& rects, const V2& a, const V2& b,
                                 const V2& seed) {
   constexpr double kMerge = 1e-9;  // vertices closer than this are one vertex
   constexpr double kSide = 1e-7;   // probe offset to tell the free side of an edge
@@ -229,7 +241,7 @@ std::vector<V2> window_boundary(const std::vector<Rect>& rects, const V2& a, con
       start = static_cast<int>(e);
     }
   }
-  if (start < 0) throw std::runtime_error("caging loop: the window is not enclosed");
+  if (start < 0) throw NoCagingLoop(model.name, phi, "the window is not enclosed");
 
   std::vector<V2> cycle;
   int current = start;
@@ -248,11 +260,11 @@ std::vector<V2> window_boundary(const std::vector<Rect>& rects, const V2& a, con
         next = e;
       }
     }
-    if (next < 0) throw std::runtime_error("caging loop: the window boundary is open");
+    if (next < 0) throw NoCagingLoop(model.name, phi, "the window boundary is open");
     if (next == start) return cycle;
     current = next;
   }
-  throw std::runtime_error("caging loop: the window boundary does not close");
+  throw NoCagingLoop(model.name, phi, "the window boundary does not close");
 }
 
 // Drops interior vertices where the polyline runs straight on (the end points stay).
@@ -272,8 +284,8 @@ Polyline tool_curve_palm(const GripperModel& model, double phi) {
   const auto fr = link_frames(model, phi);
   const V2 a = pad_corner_palm(model, fr, model.pad_corners[0]);
   const V2 b = pad_corner_palm(model, fr, model.pad_corners[1]);
-  const std::vector<V2> cycle =
-      window_boundary(mid_plane_sections(model, phi), a, b, window_point_palm(model, phi));
+  const std::vector<V2> cycle = window_boundary(model, phi, mid_plane_sections(model, phi), a, b,
+                                                window_point_palm(model, phi));
   auto index_of = [&](const V2& p) {
     for (std::size_t i = 0; i < cycle.size(); ++i)
       if ((cycle[i] - p).norm() < 1e-8) return static_cast<long>(i);
@@ -281,16 +293,13 @@ Polyline tool_curve_palm(const GripperModel& model, double phi) {
   };
   const long ia = index_of(a), ib = index_of(b);
   if (ia < 0 || ib < 0)
-    throw std::runtime_error("caging loop: a pad corner of gripper " + model.name +
-                             " is not on the window boundary");
+    throw NoCagingLoop(model.name, phi, "a pad corner is not on the window boundary");
   const long n = static_cast<long>(cycle.size());
   std::vector<V2> tool;
   for (long k = 0; k < n; ++k) tool.push_back(cycle[(ia + k) % n]);
   const long b_at = (ib - ia + n) % n;
   if ((a - b).norm() >= 1e-9) {
-    if (b_at != n - 1)
-      throw std::runtime_error("caging loop: the pad gap of gripper " + model.name +
-                               " does not close the window");
+    if (b_at != n - 1) throw NoCagingLoop(model.name, phi, "the pad gap does not close the window");
   } else {
     tool.push_back(a);  // touching pads: the curve closes on itself
   }
@@ -515,11 +524,15 @@ void complete_gripper_model(
     for (const BoxPart& box : link.boxes)
       m.thinnest_box = std::min(m.thinnest_box, 2 * box.half_extents.minCoeff());
   m.max_point_speed = max_point_speed(m);
-  for (double phi : {m.phi_min, 0.5 * (m.phi_min + m.phi_max), m.phi_max}) {
+  // The window must close at every angle checked along the finger range; between them a pose
+  // can still find it open (NoCagingLoop), which its reader or the search reports.
+  for (int i = 0; i <= kWindowChecks; ++i) {
+    const double phi =
+        i == kWindowChecks ? m.phi_max : m.phi_min + (m.phi_max - m.phi_min) * i / kWindowChecks;
     try {
       tool_curve_palm(m, phi);
-    } catch (const std::runtime_error& e) {
-      fail("caging_loop", std::string(e.what()) + " at phi = " + std::to_string(phi));
+    } catch (const NoCagingLoop& e) {
+      fail("caging_loop", e.problem() + " at phi = " + number_text(phi));
     }
   }
   if (m.gap.model == GapModel::kPadDistance) {

@@ -113,10 +113,10 @@ GripperModel load_gripper(const std::string& path);
 
 // Completes a model whose links, joints (in any order), closing range, pad corners, tool frame
 // and gap function are set: orders the joints from the base outwards, checks that every joint
-// moves in the palm plane and that the pad corners bound a window at the closed, middle and open
-// phi, and fills max_point_speed, thinnest_box and, for GapModel::kPadDistance, gap.usable_max.
-// On a mistake calls `fail(element, problem)`, which must throw; element is "joints",
-// "joints.NAME", "links" or "caging_loop".
+// moves in the palm plane and that the pad corners bound a window at 17 angles evenly along the
+// closing range (both ends included), and fills max_point_speed, thinnest_box and, for
+// GapModel::kPadDistance, gap.usable_max. On a mistake calls `fail(element, problem)`, which must
+// throw; element is "joints", "joints.NAME", "links" or "caging_loop".
 void complete_gripper_model(
     GripperModel& model,
     const std::function<void(const std::string& element, const std::string& problem)>& fail);
@@ -157,7 +157,8 @@ bool self_collision(const GripperModel& model, const GripperPose& pose);
 // The caging loop of one gripper: one tool curve in the palm's mid-plane along the boundary of
 // the window, from the first pad corner along that finger's inner edges, the palm's front face
 // and the other finger to the second pad corner; the gap (back() -> front()) is the pad-to-pad
-// segment. Throws std::runtime_error when the description's pad corners do not bound the window.
+// segment. Throws NoCagingLoop (robots/no_caging_loop.hpp) when the description's pad corners do
+// not bound the window at pose.phi.
 Loop caging_loop(const GripperModel& model, const GripperPose& pose);
 
 // {"position": [x, y, z], "rotation": [3 rows], "quaternion": [w, x, y, z], "phi", "gap"}: the

@@ -1,9 +1,12 @@
 #include "cagebench/sim/cageability.hpp"
 
+#include "cagebench/robots/no_caging_loop.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <string>
 
@@ -276,7 +279,16 @@ Cageability check_cageability(const GripperModel& model, double epsilon, int han
   bool window_refused_all = true;
   for (int i = 0; i < intervals; ++i) {
     const double phi = model.phi_min + (2 * i + 1) * half_width;
-    const HandSection s = hand_section(model, phi);
+    std::optional<HandSection> section;
+    try {
+      section = hand_section(model, phi);
+    } catch (const NoCagingLoop&) {
+      // No window at the middle angle: nothing is known of the interval's other angles, so
+      // nothing is ruled out.
+      c.verdict = CageabilityVerdict::kPossible;
+      return c;
+    }
+    const HandSection& s = *section;
     // The gap's middle stays within `motion` of its place, the tool curves within the boxes
     // grown by `motion`: its distance to them is at least the distance to the boxes less both.
     const Vec3 middle = 0.5 * (s.c1 + s.c2);

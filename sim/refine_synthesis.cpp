@@ -1,10 +1,12 @@
 #include "cagebench/sim/refine_synthesis.hpp"
 
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/robots/no_caging_loop.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <variant>
 
 namespace cagebench {
@@ -26,6 +28,16 @@ double failing_margin(const Certificate& c) {
 }
 
 namespace {
+
+// The loop of one or two hands at their poses; none where a hand's pads bound no window.
+std::optional<Loop> loop_of(const GripperModel& model, const std::vector<GripperPose>& poses) {
+  try {
+    return poses.size() == 1 ? caging_loop(model, poses[0])
+                             : two_hand_loop(model, poses[0], poses[1]);
+  } catch (const NoCagingLoop&) {
+    return std::nullopt;
+  }
+}
 
 struct Refinement {
   GripperWorld& world;
@@ -55,18 +67,18 @@ struct Refinement {
       a.outcome = AttemptOutcome::kPenetration;
     } else if (poses.size() == 2 && grippers_overlap(model, poses[0], poses[1])) {
       a.outcome = AttemptOutcome::kHandsCollide;
+    } else if (const std::optional<Loop> loop = loop_of(model, poses); !loop) {
+      a.outcome = AttemptOutcome::kNoCagingLoop;
     } else {
-      const Loop loop = poses.size() == 1 ? caging_loop(model, poses[0])
-                                          : two_hand_loop(model, poses[0], poses[1]);
       s.certificates.push_back(
-          certify_loop(object, loop, feature, path_epsilons, options.paper_gap));
+          certify_loop(object, *loop, feature, path_epsilons, options.paper_gap));
       const Certificate& c = s.certificates.back();
       margin = failing_margin(c);
       a.outcome = c.caged() ? AttemptOutcome::kCaged : AttemptOutcome::kNotVerified;
       if (c.caged()) {
         s.result.caged = true;
         s.result.poses = poses;
-        s.result.loop = loop;
+        s.result.loop = *loop;
       }
     }
     s.result.attempts.push_back(a);

@@ -1,6 +1,7 @@
 #include "cagebench/sim/synthesis.hpp"
 
 #include "cagebench/geometry/random.hpp"
+#include "cagebench/robots/no_caging_loop.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -74,13 +75,18 @@ bool attempt(GripperWorld& world, const std::vector<Vec3>& v1, const std::vector
     } else if (a.poses.size() == 2 && grippers_overlap(world.model(), a.poses[0], a.poses[1])) {
       why = AttemptOutcome::kHandsCollide;
     } else {
-      const Loop loop = a.poses.size() == 1 ? caging_loop(world.model(), a.poses[0])
-                                            : two_hand_loop(world.model(), a.poses[0], a.poses[1]);
-      why = verify(loop) ? AttemptOutcome::kCaged : AttemptOutcome::kNotVerified;
-      if (why == AttemptOutcome::kCaged) {
-        result.caged = true;
-        result.poses = a.poses;
-        result.loop = loop;
+      try {
+        const Loop loop = a.poses.size() == 1
+                              ? caging_loop(world.model(), a.poses[0])
+                              : two_hand_loop(world.model(), a.poses[0], a.poses[1]);
+        why = verify(loop) ? AttemptOutcome::kCaged : AttemptOutcome::kNotVerified;
+        if (why == AttemptOutcome::kCaged) {
+          result.caged = true;
+          result.poses = a.poses;
+          result.loop = loop;
+        }
+      } catch (const NoCagingLoop&) {
+        why = AttemptOutcome::kNoCagingLoop;
       }
     }
   }

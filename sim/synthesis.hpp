@@ -44,6 +44,7 @@ enum class AttemptOutcome {
   kPenetration,   // the final configuration penetrates more than max_penetration
   kHandsCollide,  // two hands: the grippers overlap each other
   kNotOpposed,    // two hands: the approach directions are less than min_hand_angle apart
+  kNoCagingLoop,  // a hand closed where its pad corners bound no window (robots/no_caging_loop.hpp)
   kNotVerified,   // the verifier refused the loop
   kCaged,         // the verifier accepted the loop
 };

@@ -6,6 +6,8 @@
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/robots/gripper.hpp"
+#include "cagebench/robots/no_caging_loop.hpp"
+#include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 namespace {
 
@@ -309,6 +312,77 @@ TEST(GripperCommand, ShowsTheLoopAtAGapAndRefusesBadAngles) {
   EXPECT_EQ(run_cagebench("gripper --phi 2").first, 2);
   EXPECT_EQ(run_cagebench("gripper /nonexistent/gripper.json").first, 2);
   EXPECT_EQ(run_cagebench("gripper --phi 0.1 --gap 0.02").first, 2);
+}
+
+// The PR2 description whose fingertips turn `turns` whole turns over the finger range: at the
+// 17 angles checked as it loads they stand as at phi 0 when `turns` is a multiple of 16, else
+// some of them stand turned away from the window.
+nlohmann::json spinning_tips(int turns) {
+  nlohmann::json j =
+      cagebench::read_json_file(std::string(CAGEBENCH_SOURCE_DIR) + "/robots/pr2_gripper.json");
+  for (nlohmann::json& joint : j["joints"])
+    if (joint["name"].get<std::string>().find("tip") != std::string::npos)
+      joint["mimic"]["multiplier"] = 2 * std::numbers::pi * turns / 0.548;
+  return j;
+}
+
+std::string write_json(const std::string& dir, const std::string& name, const nlohmann::json& j) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << j.dump();
+  return path;
+}
+
+TEST(NoCagingLoop, ADescriptionOpenAtACheckedAngleIsRefusedWhenLoaded) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("gripper_open_window");
+  const std::string path = write_json(dir, "four_turns.json", spinning_tips(4));
+  try {
+    cagebench::load_gripper(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const cagebench::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": caging_loop: a pad corner is not on the window boundary at phi = 0.03425");
+  }
+}
+
+// Half way between two checked angles the tips stand half a turn round: the pose has no caging
+// loop, a typed outcome, which the gripper command and a poses file report as bad input (exit 2,
+// one line naming the file and the element) instead of an internal error.
+TEST(NoCagingLoop, APoseBetweenTheCheckedAnglesIsBadInputNamingTheFile) {
+  const std::string dir = cagebench::testing::fresh_temp_dir("gripper_between_checks");
+  const std::string path = write_json(dir, "sixteen_turns.json", spinning_tips(16));
+  const GripperModel model = cagebench::load_gripper(path);
+  const double between = 0.548 / 32;
+  EXPECT_NO_THROW(cagebench::caging_loop(model, {Eigen::Isometry3d::Identity(), 0.548 / 16}));
+  try {
+    cagebench::caging_loop(model, {Eigen::Isometry3d::Identity(), between});
+    ADD_FAILURE() << "a caging loop";
+  } catch (const cagebench::NoCagingLoop& e) {
+    EXPECT_EQ(e.phi(), between);
+    EXPECT_EQ(e.problem(), "a pad corner is not on the window boundary");
+  }
+
+  const auto shown = cagebench::testing::run_cagebench(
+      "gripper " + cagebench::testing::shell_quote(path) + " --phi 0.017125");
+  EXPECT_EQ(shown.exit_code, 2);
+  EXPECT_EQ(shown.out, "");
+  EXPECT_EQ(
+      shown.err,
+      "cagebench: " + path +
+          ": caging_loop: a pad corner is not on the window boundary at phi = 0.017125 (--phi)\n");
+
+  const std::string poses =
+      write_json(dir, "poses.json",
+                 {{"grippers", {{{"palm", {{"position", {0, 0, 0.15}}}}, {"phi", between}}}}});
+  const auto escaped = cagebench::testing::run_cagebench(
+      "escape " +
+      cagebench::testing::shell_quote(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/dumbbell.json") +
+      " --gripper " + cagebench::testing::shell_quote(path) + " --grippers " +
+      cagebench::testing::shell_quote(poses) + " --json");
+  EXPECT_EQ(escaped.exit_code, 2);
+  EXPECT_EQ(escaped.out, "");
+  EXPECT_EQ(escaped.err, "cagebench: " + poses +
+                             ": grippers[0].phi: gripper pr2_gripper has no caging loop at phi "
+                             "= 0.017125: a pad corner is not on the window boundary\n");
 }
 
 }  // namespace
