@@ -138,26 +138,19 @@ std::vector<double> JsonField::numbers(std::size_t count) const {
 }
 
 std::int64_t JsonField::integer() const {
-  if (!value_->is_number_integer()) fail("expected an integer");
-  if (value_->is_number_unsigned() &&
-      value_->get<std::uint64_t>() >
-          static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    fail("expected an integer below 2^63");
-  return value_->get<std::int64_t>();
+  return integer_in(IntegerRange{
+      std::numeric_limits<std::int64_t>::min(),
+      static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()), std::nullopt});
 }
 
-std::int64_t JsonField::integer_in(std::int64_t lower, std::int64_t upper) const {
-  const std::string expected = "expected an integer from " + std::to_string(lower) + " to " +
-                               std::to_string(upper) + ", got " + got();
-  if (!value_->is_number_integer()) fail(expected);
-  if (value_->is_number_unsigned()) {
-    const std::uint64_t u = value_->get<std::uint64_t>();
-    if (upper < 0 || u > static_cast<std::uint64_t>(upper)) fail(expected);
-    return static_cast<std::int64_t>(u);
-  }
-  const std::int64_t n = value_->get<std::int64_t>();
-  if (n < lower || n > upper) fail(expected);
-  return n;
+std::int64_t JsonField::integer_in(const IntegerRange& range) const {
+  // Above 2^63 - 1 the value is held unsigned; above 2^64 - 1 (or with a fraction) as a double.
+  const bool fits = value_->is_number_integer() &&
+                    (!value_->is_number_unsigned() ||
+                     value_->get<std::uint64_t>() <=
+                         static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
+  if (!fits || !range.contains(value_->get<std::int64_t>())) fail(range.refusal(got()));
+  return value_->get<std::int64_t>();
 }
 
 bool JsonField::boolean() const {

@@ -73,10 +73,12 @@ class JsonField {
     for (std::size_t i = 0; i < N; ++i) a[i] = v[i];
     return a;
   }
-  // An integer (no fraction, no exponent) that fits in 64 signed bits.
+  // An integer (no fraction, no exponent) that fits in 64 signed bits ("expected an integer in
+  // [-2^63, 2^63 - 1], got 1.5").
   std::int64_t integer() const;
-  // An integer in [lower, upper] ("expected an integer from LOWER to UPPER, got VALUE").
-  std::int64_t integer_in(std::int64_t lower, std::int64_t upper) const;
+  // An integer in `range` ("expected an integer in [8, 1024], got 5", "expected 0 or an integer
+  // in [8, 1024], got 5"), as an option's refusal writes it.
+  std::int64_t integer_in(const IntegerRange& range) const;
   bool boolean() const;
   std::string string() const;
   std::string non_empty_string() const;

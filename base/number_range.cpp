@@ -2,6 +2,7 @@
 
 #include "cagebench/base/printable.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@ namespace {
 
 // An integer bound: decimal, or a power of two (less one) when that is how it reads best.
 std::string bound_text(std::uint64_t n, bool negative) {
+  if (negative && n == std::uint64_t(1) << 63) return "-2^63";
   if (!negative) {
     if (n == std::numeric_limits<std::uint64_t>::max()) return "2^64 - 1";
     if (n == static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
@@ -87,9 +89,9 @@ std::string IntegerRange::refusal(std::string_view value) const {
          "an integer in " + interval_text() + ", got " + given_value_text(value);
 }
 
-std::string number_text(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+std::string number_text(double x, int digits) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", std::clamp(digits, 1, 17), x);
   std::string text = buffer;
   const std::size_t e = text.find('e');
   if (e == std::string::npos) return text;
@@ -98,6 +100,20 @@ std::string number_text(double x) {
   if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) exponent.erase(0, 1);
   while (exponent.size() > 1 && exponent[0] == '0') exponent.erase(0, 1);
   return mantissa + "e" + (negative ? "-" : "") + exponent;
+}
+
+std::string percent_text(double fraction, int digits) {
+  return number_text(100 * fraction, digits) + "%";
+}
+
+std::string count_text(std::size_t n, std::string_view noun) {
+  std::string text = std::to_string(n) + " ";
+  text += noun;
+  if (n == 1) return text;
+  constexpr std::string_view vertex = "vertex";
+  if (noun.size() >= vertex.size() && noun.substr(noun.size() - vertex.size()) == vertex)
+    return text.substr(0, text.size() - 2) + "ices";
+  return text + "s";
 }
 
 std::string given_value_text(std::string_view text) {

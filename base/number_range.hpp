@@ -3,6 +3,7 @@
 // docs/cli.md and in every refusal: "expected a number in (0, 1e6], got nan". One definition of
 // what a number is (finite, decimal text read whole) for option values and JSON fields alike.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -61,9 +62,25 @@ inline constexpr NumberRange kPositiveLength = above_up_to(0, kLargestLength);
 // The largest value a seed may have: seeds are 64-bit signed integers in the files, so options
 // take the same range.
 inline constexpr std::uint64_t kLargestSeed = 9223372036854775807ull;  // 2^63 - 1
+inline const IntegerRange kSeedRange{0, kLargestSeed, std::nullopt};
 
-// `x` in at most 6 significant digits with a short exponent: 0.5, 1e6, 1e-9, 1e308.
-std::string number_text(double x);
+// Any integer a file may give for a size or an index: [0, 2^63 - 1].
+inline const IntegerRange kNonNegativeInteger{0, kLargestSeed, std::nullopt};
+
+// Counts of trials, runs, tries, in options and files alike.
+inline const IntegerRange kCountRange{1, 100000, std::nullopt};
+
+// How every message writes a number: `x` in at most `digits` significant digits (1 to 17),
+// trailing zeros dropped, and a short exponent where one is needed: 0.5, 1e6 (never 1e+06),
+// 1.5e-5, 1e308, -2.5, nan, inf. A 300-digit number is 1e300; 123456789 is 1.23457e8.
+std::string number_text(double x, int digits = 6);
+
+// A fraction as a percentage: 100 * fraction in number_text's format and "%": 0.125 -> "12.5%".
+std::string percent_text(double fraction, int digits = 3);
+
+// A count and its noun, in the plural unless the count is 1: "1 face", "3 faces",
+// "2 vertices" (a noun ending in "vertex" takes "vertices").
+std::string count_text(std::size_t n, std::string_view noun);
 
 // A value as given, for a refusal: printable, and cut to its first 24 bytes ("...").
 std::string given_value_text(std::string_view text);

@@ -5,6 +5,7 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/json_file.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/bench/command.hpp"
 #include "cagebench/bench/feature_json.hpp"
 #include "cagebench/bench/intake_json.hpp"
@@ -19,7 +20,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 namespace cagebench::cli::render_command {
 namespace {
@@ -34,13 +34,6 @@ std::size_t entry_count(const nlohmann::json& j, const char* list_key,
       return j[list_key].size();
   }
   return 1;  // the reader reports what is wrong
-}
-
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
 }
 
 Vec3 parse_up(const std::string& up) {
@@ -152,8 +145,8 @@ const CommandRegistration registration{Command{
             const Neck neck = neck_from_json(j, file, i);
             render::add_neck(scene, neck);
             lines.push_back("neck " + std::to_string(drawn["necks"].size() + 1) + ": d " +
-                            number(neck.d) + ", epsilon " + number(neck.epsilon) +
-                            ", persistence " + number(neck.persistence));
+                            number_text(neck.d, 4) + ", epsilon " + number_text(neck.epsilon, 4) +
+                            ", persistence " + number_text(neck.persistence, 4));
             drawn["necks"].push_back(
                 {{"file", file}, {"index", i}, {"d", neck.d}, {"epsilon", neck.epsilon}});
           }
@@ -164,7 +157,7 @@ const CommandRegistration registration{Command{
             const DoubleFork fork = fork_from_json(j, file, i);
             render::add_fork(scene, fork);
             lines.push_back("double fork " + std::to_string(drawn["forks"].size() + 1) + ": d " +
-                            number(fork.d) + ", epsilon " + number(fork.epsilon) +
+                            number_text(fork.d, 4) + ", epsilon " + number_text(fork.epsilon, 4) +
                             " (p magenta, p' teal)");
             drawn["forks"].push_back(
                 {{"file", file}, {"index", i}, {"d", fork.d}, {"epsilon", fork.epsilon}});
@@ -180,7 +173,8 @@ const CommandRegistration registration{Command{
                              augmented ? render::LoopKind::kCaging : render::LoopKind::kSurface);
             lines.push_back("loop " + std::to_string(scene.loops.size()) + ": " +
                             std::to_string(loop.tools.size()) + " tool curve(s), gap " +
-                            number(gap) + (augmented ? " (violet, gaps dashed green)" : " (blue)"));
+                            number_text(gap, 4) +
+                            (augmented ? " (violet, gaps dashed green)" : " (blue)"));
             drawn["loops"].push_back({{"file", file}, {"index", i}, {"gap", gap}});
           }
         }
@@ -216,12 +210,12 @@ const CommandRegistration registration{Command{
           const Polyline& centre = scene.paths.back().points;
           for (std::size_t i = 1; i < centre.size(); ++i)
             length += (centre[i] - centre[i - 1]).norm();
-          lines.push_back("escape path (" +
-                          (escape_report == "opened" ? "opened control, " : std::string()) +
-                          (o->escape_run < 0 ? std::string("first escape")
-                                             : "run " + std::to_string(o->escape_run)) +
-                          "): " + std::to_string(escape.size()) + " poses, " + number(length) +
-                          " m, " + std::to_string(copies) + (copies == 1 ? " copy" : " copies"));
+          lines.push_back(
+              "escape path (" + (escape_report == "opened" ? "opened control, " : std::string()) +
+              (o->escape_run < 0 ? std::string("first escape")
+                                 : "run " + std::to_string(o->escape_run)) +
+              "): " + std::to_string(escape.size()) + " poses, " + number_text(length, 4) + " m, " +
+              std::to_string(copies) + (copies == 1 ? " copy" : " copies"));
           drawn["escape_path"] = {
               {"file", o->escape_path},
               {"report", escape_report},

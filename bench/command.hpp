@@ -50,10 +50,8 @@ struct CommandRegistration {
 // "--opt: expected a number in (0, 1e6], got nan", before the command does any work. --help
 // shows the range after the type ("FLOAT:(0, 1e6]"), docs/cli.md lists every range.
 
-// Counts of trials, runs, tries; indices into a file's lists; seeds.
-inline const IntegerRange kCountRange{1, 100000, std::nullopt};
+// Indices into a file's lists (counts and seeds: kCountRange, kSeedRange, base/number_range.hpp).
 inline const IntegerRange kIndexRange{0, 1000000, std::nullopt};
-inline const IntegerRange kSeedRange{0, kLargestSeed, std::nullopt};
 
 // A real-valued option's check: a finite decimal number in `range`.
 inline CLI::Validator number_in(const NumberRange& range) {

@@ -1,9 +1,9 @@
 #include "cagebench/bench/intake_json.hpp"
 
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/bench/names.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace cagebench {
 
@@ -29,25 +29,23 @@ IntakeReport intake_report_from_json(const JsonField& field) {
   report.deviation.hausdorff = field.member("hausdorff").number();
   report.deviation.relative = field.member("hausdorff_relative").number();
   if (field.has("points"))
-    report.points = static_cast<std::size_t>(field.member("points").integer_in(0, INT64_MAX));
+    report.points =
+        static_cast<std::size_t>(field.member("points").integer_in(kNonNegativeInteger));
   return report;
 }
 
 std::string intake_summary(const IntakeReport& report, bool metres) {
   if (report.kind == IntakeKind::kAsIs) return "as is";
   const double scale = metres ? 1000 : 1;
-  const char* unit = metres ? " mm" : "";
-  char deviation[96];
-  if (report.kind == IntakeKind::kReconstructed) {
-    std::snprintf(deviation, sizeof deviation, "farthest point %.3g%s, %.2g%%",
-                  scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
-    return "reconstructed (" + std::to_string(report.points) + " points; " + deviation + ")";
-  }
-  if (report.deviation.relative < 1e-9)  // rounding only: the surface kept its place
-    std::snprintf(deviation, sizeof deviation, "Hausdorff 0");
-  else
-    std::snprintf(deviation, sizeof deviation, "Hausdorff %.3g%s, %.2g%%",
-                  scale * report.deviation.hausdorff, unit, 100 * report.deviation.relative);
+  const std::string distance = number_text(scale * report.deviation.hausdorff, 3) +
+                               (metres ? " mm" : "") + ", " +
+                               percent_text(report.deviation.relative, 2);
+  if (report.kind == IntakeKind::kReconstructed)
+    return "reconstructed (" + std::to_string(report.points) + " points; farthest point " +
+           distance + ")";
+  // Rounding only: the surface kept its place.
+  const std::string deviation =
+      report.deviation.relative < 1e-9 ? "Hausdorff 0" : "Hausdorff " + distance;
   // Each step by its first words (up to its first parenthesis).
   std::string steps;
   for (const std::string& step : report.steps)

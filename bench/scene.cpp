@@ -161,10 +161,7 @@ SceneObject parse_object(const Field& f, const fs::path& base_dir) {
     }
     if (f.has("resolution")) {
       const Field res = f.member("resolution");
-      const std::int64_t n = res.integer();
-      if (n != 0 && (n < 8 || n > 1024))
-        res.fail("expected 0 (default) or an integer from 8 to 1024");
-      object.resolution = static_cast<int>(n);
+      object.resolution = static_cast<int>(res.integer_in(IntegerRange{8, 1024, 0}));
     }
     for (const char* key : {"repair", "repair_tolerance"})
       if (f.has(key)) f.member(key).fail("only for a \"mesh\" object");
@@ -217,9 +214,7 @@ std::vector<SceneGripper> parse_grippers(const Field& f) {
     }
     if (g.has("hands")) {
       const Field hands = g.member("hands");
-      const std::int64_t n = hands.integer();
-      if (n != 1 && n != 2) hands.fail("expected 1 or 2");
-      gripper.hands = static_cast<int>(n);
+      gripper.hands = static_cast<int>(hands.integer_in(IntegerRange{1, 2, std::nullopt}));
     }
     grippers.push_back(gripper);
   }
@@ -261,8 +256,7 @@ void parse_scene_settings(const Field& f, Scene& scene) {
   if (f.has("grippers")) scene.grippers = parse_grippers(f.member("grippers"));
   if (f.has("features")) scene.features = parse_features(f.member("features"));
   if (f.has("seed")) {
-    scene.seed = static_cast<std::uint64_t>(
-        f.member("seed").integer_in(0, static_cast<std::int64_t>(kLargestSeed)));
+    scene.seed = static_cast<std::uint64_t>(f.member("seed").integer_in(kSeedRange));
   }
 }
 
@@ -447,7 +441,11 @@ Suite load_suite(const std::string& path) {
     }
     return names;
   };
-  auto count = [](const Field& field) { return static_cast<int>(field.integer_in(1, 100000)); };
+  auto count = [](const Field& field) { return static_cast<int>(field.integer_in(kCountRange)); };
+  // A count, or 0 for none.
+  auto count_or_none = [](const Field& field) {
+    return static_cast<int>(field.integer_in(IntegerRange{1, 100000, 0}));
+  };
   if (f.has("synthesis")) {
     const Field s = f.member("synthesis");
     s.require_object({"methods", "seeds", "tries", "time_limit", "scenes"});
@@ -473,8 +471,7 @@ Suite load_suite(const std::string& path) {
     e.require_object({"trials", "deformable_trials", "control", "sim_time", "cell_size", "scenes"});
     if (e.has("trials")) suite.escape.trials = count(e.member("trials"));
     if (e.has("deformable_trials")) {
-      const Field n = e.member("deformable_trials");
-      suite.escape.deformable_trials = n.integer() == 0 ? 0 : count(n);
+      suite.escape.deformable_trials = count_or_none(e.member("deformable_trials"));
     }
     if (e.has("cell_size"))
       suite.escape.cell_size = e.member("cell_size").number_in(kPositiveLength);
@@ -487,7 +484,8 @@ Suite load_suite(const std::string& path) {
     p.require_object({"planner", "runs", "time", "states", "control", "undecided", "undecided_runs",
                       "undecided_time", "undecided_states", "loops", "scenes"});
     auto states = [](const Field& field) {
-      return static_cast<std::uint64_t>(field.integer_in(0, std::int64_t(1) << 50));
+      return static_cast<std::uint64_t>(
+          field.integer_in(IntegerRange{0, std::uint64_t(1) << 50, std::nullopt}));
     };
     SuitePlannerOptions& o = suite.planner;
     if (p.has("planner")) o.planner = p.member("planner").one_of(planner_names());
@@ -496,8 +494,7 @@ Suite load_suite(const std::string& path) {
     if (p.has("states")) o.states = states(p.member("states"));
     if (p.has("control")) o.control = p.member("control").boolean();
     if (p.has("undecided")) {
-      const Field n = p.member("undecided");
-      o.undecided = n.integer() == 0 ? 0 : count(n);
+      o.undecided = count_or_none(p.member("undecided"));
     }
     if (p.has("undecided_runs")) o.undecided_runs = count(p.member("undecided_runs"));
     if (p.has("undecided_time"))

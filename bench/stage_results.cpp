@@ -15,25 +15,23 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::int64_t kLargestInteger = std::numeric_limits<std::int64_t>::max();
-
 // A planner configuration's "verdict" for an opened control, which the certificate did not judge.
 const char* const kOpenedVerdict = "opened";
 
 // A non-negative integer: a count, an index or a seed.
 std::size_t read_count(const JsonField& field) {
-  return static_cast<std::size_t>(field.integer_in(0, kLargestInteger));
+  return static_cast<std::size_t>(field.integer_in(kNonNegativeInteger));
 }
 
 // A seed: a non-negative integer below 2^63.
 std::uint64_t read_seed(const JsonField& field) {
-  return static_cast<std::uint64_t>(field.integer_in(0, kLargestInteger));
+  return static_cast<std::uint64_t>(field.integer_in(kSeedRange));
 }
 
-// An integer that fits an int.
+// A count that fits an int (trials, escapes, runs, hands): [0, 2147483647].
 int read_int(const JsonField& field) {
-  return static_cast<int>(
-      field.integer_in(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  return static_cast<int>(field.integer_in(
+      IntegerRange{0, static_cast<std::uint64_t>(std::numeric_limits<int>::max()), std::nullopt}));
 }
 
 // A synthesis method by its name (synthesis_method_names()).

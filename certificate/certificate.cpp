@@ -1,6 +1,7 @@
 #include "cagebench/certificate/certificate.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/certificate/loop.hpp"
 #include "cagebench/certificate/loop_hull.hpp"
 #include "cagebench/certificate/loop_reach.hpp"
@@ -10,17 +11,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <sstream>
 
 namespace cagebench {
 namespace {
-
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
 
 // What the loop contributes to either theorem.
 struct LoopFacts {
@@ -191,14 +184,14 @@ bool sharp_gap_form(const Certificate& c) {
 void check_gap(Certificate& c, const std::string& result) {
   if (c.paper_gap) {
     if (!(c.gap < c.epsilon))
-      c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " is not below epsilon = " +
-                          number(c.epsilon) + " (" + result + " as the paper states it)");
+      c.reasons.push_back("the gap epsilon' = " + number_text(c.gap) + " is not below epsilon = " +
+                          number_text(c.epsilon) + " (" + result + " as the paper states it)");
     return;
   }
   if (!(c.gap_reach < c.epsilon))
-    c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " reaches " + number(c.gap_reach) +
-                        " from the tool curves, not below epsilon = " + number(c.epsilon) + " (" +
-                        result + ")");
+    c.reasons.push_back("the gap epsilon' = " + number_text(c.gap) + " reaches " +
+                        number_text(c.gap_reach) + " from the tool curves, not below epsilon = " +
+                        number_text(c.epsilon) + " (" + result + ")");
 }
 
 // The disc condition (docs/conditions.md): each end point of the neck path blocked by its ball
@@ -235,9 +228,10 @@ std::string check_disc_condition(const SurfaceQueries& object, const Neck& neck,
       }
     }
     failed += std::string(failed.empty() ? "" : " and ") + "the widest flat disc found about " +
-              name + ", R(" + name + ") = " + number(c.end_discs[e].radius);
+              name + ", R(" + name + ") = " + number_text(c.end_discs[e].radius);
   }
-  if (!failed.empty()) failed += " is not above diam(S(l)) + gap / 2 = " + number(c.disc_needed);
+  if (!failed.empty())
+    failed += " is not above diam(S(l)) + gap / 2 = " + number_text(c.disc_needed);
   return failed;
 }
 
@@ -309,9 +303,9 @@ Certificate verify_neck(const SurfaceQueries& object, const Loop& loop, const Ne
     if (!theorem_2 && !reach) {
       const std::string failed = check_disc_condition(object, neck, ends_inside, options, c);
       if (!failed.empty())
-        c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) +
-                            " is not below d = " + number(c.d) +
-                            " (Theorem 2), nor is the reach bound rho(l) <= " + number(c.rho) +
+        c.reasons.push_back("diam(S(l)) = " + number_text(c.diam_S) +
+                            " is not below d = " + number_text(c.d) +
+                            " (Theorem 2), nor is the reach bound rho(l) <= " + number_text(c.rho) +
                             " (reach condition), nor " + failed + " (disc condition)");
     }
   }
@@ -378,8 +372,8 @@ Certificate verify_fork(const SurfaceQueries& object, const Loop& loop, const Do
                               : c.theorem.gap_reach ? "Proposition 2 (gap reach)"
                                                     : "Proposition 2";
   if (facts.hull && !(c.diam_S < c.d))
-    c.reasons.push_back("diam(S(l)) = " + number(c.diam_S) + " is not below d = " + number(c.d) +
-                        " (" + theorem + ")");
+    c.reasons.push_back("diam(S(l)) = " + number_text(c.diam_S) +
+                        " is not below d = " + number_text(c.d) + " (" + theorem + ")");
   // A gap within gap_tolerance leaves the loop closed, yet it is held to the gap condition too.
   if (c.gap > 0) check_gap(c, "Proposition 2");
   finish(c);
@@ -434,9 +428,10 @@ Certificate verify_handle(const SurfaceQueries& object, const Loop& loop, const 
   if (c.gap > 0) {
     c.theorem.gap_reach = true;
     if (!(c.gap_reach < c.epsilon))
-      c.reasons.push_back("the gap epsilon' = " + number(c.gap) + " reaches " +
-                          number(c.gap_reach) + " from the tool curves, not below h's distance " +
-                          "to the surface epsilon_h = " + number(c.epsilon) + " (Handle linking)");
+      c.reasons.push_back(
+          "the gap epsilon' = " + number_text(c.gap) + " reaches " + number_text(c.gap_reach) +
+          " from the tool curves, not below h's distance " +
+          "to the surface epsilon_h = " + number_text(c.epsilon) + " (Handle linking)");
   }
   finish(c);
   return c;

@@ -1,6 +1,7 @@
 #include "cagebench/mesh/check.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/union_find.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -12,7 +13,6 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
-#include <sstream>
 #include <unordered_map>
 
 namespace cagebench {
@@ -392,12 +392,6 @@ std::vector<std::vector<std::uint32_t>> edge_components(const SurfaceMesh& m) {
   return out;
 }
 
-std::string plural(std::size_t n, const std::string& what) {
-  if (n == 1) return "1 " + what;
-  const bool vertex = what.size() >= 6 && what.compare(what.size() - 6, 6, "vertex") == 0;
-  return std::to_string(n) + " " + (vertex ? what.substr(0, what.size() - 2) + "ices" : what + "s");
-}
-
 }  // namespace
 
 SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, RepairReport* out) {
@@ -412,7 +406,7 @@ SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, 
   }
   report.merged_vertices = input.vertices.size() - m.vertices.size();
   if (report.merged_vertices)
-    report.changes.push_back("merged " + plural(report.merged_vertices, "duplicate vertex") +
+    report.changes.push_back("merged " + count_text(report.merged_vertices, "duplicate vertex") +
                              (options.merge_tolerance > 0
                                   ? " (tolerance " + std::to_string(options.merge_tolerance) + ")"
                                   : ""));
@@ -432,13 +426,14 @@ SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, 
   }
   if (report.removed_degenerate_faces)
     report.changes.push_back("removed " +
-                             plural(report.removed_degenerate_faces, "degenerate face"));
+                             count_text(report.removed_degenerate_faces, "degenerate face"));
   if (report.removed_duplicate_faces)
-    report.changes.push_back("removed " + plural(report.removed_duplicate_faces, "duplicate face"));
+    report.changes.push_back("removed " +
+                             count_text(report.removed_duplicate_faces, "duplicate face"));
 
   report.reoriented_faces = orient_faces(m);
   if (report.reoriented_faces)
-    report.changes.push_back("reoriented " + plural(report.reoriented_faces, "face") +
+    report.changes.push_back("reoriented " + count_text(report.reoriented_faces, "face") +
                              " (consistent, outward)");
 
   if (options.keep_largest_component) {
@@ -452,7 +447,8 @@ SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, 
       std::sort(kept.begin(), kept.end());
       m.faces = std::move(kept);
       report.removed_components = comps.size() - 1;
-      report.changes.push_back("removed " + plural(report.removed_components, "smaller component") +
+      report.changes.push_back("removed " +
+                               count_text(report.removed_components, "smaller component") +
                                ", kept the largest");
     }
   }
@@ -473,7 +469,7 @@ SurfaceMesh repair_mesh(const SurfaceMesh& input, const RepairOptions& options, 
   m.vertices = std::move(vertices);
   if (report.removed_isolated_vertices)
     report.changes.push_back("removed " +
-                             plural(report.removed_isolated_vertices, "unused vertex"));
+                             count_text(report.removed_isolated_vertices, "unused vertex"));
   if (out) *out = report;
   return m;
 }

@@ -1,21 +1,15 @@
 #include "cagebench/mesh/intake.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/point_cloud.hpp"
 
-#include <cstdio>
 #include <filesystem>
 
 namespace cagebench {
 namespace {
-
-std::string figure(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
-}
 
 std::string extension_of(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -45,7 +39,7 @@ IntakeResult intake_mesh(const SurfaceMesh& mesh, const IntakeOptions& options,
     throw InputError(what +
                      ": the repair tolerance must lie between 0 and 1 (a fraction of the "
                      "diagonal), not " +
-                     figure(options.repair_tolerance));
+                     number_text(options.repair_tolerance, 3));
   IntakeResult result;
   if (options.repair == RepairMode::kNever) {
     const MeshReport report = analyze_mesh(mesh);
@@ -77,8 +71,8 @@ IntakeResult intake_file(const std::string& path, const IntakeOptions& options) 
     report.steps.push_back(
         std::string(surface.normals_estimated ? "estimated normals, then " : "") +
         "reconstructed the surface from " + std::to_string(report.points) + " points (" +
-        surface.method + "; mean distance to the points " + figure(surface.mean_distance) +
-        ", largest " + figure(surface.max_distance) + ")");
+        surface.method + "; mean distance to the points " + number_text(surface.mean_distance, 3) +
+        ", largest " + number_text(surface.max_distance, 3) + ")");
     report.deviation.hausdorff = surface.max_distance;
     const double diagonal = bounding_box(result.mesh).diagonal();
     report.deviation.relative = diagonal > 0 ? surface.max_distance / diagonal : 0;

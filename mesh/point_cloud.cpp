@@ -2,6 +2,7 @@
 
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/input_file.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/base/printable.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
@@ -33,7 +34,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <unordered_map>
 #include <utility>
 
@@ -908,20 +908,6 @@ double invented_area_fraction(const SurfaceMesh& mesh, const std::vector<PointNo
   return total > 0 ? invented / total : 1;
 }
 
-std::string percent(double fraction) {
-  std::ostringstream out;
-  out.precision(3);
-  out << 100 * fraction << "%";
-  return out.str();
-}
-
-std::string number(double value) {
-  std::ostringstream out;
-  out.precision(3);
-  out << value;
-  return out.str();
-}
-
 }  // namespace
 
 bool is_point_cloud_file(const std::string& path) {
@@ -1107,9 +1093,9 @@ SurfaceReconstruction reconstruct_surface(const PointCloud& cloud, const std::st
   const double invented =
       invented_area_fraction(mesh, points, kInventedSpacings * fit_spacing, fit_spacing);
   if (invented > kMaxInventedArea)
-    throw InputError(what + ": the points do not enclose a volume: " + percent(invented) +
+    throw InputError(what + ": the points do not enclose a volume: " + percent_text(invented, 3) +
                      " of the reconstructed surface lies farther than " +
-                     number(kInventedSpacings) +
+                     number_text(kInventedSpacings, 3) +
                      " point spacings from every point (a single view of the object? the "
                      "cloud needs points on all sides)");
 

@@ -1,6 +1,7 @@
 #include "cagebench/mesh/procedural.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -14,7 +15,6 @@
 #include <functional>
 #include <map>
 #include <numbers>
-#include <sstream>
 #include <tuple>
 
 namespace cagebench {
@@ -24,12 +24,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kDefaultResolution = 64;
 
 using Vec2 = Eigen::Vector2d;  // (r, z): distance from the z axis, height
-
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 // ---------------------------------------------------------------------------------------------
 // Profiles of solids of revolution: a chain of straight pieces and circular arcs in the (r, z)
@@ -366,8 +360,8 @@ void require_less(const Params& p, const std::string& recipe, const std::string&
                   const std::string& large) {
   if (!(p.at(small) < p.at(large)))
     throw InputError(recipe + ": " + small + " must be smaller than " + large + " (" + small +
-                     " = " + number(p.at(small)) + ", " + large + " = " + number(p.at(large)) +
-                     ")");
+                     " = " + number_text(p.at(small)) + ", " + large + " = " +
+                     number_text(p.at(large)) + ")");
 }
 
 void require_condition(bool ok, const std::string& recipe, const std::string& what) {
@@ -822,7 +816,7 @@ ProceduralObject make_procedural(const std::string& recipe,
     const bool may_be_zero = key == "column_x" || key == "column_y" || key == "hole_radius";
     if (!std::isfinite(value) || (may_be_zero ? false : !(value > 0)))
       throw InputError(recipe + ": parameter " + key + " must be a positive finite number (got " +
-                       number(value) + ")");
+                       number_text(value) + ")");
   }
   if (resolution < 0 || (resolution > 0 && resolution < 8) || resolution > 1024)
     throw InputError(recipe + ": resolution must be 0 (default) or between 8 and 1024 (got " +

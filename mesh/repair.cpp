@@ -1,6 +1,7 @@
 #include "cagebench/mesh/repair.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/geometry/surface_sampling.hpp"
@@ -31,7 +32,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -50,22 +50,6 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 constexpr std::size_t kDeviationSamples = 20000;
 constexpr int kWrapAttempts = 3;
 constexpr int kChildSeconds = 120;  // the most an isolated CGAL routine may take
-
-std::string plural(std::size_t n, const std::string& what) {
-  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
-}
-
-std::string percent(double fraction) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2g%%", 100 * fraction);
-  return text;
-}
-
-std::string length(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
-}
 
 // Every vertex and `count` points spread by area over the faces, from a fixed seed.
 std::vector<Vec3> surface_samples(const SurfaceMesh& mesh, std::size_t count) {
@@ -284,22 +268,23 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
   if (!report.closed || !report.manifold) {
     const HoleFilling filling = stitch_and_fill(mesh);
     if (filling.stitched)
-      repair.steps.push_back("stitched " + plural(filling.stitched, "pair") + " of border edges");
+      repair.steps.push_back("stitched " + count_text(filling.stitched, "pair") +
+                             " of border edges");
     if (filling.unfilled)
-      throw InputError(what + ": open, with " + plural(filling.unfilled, "hole") +
+      throw InputError(what + ": open, with " + count_text(filling.unfilled, "hole") +
                        " that cannot be filled (their borders cross or fold over)");
     const double filled_fraction = filling.area > 0 ? filling.filled_area / filling.area : 0;
     if (filled_fraction > options.max_filled_area)
-      throw InputError(what + ": open: filling its " + plural(filling.filled, "hole") +
-                       " would make " + percent(filled_fraction) + " of the surface (more than " +
-                       percent(options.max_filled_area) +
+      throw InputError(what + ": open: filling its " + count_text(filling.filled, "hole") +
+                       " would make " + percent_text(filled_fraction, 2) +
+                       " of the surface (more than " + percent_text(options.max_filled_area, 2) +
                        "), so the mesh is one side of an object, not the surface of a solid");
     if (filling.filled)
-      repair.steps.push_back("filled " + plural(filling.filled, "hole") + " (the widest " +
-                             length(filling.largest_filled) + " across, " +
-                             percent(filling.largest_filled / diagonal) +
-                             " of the diagonal; the patches make " + percent(filled_fraction) +
-                             " of the surface)");
+      repair.steps.push_back("filled " + count_text(filling.filled, "hole") + " (the widest " +
+                             number_text(filling.largest_filled, 3) + " across, " +
+                             percent_text(filling.largest_filled / diagonal, 2) +
+                             " of the diagonal; the patches make " +
+                             percent_text(filled_fraction, 2) + " of the surface)");
     // Orienting only: merging identical positions again would pinch what the soup split apart.
     RepairOptions orient_only;
     orient_only.merge = false;
@@ -316,7 +301,7 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
     if (shells_solid) {
       auto joined = union_of_shells(shells);
       if (joined && is_solid(*joined)) {
-        repair.steps.push_back("joined " + plural(shells.size(), "overlapping shell") +
+        repair.steps.push_back("joined " + count_text(shells.size(), "overlapping shell") +
                                " into one (union)");
         mesh = std::move(*joined);
         report = analyze_mesh(mesh);
@@ -355,8 +340,8 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
       const int attempts_left = kWrapAttempts - 1 - attempt;
       if (deviation.relative <= options.tolerance ||
           deviation.relative > options.tolerance * std::ldexp(1.0, attempts_left + 1)) {
-        repair.steps.push_back("wrapped the surface (alpha wrap, alpha " + length(alpha) +
-                               ", offset " + length(alpha / 30) +
+        repair.steps.push_back("wrapped the surface (alpha wrap, alpha " + number_text(alpha, 3) +
+                               ", offset " + number_text(alpha / 30, 3) +
                                ") to resolve its self-intersections and overlaps");
         repair.mesh = std::move(wrapped);
         repair.deviation = deviation;
@@ -368,9 +353,10 @@ SolidRepair repair_to_solid(const SurfaceMesh& input, const SolidRepairOptions& 
   }
   if (repair.deviation.relative > options.tolerance)
     throw InputError(
-        what + ": the repair moves the surface by " + length(repair.deviation.hausdorff) + " (" +
-        percent(repair.deviation.relative) + " of the diagonal), more than the repair tolerance " +
-        percent(options.tolerance) + " (--repair-tolerance, scene key " + "repair_tolerance)");
+        what + ": the repair moves the surface by " + number_text(repair.deviation.hausdorff, 3) +
+        " (" + percent_text(repair.deviation.relative, 2) +
+        " of the diagonal), more than the repair tolerance " + percent_text(options.tolerance, 2) +
+        " (--repair-tolerance, scene key " + "repair_tolerance)");
   return repair;
 }
 

@@ -2,6 +2,7 @@
 
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
 #include "cagebench/mesh/check.hpp"
@@ -136,14 +137,6 @@ TetMesh mesh_domain(const SurfaceMesh& surface, double cell_size, double facet_d
   return result;
 }
 
-// A number for messages: 6 significant digits.
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 // Throws InputError when meshing `surface` at `cell_size` would pass tetrahedra_limit().
 void require_within_limit(const SurfaceMesh& surface, double cell_size, const std::string& name) {
   const double limit = tetrahedra_limit();
@@ -156,11 +149,11 @@ void require_within_limit(const SurfaceMesh& surface, double cell_size, const st
   const std::string why =
       limit < kMaxTetrahedra
           ? " (what CAGEBENCH_MAX_MEMORY=" + std::to_string(max_reader_memory()) +
-                " bytes holds at " + number(kTetMeshBytesPerTetrahedron) + " bytes each)"
+                " bytes holds at " + number_text(kTetMeshBytesPerTetrahedron) + " bytes each)"
           : "";
-  throw InputError(name + " " + number(cell_size) + " implies about " + number(estimate) +
-                   " tetrahedra for this object, more than the limit of " + number(limit) + why +
-                   ": use a cell size of at least " + number(smallest));
+  throw InputError(name + " " + number_text(cell_size) + " implies about " + number_text(estimate) +
+                   " tetrahedra for this object, more than the limit of " + number_text(limit) +
+                   why + ": use a cell size of at least " + number_text(smallest));
 }
 
 }  // namespace

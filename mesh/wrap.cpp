@@ -1,6 +1,7 @@
 #include "cagebench/mesh/wrap.hpp"
 
 #include "cagebench/base/error.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
@@ -12,22 +13,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 namespace cagebench {
-namespace {
-
-// A number for messages: 6 significant digits.
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
-}  // namespace
-
 double estimated_wrap_faces(const SurfaceMesh& mesh, double alpha) {
   return 1.6 * surface_area(mesh) / (alpha * alpha);
 }
@@ -53,12 +41,12 @@ SurfaceMesh alpha_wrap(const SurfaceMesh& mesh, double alpha, double offset,
     const std::string why =
         limit < kMaxWrapFaces
             ? " (what CAGEBENCH_MAX_MEMORY=" + std::to_string(max_reader_memory()) +
-                  " bytes holds at " + number(kWrapBytesPerFace) + " bytes each)"
+                  " bytes holds at " + number_text(kWrapBytesPerFace) + " bytes each)"
             : "";
-    throw InputError("alpha wrap: " + alpha_name + " " + number(alpha) + " implies about " +
-                     number(estimate) + " faces for this mesh, more than the limit of " +
-                     number(limit) + why + ": use an alpha of at least " +
-                     number(std::sqrt(1.6 * surface_area(mesh) / limit)));
+    throw InputError("alpha wrap: " + alpha_name + " " + number_text(alpha) + " implies about " +
+                     number_text(estimate) + " faces for this mesh, more than the limit of " +
+                     number_text(limit) + why + ": use an alpha of at least " +
+                     number_text(std::sqrt(1.6 * surface_area(mesh) / limit)));
   }
   const double scale = meshing_scale(diagonal);
   std::vector<Kernel::Point_3> points;

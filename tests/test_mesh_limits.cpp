@@ -60,8 +60,8 @@ TEST(MeshLimits, ATinyCellIsRefusedBeforeMeshingNamingTheLimit) {
   options.cell_size = 1e-5;
   options.cell_size_name = "--cell-size";
   const std::string message = refusal([&] { cagebench::tetrahedralize(cube(0.3), options); });
-  EXPECT_EQ(message.rfind("--cell-size 1e-05 implies about ", 0), 0u) << message;
-  EXPECT_NE(message.find("limit of 1e+06"), std::string::npos) << message;
+  EXPECT_EQ(message.rfind("--cell-size 1e-5 implies about ", 0), 0u) << message;
+  EXPECT_NE(message.find("limit of 1e6"), std::string::npos) << message;
   EXPECT_NE(message.find("at least "), std::string::npos) << message;
   // The cell size the message proposes is accepted.
   const double smallest = std::stod(message.substr(message.rfind(' ') + 1));
@@ -95,7 +95,7 @@ TEST(MeshLimits, AnObjectOfAnySizeIsMeshedLikeOneOfOneMetre) {
 
 TEST(MeshLimits, ATinyWrapAlphaIsRefusedBeforeWrapping) {
   const std::string message = refusal([] { cagebench::alpha_wrap(cube(0.3), 1e-5, 1e-6); });
-  EXPECT_EQ(message.rfind("alpha wrap: alpha 1e-05 implies about ", 0), 0u) << message;
+  EXPECT_EQ(message.rfind("alpha wrap: alpha 1e-5 implies about ", 0), 0u) << message;
   EXPECT_NE(message.find("limit of 400000"), std::string::npos) << message;
   const SurfaceMesh wrapped = cagebench::alpha_wrap(cube(std::ldexp(1.0, -40)),
                                                     std::ldexp(0.1, -40), std::ldexp(0.01, -40));
@@ -131,7 +131,7 @@ const Files& files() {
 TEST(MeshLimits, NecksRefusesATinyCellSizeNamingTheOption) {
   const auto r = run_cagebench("necks " + shell_quote(files().mesh) + " --cell-size 1e-5", 20);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("--cell-size 1e-05 implies about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--cell-size 1e-5 implies about"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
@@ -183,7 +183,7 @@ TEST(MeshLimits, ASceneWithATinyCellSizeIsRefusedNamingTheField) {
                               .dump();
   const auto r = run_cagebench("necks " + shell_quote(scene), 20);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("features.cell_size 1e-05 implies about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("features.cell_size 1e-5 implies about"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -4,16 +4,22 @@
 // or it lies in the range --help shows and its meaning is stated here (and in --help); commands
 // that are quick on a small object then run with it and succeed. Every range is in docs/cli.md.
 
+#include "cagebench/base/error.hpp"
+#include "cagebench/base/json_read.hpp"
 #include "cagebench/base/number_range.hpp"
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <future>
+#include <limits>
 #include <map>
 #include <optional>
 #include <regex>
@@ -423,6 +429,68 @@ TEST(NumberRanges, TextsAndMembership) {
       (IntegerRange{0, ~std::uint64_t(0), std::nullopt}).contains(false, ~std::uint64_t(0)));
 }
 
+// The one number format of every message: short exponents, trailing zeros dropped, long numbers
+// cut to their significant digits.
+TEST(NumberRanges, NumberTextIsShortAndTheSameEverywhere) {
+  EXPECT_EQ(number_text(0.5), "0.5");
+  EXPECT_EQ(number_text(1e6), "1e6");
+  EXPECT_EQ(number_text(1.5e-5), "1.5e-5");
+  EXPECT_EQ(number_text(-2.5e-12), "-2.5e-12");
+  EXPECT_EQ(number_text(1e308), "1e308");
+  EXPECT_EQ(number_text(123456789), "1.23457e8");
+  EXPECT_EQ(number_text(1.0 / 3), "0.333333");
+  EXPECT_EQ(number_text(100), "100");
+  EXPECT_EQ(number_text(std::pow(10.0, 300) * 1.7976931348623157), "1.79769e300");
+  EXPECT_EQ(number_text(std::nan("")), "nan");
+  EXPECT_EQ(number_text(HUGE_VAL), "inf");
+  EXPECT_EQ(number_text(0.0021, 3), "0.0021");
+  EXPECT_EQ(number_text(1234.5678, 4), "1235");
+  EXPECT_EQ(number_text(12345.678, 3), "1.23e4");
+  EXPECT_EQ(number_text(0.5, 0), "0.5");                  // at least 1 digit
+  EXPECT_EQ(number_text(0.1, 40), number_text(0.1, 17));  // at most 17
+  EXPECT_EQ(percent_text(0.125), "12.5%");
+  EXPECT_EQ(percent_text(0.0038, 2), "0.38%");
+  EXPECT_EQ(percent_text(1e-9), "1e-7%");
+  EXPECT_EQ(count_text(1, "face"), "1 face");
+  EXPECT_EQ(count_text(0, "hole"), "0 holes");
+  EXPECT_EQ(count_text(3, "pair"), "3 pairs");
+  EXPECT_EQ(count_text(1, "vertex"), "1 vertex");
+  EXPECT_EQ(count_text(2, "non-manifold vertex"), "2 non-manifold vertices");
+}
+
+// A file's integers are refused as options are: "FILE: FIELD: expected an integer in RANGE, got
+// VALUE", for a fraction, a string, a number above 2^63 - 1 or above 2^64 alike.
+TEST(NumberRanges, JsonIntegersAreRefusedLikeOptions) {
+  const nlohmann::json j = nlohmann::json::parse(
+      R"({"fraction": 1.5, "above": 9223372036854775808, "lowest": -9223372036854775808,
+          "text": "7", "huge": 18446744073709551616, "count": -1, "five": 5})");
+  const JsonField root(j, "f.json");
+  auto refusal = [&](const std::function<void()>& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string all = "expected an integer in [-2^63, 2^63 - 1], got ";
+  EXPECT_EQ(refusal([&] { root.member("fraction").integer(); }),
+            "f.json: fraction: " + all + "1.5");
+  EXPECT_EQ(refusal([&] { root.member("above").integer(); }),
+            "f.json: above: " + all + "9223372036854775808");
+  EXPECT_EQ(refusal([&] { root.member("text").integer(); }), "f.json: text: " + all + "\"7\"");
+  EXPECT_EQ(refusal([&] { root.member("huge").integer(); }),
+            "f.json: huge: " + all + "1.8446744073709552e+19");
+  EXPECT_EQ(root.member("lowest").integer(), std::numeric_limits<std::int64_t>::min());
+  EXPECT_EQ(refusal([&] {
+              root.member("count").integer_in(IntegerRange{1, 100000, 0});
+            }),
+            "f.json: count: expected 0 or an integer in [1, 100000], got -1");
+  EXPECT_EQ(refusal([&] { root.member("above").integer_in(kSeedRange); }),
+            "f.json: above: expected an integer in [0, 2^63 - 1], got 9223372036854775808");
+  EXPECT_EQ(root.member("five").integer_in(kCountRange), 5);
+}
+
 TEST(NumberRanges, ParsingIsWholeAndDecimal) {
   EXPECT_EQ(parse_real("2.5"), 2.5);
   EXPECT_EQ(parse_real("-1e-3"), -1e-3);
@@ -522,7 +590,7 @@ TEST_F(NumericOptions, NumbersInFilesAreCheckedTheSameWay) {
       {"object " + shell_quote(wrap),
        wrap + ": object.wrap.alpha: expected a number in (0, 1e6], got 0"},
       {"object " + shell_quote(seed),
-       seed + ": seed: expected an integer from 0 to 9223372036854775807, got -3"},
+       seed + ": seed: expected an integer in [0, 2^63 - 1], got -3"},
       {"suite " + shell_quote(suite) + " --out " + shell_quote(out),
        suite + ": escape.sim_time: expected a number in (0, 3600], got 1e+308"},
       {"suite " + shell_quote(planner_suite) + " --out " + shell_quote(out),

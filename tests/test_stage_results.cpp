@@ -493,7 +493,21 @@ TEST_F(SceneFiles, AWrongNameOrTypeNamesTheFileAndTheField) {
   scene = to_json(full_scene());
   scene["escape"]["rigid"]["escapes"] = "none";
   write_scene(scene);
-  EXPECT_EQ(table_error().rfind(path + ": escape.rigid.escapes: expected an integer", 0), 0u);
+  EXPECT_EQ(table_error(),
+            path + ": escape.rigid.escapes: expected an integer in [0, 2147483647], got \"none\"");
+
+  scene = to_json(full_scene());
+  scene["escape"]["rigid"]["escapes"] = 9223372036854775808ull;
+  write_scene(scene);
+  EXPECT_EQ(table_error(), path +
+                               ": escape.rigid.escapes: expected an integer in [0, 2147483647], "
+                               "got 9223372036854775808");
+
+  scene = to_json(full_scene());
+  scene["escape"]["rigid"]["escapes"] = -2;
+  write_scene(scene);
+  EXPECT_EQ(table_error(),
+            path + ": escape.rigid.escapes: expected an integer in [0, 2147483647], got -2");
 }
 
 TEST_F(SceneFiles, ARefusedObjectIsListedInTablesMd) {
