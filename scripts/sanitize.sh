@@ -5,6 +5,7 @@
 # leaks too, but for the OpenGL driver's own allocation listed in scripts/lsan-suppressions.txt).
 # The command-line tests run the sanitized cagebench program. Only the subset's targets are built.
 #   scripts/sanitize.sh [TEST...]      (default: the subset below; names of tests/test_*.cpp)
+# CAGEBENCH_JOBS (default: the core count) compiles and test programs run at a time.
 # The subset: the readers (meshes, point clouds, scenes, result files), the JSON validation, the
 # certificate, necks, surface loops, the command-line tests of input and output (intake, object,
 # safe writing, gripper), and every fuzz target's replay of its corpus and regression inputs.
@@ -48,8 +49,8 @@ run_one() {
 }
 export -f run_one
 status=0
-printf '%s\n' "${tests[@]}" | xargs -P "$(nproc)" -I{} bash -c 'run_one "$0" {} "$1"' "$build_dir" "$logs" || status=1
-(cd "$build_dir" && ctest --parallel "$(nproc)" --timeout 300 -R '^fuzz_replay_' --output-on-failure \
+printf '%s\n' "${tests[@]}" | xargs -P "${CAGEBENCH_JOBS:-$(nproc)}" -I{} bash -c 'run_one "$0" {} "$1"' "$build_dir" "$logs" || status=1
+(cd "$build_dir" && ctest --parallel "${CAGEBENCH_JOBS:-$(nproc)}" --timeout 300 -R '^fuzz_replay_' --output-on-failure \
   >"$logs/fuzz_replay.log" 2>&1) && echo "sanitize fuzz replays: ok" ||
   { echo "sanitize fuzz replays: FAILED, log $logs/fuzz_replay.log" >&2; status=1; }
 if ((status)); then

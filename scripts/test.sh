@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Set up, build everything (tests and benchmarks included) and run every test, then the sanitizer
-# subset (scripts/sanitize.sh) and every fuzz target for $CAGEBENCH_FUZZ_SECONDS (default 10) each
-# (scripts/fuzz.sh); CAGEBENCH_SANITIZERS=0 leaves those two out.
+# Set up, build everything (tests and benchmarks included) and run every test, then a short run of
+# every fuzz target (scripts/fuzz.sh; CAGEBENCH_FUZZ=0 leaves it out) and, with
+# CAGEBENCH_SANITIZERS=1, the sanitizer subset (scripts/sanitize.sh; off by default: its own build
+# of the project takes longer than the rest of this script, README.md "Sanitizers and fuzzing").
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${CAGEBENCH_BUILD_DIR:-$repo/build}
