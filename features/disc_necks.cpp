@@ -2,6 +2,7 @@
 // tetrahedra's centroids, paths as maximin paths of d.
 
 #include "cagebench/features/necks.hpp"
+#include "cagebench/features/tet_widths.hpp"
 #include "cagebench/geometry/linking.hpp"
 #include "cagebench/geometry/rooted_forest.hpp"
 
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace cagebench {
 namespace {
@@ -92,32 +94,59 @@ Vec3 narrow_middle(const SurfaceQueries& surface, const Polyline& path, double l
   return path[best_begin];
 }
 
+// The centroid of tetrahedron t.
+Vec3 tet_centroid(const TetMesh& mesh, std::size_t t) {
+  const auto& v = mesh.tets[t];
+  return 0.25 *
+         (mesh.vertices[v[0]] + mesh.vertices[v[1]] + mesh.vertices[v[2]] + mesh.vertices[v[3]]);
+}
+
 }  // namespace
 
-DiscNeckSearch find_disc_ended_necks(const TetMesh& mesh, const SurfaceQueries& surface,
-                                     const NeckOptions& options) {
-  DiscNeckSearch out;
+TetWidths tet_widths(const TetMesh& mesh, const SurfaceQueries& surface) {
   const std::size_t n = mesh.tets.size();
+  TetWidths out;
+  out.d.resize(n);
+  out.r.resize(n);
+  out.normal.assign(n, Vec3::UnitZ());
   if (n == 0) return out;
-  std::vector<Vec3> centre(n);
-  std::vector<double> d(n), r(n), w(n);
-  std::vector<Vec3> normal(n, Vec3::UnitZ());
   surface.bvh();  // built before the threads start
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        const auto& t = mesh.tets[i];
-                        centre[i] = 0.25 * (mesh.vertices[t[0]] + mesh.vertices[t[1]] +
-                                            mesh.vertices[t[2]] + mesh.vertices[t[3]]);
-                        const SurfaceQueries::Nearest near = surface.nearest(centre[i]);
-                        d[i] = near.distance;
-                        const Vec3 away = centre[i] - near.point;
-                        if (away.norm() > 0) normal[i] = away.normalized();
-                        r[i] = d[i] > 0 ? disc_radius(surface, centre[i], normal[i]) : 0.0;
-                        if (!std::isfinite(r[i])) r[i] = 0;
-                        w[i] = std::max(d[i], r[i]);
+                        const Vec3 centre = tet_centroid(mesh, i);
+                        const SurfaceQueries::Nearest near = surface.nearest(centre);
+                        out.d[i] = near.distance;
+                        const Vec3 away = centre - near.point;
+                        if (away.norm() > 0) out.normal[i] = away.normalized();
+                        out.r[i] = out.d[i] > 0 ? disc_radius(surface, centre, out.normal[i]) : 0.0;
+                        if (!std::isfinite(out.r[i])) out.r[i] = 0;
                       }
                     });
+  return out;
+}
+
+DiscNeckSearch find_disc_ended_necks(const TetMesh& mesh, const SurfaceQueries& surface,
+                                     const NeckOptions& options) {
+  return find_disc_ended_necks(mesh, surface, options, tet_widths(mesh, surface));
+}
+
+DiscNeckSearch find_disc_ended_necks(const TetMesh& mesh, const SurfaceQueries& surface,
+                                     const NeckOptions& options, const TetWidths& widths) {
+  DiscNeckSearch out;
+  const std::size_t n = mesh.tets.size();
+  if (widths.d.size() != n || widths.r.size() != n || widths.normal.size() != n)
+    throw std::invalid_argument("find_disc_ended_necks: widths not one per tetrahedron");
+  if (n == 0) return out;
+  const std::vector<double>& d = widths.d;
+  const std::vector<double>& r = widths.r;
+  const std::vector<Vec3>& normal = widths.normal;
+  std::vector<Vec3> centre(n);
+  std::vector<double> w(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    centre[i] = tet_centroid(mesh, i);
+    w[i] = std::max(d[i], r[i]);
+  }
   const std::vector<std::array<int, 2>> edges = face_adjacency(mesh.tets);
   const SuperlevelFiltration width = superlevel_filtration(n, edges, w);
   const double max_w = *std::max_element(w.begin(), w.end());

@@ -1,10 +1,13 @@
 #include "cagebench/features/necks.hpp"
+#include "cagebench/features/tet_widths.hpp"
 
 #include "cagebench/geometry/linking.hpp"
 #include "cagebench/geometry/rooted_forest.hpp"
 
+#include "cagebench/base/content_store.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/geometry/union_find.hpp"
+#include "cagebench/mesh/cache_codec.hpp"
 #include "cagebench/mesh/check.hpp"
 
 #include <tbb/blocked_range.h>
@@ -19,6 +22,11 @@
 
 namespace cagebench {
 namespace {
+
+// The versions of the fields find_necks keeps in the content store, in their keys: bumped when
+// the same tet mesh gives other values.
+constexpr std::uint32_t kDistanceFieldCacheVersion = 1;
+constexpr std::uint32_t kTetWidthsCacheVersion = 1;
 
 // Removes interior points where the path turns back (by more than a right angle), until none is
 // left: the climbs and the centring can leave such zig-zags.
@@ -194,9 +202,12 @@ SuperlevelFiltration superlevel_filtration(std::size_t vertex_count,
   return result;
 }
 
-NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
-                      const NeckOptions& options, const SurfaceQueries* surface,
-                      const StageListener& listener) {
+namespace {
+
+// find_necks of a tet mesh, with the tet widths when known (null: computed when needed).
+NeckReport find_necks_with(const TetMesh& mesh, const std::vector<double>& distance,
+                           const NeckOptions& options, const SurfaceQueries* surface,
+                           const StageListener& listener, const TetWidths* widths) {
   if (distance.size() != mesh.vertices.size())
     throw std::invalid_argument("find_necks: one distance per tet-mesh vertex needed");
   const StageScope stage(listener, Stage::kNeckSearch);
@@ -302,7 +313,8 @@ NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
     report.details.push_back(f.detail);
   }
   if (surface && options.disc_ends) {
-    DiscNeckSearch discs = find_disc_ended_necks(mesh, *surface, options);
+    DiscNeckSearch discs = widths ? find_disc_ended_necks(mesh, *surface, options, *widths)
+                                  : find_disc_ended_necks(mesh, *surface, options);
     report.disc_candidates = discs.candidates;
     const std::size_t ball_ended = report.necks.size();
     for (std::size_t k = 0; k < discs.necks.size(); ++k) {
@@ -316,6 +328,20 @@ NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
     }
   }
   return report;
+}
+
+}  // namespace
+
+NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
+                      const NeckOptions& options, const SurfaceQueries* surface,
+                      const StageListener& listener) {
+  return find_necks_with(mesh, distance, options, surface, listener, nullptr);
+}
+
+NeckReport find_necks(const TetMesh& mesh, const std::vector<double>& distance,
+                      const NeckOptions& options, const SurfaceQueries* surface,
+                      const StageListener& listener, const TetWidths& widths) {
+  return find_necks_with(mesh, distance, options, surface, listener, &widths);
 }
 
 NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options,
@@ -333,10 +359,51 @@ NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options,
   // the triangles of a typical input surface to search.
   std::optional<StageScope> distance_stage(std::in_place, listener, Stage::kDistanceField);
   const SurfaceQueries distance_to_surface(boundary_surface(mesh));
-  const std::vector<double> distance = distance_field(mesh, distance_to_surface);
+  // Both fields are functions of the tet mesh alone (its boundary is the surface measured to).
+  ContentHash mesh_hash;
+  add_to_hash(mesh_hash, mesh);
+  const std::string mesh_key = mesh_hash.hex();
+  auto field_key = [&](std::string_view name, std::uint32_t version) {
+    ContentHash key;
+    key.add(name).add_value(version).add(mesh_key);
+    return key.hex();
+  };
+  const std::vector<double> distance = cached<std::vector<double>>(
+      "distance", field_key("distance field", kDistanceFieldCacheVersion),
+      [&] { return distance_field(mesh, distance_to_surface); },
+      [](const std::vector<double>& values, ByteWriter& out) { out.vector(values); },
+      [&](ByteReader& in) {
+        std::vector<double> values = in.vector<double>();
+        if (values.size() != mesh.vertices.size()) throw MalformedBytes("not one per vertex");
+        return values;
+      });
   distance_stage.reset();
 
-  NeckReport report = find_necks(mesh, distance, options, &distance_to_surface, listener);
+  std::optional<TetWidths> widths;
+  if (options.disc_ends) {
+    const StageScope stage(listener, Stage::kNeckSearch);
+    widths = cached<TetWidths>(
+        "tetwidths", field_key("tet widths", kTetWidthsCacheVersion),
+        [&] { return tet_widths(mesh, distance_to_surface); },
+        [](const TetWidths& w, ByteWriter& out) {
+          out.vector(w.d);
+          out.vector(w.r);
+          write_points(out, w.normal);
+        },
+        [&](ByteReader& in) {
+          TetWidths w;
+          w.d = in.vector<double>();
+          w.r = in.vector<double>();
+          w.normal = read_points(in);
+          const std::size_t n = mesh.tets.size();
+          if (w.d.size() != n || w.r.size() != n || w.normal.size() != n)
+            throw MalformedBytes("not one per tetrahedron");
+          return w;
+        });
+  }
+
+  NeckReport report = find_necks_with(mesh, distance, options, &distance_to_surface, listener,
+                                      widths ? &*widths : nullptr);
   report.cell_size = tet.cell_size;
   return report;
 }

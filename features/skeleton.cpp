@@ -1,8 +1,10 @@
 #include "cagebench/features/skeleton.hpp"
 
+#include "cagebench/base/content_store.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/geometry/union_find.hpp"
+#include "cagebench/mesh/cache_codec.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -12,6 +14,7 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
+#include <CGAL/version.h>
 
 #include <algorithm>
 #include <cmath>
@@ -102,8 +105,19 @@ std::vector<std::array<int, 2>> maximum_spanning_forest(
   return kept;
 }
 
-Skeleton skeletonize(const SurfaceMesh& input, const SkeletonOptions& options,
-                     SkeletonStats* stats) {
+namespace {
+
+// The version of skeletonize's skeletons in the content store's keys: bumped when the same input
+// and options give another skeleton.
+constexpr std::uint32_t kSkeletonCacheVersion = 1;
+
+struct SkeletonResult {
+  Skeleton skeleton;
+  SkeletonStats stats;
+};
+
+// skeletonize's skeleton and counts, computed.
+SkeletonResult compute_skeleton(const SurfaceMesh& input, const SkeletonOptions& options) {
   const Mesh mesh = closed_cgal_mesh(input);
 
   CgalSkeleton curve;
@@ -146,12 +160,51 @@ Skeleton skeletonize(const SurfaceMesh& input, const SkeletonOptions& options,
   }
   skeleton.edges = maximum_spanning_forest(n, graph_edges, weight);
 
-  if (stats) {
-    stats->graph_edges = graph_edges.size();
-    stats->removed_edges = graph_edges.size() - skeleton.edges.size();
-    stats->components = n - skeleton.edges.size();
-  }
-  return skeleton;
+  SkeletonStats stats;
+  stats.graph_edges = graph_edges.size();
+  stats.removed_edges = graph_edges.size() - skeleton.edges.size();
+  stats.components = n - skeleton.edges.size();
+  return {std::move(skeleton), stats};
+}
+
+}  // namespace
+
+Skeleton skeletonize(const SurfaceMesh& input, const SkeletonOptions& options,
+                     SkeletonStats* stats) {
+  ContentHash key;
+  key.add("skeleton").add_value(kSkeletonCacheVersion).add(CGAL_VERSION_STR);
+  add_to_hash(key, input);
+  key.add_value(options.min_edge_length)
+      .add_value(options.max_iterations)
+      .add_value(options.quality_speed_tradeoff)
+      .add_value(options.medially_centered_speed_tradeoff);
+  SkeletonResult result = cached<SkeletonResult>(
+      "skeleton", key.hex(), [&] { return compute_skeleton(input, options); },
+      [](const SkeletonResult& r, ByteWriter& out) {
+        write_points(out, r.skeleton.vertices);
+        out.vector(r.skeleton.size);
+        out.vector(r.skeleton.edges);
+        out.value(static_cast<std::uint64_t>(r.stats.graph_edges));
+        out.value(static_cast<std::uint64_t>(r.stats.removed_edges));
+        out.value(static_cast<std::uint64_t>(r.stats.components));
+      },
+      [](ByteReader& in) {
+        SkeletonResult r;
+        r.skeleton.vertices = read_points(in);
+        r.skeleton.size = in.vector<double>();
+        r.skeleton.edges = in.vector<std::array<int, 2>>();
+        r.stats.graph_edges = in.value<std::uint64_t>();
+        r.stats.removed_edges = in.value<std::uint64_t>();
+        r.stats.components = in.value<std::uint64_t>();
+        const std::size_t n = r.skeleton.vertices.size();
+        if (r.skeleton.size.size() != n) throw MalformedBytes("not one size per vertex");
+        for (const auto& e : r.skeleton.edges)
+          if (e[0] < 0 || e[1] < 0 || static_cast<std::size_t>(std::max(e[0], e[1])) >= n)
+            throw MalformedBytes("edge index out of range");
+        return r;
+      });
+  if (stats) *stats = result.stats;
+  return std::move(result.skeleton);
 }
 
 }  // namespace cagebench

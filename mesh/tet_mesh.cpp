@@ -1,9 +1,11 @@
 #include "cagebench/mesh/tet_mesh.hpp"
 
 #include "cagebench/base/atomic_file.hpp"
+#include "cagebench/base/content_store.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/geometry/cgal_bridge.hpp"
 #include "cagebench/geometry/surface_queries.hpp"
+#include "cagebench/mesh/cache_codec.hpp"
 #include "cagebench/mesh/check.hpp"
 #include "cagebench/mesh/io.hpp"
 #include "cagebench/mesh/meshing_scale.hpp"
@@ -16,6 +18,7 @@
 #include <CGAL/Random.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
+#include <CGAL/version.h>
 
 #include <algorithm>
 #include <cmath>
@@ -163,6 +166,14 @@ void require_within_limit(const SurfaceMesh& surface, double cell_size, const st
                    ": use a cell size of at least " + number(smallest));
 }
 
+// The version of tetrahedralize's meshes in the content store's keys: bumped when the same input
+// and options give another mesh.
+constexpr std::uint32_t kTetMeshCacheVersion = 1;
+
+// tetrahedralize's mesh of `surface` (diagonal `diagonal`), computed.
+TetMesh mesh_solid(const SurfaceMesh& surface, double diagonal, double cell_size,
+                   double unscaled_facet_distance, unsigned int seed);
+
 }  // namespace
 
 double estimated_tetrahedra(const SurfaceMesh& surface, double cell_size) {
@@ -188,23 +199,40 @@ TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options) {
   if (!(diagonal > 0) || !std::isfinite(diagonal))
     throw InputError("tetrahedralize: the surface has no extent (all its vertices coincide)");
   require_within_limit(surface, cell_size, options.cell_size_name);
+  const double facet_distance =
+      options.facet_distance > 0 ? options.facet_distance : cell_size / 8.0;
 
+  // The mesh depends on the surface, the sizes, the seed and the mesher's version alone.
+  ContentHash key;
+  key.add("tet mesh").add_value(kTetMeshCacheVersion).add(CGAL_VERSION_STR);
+  add_to_hash(key, surface);
+  key.add_value(cell_size).add_value(facet_distance).add_value(options.seed);
+  return cached<TetMesh>(
+      "tetmesh", key.hex(),
+      [&] { return mesh_solid(surface, diagonal, cell_size, facet_distance, options.seed); },
+      [](const TetMesh& mesh, ByteWriter& out) { write_tet_mesh(out, mesh); },
+      [](ByteReader& in) { return read_tet_mesh(in); });
+}
+
+namespace {
+
+TetMesh mesh_solid(const SurfaceMesh& surface, double diagonal, double cell_size,
+                   double unscaled_facet_distance, unsigned int seed) {
   const double scale = meshing_scale(diagonal);
   SurfaceMesh scaled = surface;
   for (Vec3& v : scaled.vertices) v *= scale;
   const double scaled_cell = cell_size * scale;
-  const double facet_distance =
-      (options.facet_distance > 0 ? options.facet_distance : cell_size / 8.0) * scale;
+  const double facet_distance = unscaled_facet_distance * scale;
 
   // Mesh_3 seeds its surface from rays through the whole domain and can miss a small separate
   // component: separate components that do not nest are meshed one by one.
   const std::vector<SurfaceMesh> parts = components(scaled);
   TetMesh result;
   if (parts.size() <= 1 || nested(parts)) {
-    result = mesh_domain(scaled, scaled_cell, facet_distance, options.seed);
+    result = mesh_domain(scaled, scaled_cell, facet_distance, seed);
   } else {
     for (const SurfaceMesh& part : parts) {
-      const TetMesh piece = mesh_domain(part, scaled_cell, facet_distance, options.seed);
+      const TetMesh piece = mesh_domain(part, scaled_cell, facet_distance, seed);
       const int offset = static_cast<int>(result.vertices.size());
       result.vertices.insert(result.vertices.end(), piece.vertices.begin(), piece.vertices.end());
       result.on_boundary.insert(result.on_boundary.end(), piece.on_boundary.begin(),
@@ -220,6 +248,8 @@ TetMesh tetrahedralize(const SurfaceMesh& surface, const TetOptions& options) {
   for (Vec3& v : result.vertices) v /= scale;
   return result;
 }
+
+}  // namespace
 
 double signed_tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return (b - a).cross(c - a).dot(d - a) / 6.0;
