@@ -77,6 +77,10 @@ add_subdirectory(plan)
 add_subdirectory(render)
 add_subdirectory(bench)
 
+# The tests' commands read and write a cache in the build tree, never the user's: every test
+# runs with CAGEBENCH_CACHE_DIR set to this folder (docs/cli.md, Cache).
+set(CAGEBENCH_TEST_CACHE_DIR ${PROJECT_BINARY_DIR}/test-cache)
+
 if(CAGEBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,5 +1,6 @@
 #include "cagebench/bench/command_line.hpp"
 
+#include "cagebench/base/content_store.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/printable.hpp"
 #include "cagebench/bench/command.hpp"
@@ -8,6 +9,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
+
+#include <stdlib.h>
 
 namespace cagebench::cli {
 
@@ -17,6 +21,14 @@ std::vector<Command>& registry() {
 }
 
 namespace {
+
+// The commands that compute tet meshes, distance fields or skeletons (through the content store,
+// base/content_store.hpp): they take --no-cache.
+bool uses_content_store(const std::string& command) {
+  static const std::set<std::string> names = {"necks", "forks",  "loops", "synth",
+                                              "suite", "escape", "plan",  "render"};
+  return names.count(command) > 0;
+}
 
 std::vector<Command> sorted_commands() {
   std::vector<Command> commands = registry();
@@ -39,8 +51,26 @@ std::unique_ptr<CLI::App> make_app(std::map<CLI::App*, std::function<int()>>& ru
     CLI::App* sub = app->add_subcommand(command.name, command.description);
     sub->footer(kExitCodesHelp);
     runners[sub] = command.setup(*sub);
+    if (uses_content_store(command.name))
+      sub->add_flag("--no-cache")
+          ->description(
+              "Compute tet meshes, distance fields and skeletons afresh, neither reading nor "
+              "writing the cache (as CAGEBENCH_NO_CACHE=1; docs/cli.md, Cache)");
   }
   return app;
+}
+
+// Sets the default content store for the command `sub` when it uses one: none with --no-cache,
+// else the one the environment names. A --no-cache also goes into the environment, for the
+// processes the command starts.
+void set_content_store(const CLI::App& sub) {
+  if (!uses_content_store(sub.get_name())) return;
+  if (sub.count("--no-cache") > 0) {
+    ::setenv("CAGEBENCH_NO_CACHE", "1", 1);
+    set_default_content_store(nullptr);
+    return;
+  }
+  set_default_content_store(content_store_from_environment());
 }
 
 }  // namespace
@@ -58,7 +88,10 @@ int run_command_line(int argc, const char* const* argv) {
   }
   try {
     for (auto& [sub, run] : runners)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) {
+        set_content_store(*sub);
+        return run();
+      }
   } catch (const cagebench::InputError& e) {
     std::cerr << "cagebench: " << cagebench::printable_text(e.what()) << '\n';
     return kExitBadInput;
