@@ -379,9 +379,11 @@ NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options,
       });
   distance_stage.reset();
 
+  // The tet widths belong to the neck search's stage, which the search itself then reports to
+  // no one.
+  const StageScope search_stage(listener, Stage::kNeckSearch);
   std::optional<TetWidths> widths;
   if (options.disc_ends) {
-    const StageScope stage(listener, Stage::kNeckSearch);
     widths = cached<TetWidths>(
         "tetwidths", field_key("tet widths", kTetWidthsCacheVersion),
         [&] { return tet_widths(mesh, distance_to_surface); },
@@ -402,7 +404,7 @@ NeckReport find_necks(const SurfaceMesh& surface, const NeckOptions& options,
         });
   }
 
-  NeckReport report = find_necks_with(mesh, distance, options, &distance_to_surface, listener,
+  NeckReport report = find_necks_with(mesh, distance, options, &distance_to_surface, {},
                                       widths ? &*widths : nullptr);
   report.cell_size = tet.cell_size;
   return report;
