@@ -70,6 +70,14 @@ int create_temporary(const fs::path& tmp, mode_t mode) {
   return fd;
 }
 
+// True when process `pid` runs (or exists but is not ours to signal).
+bool process_runs(long long pid) {
+  if (pid <= 0 || pid > INT_MAX) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+}  // namespace
+
 bool write_all(int fd, const std::string& content) {
   std::size_t done = 0;
   while (done < content.size()) {
@@ -80,14 +88,6 @@ bool write_all(int fd, const std::string& content) {
   }
   return true;
 }
-
-// True when process `pid` runs (or exists but is not ours to signal).
-bool process_runs(long long pid) {
-  if (pid <= 0 || pid > INT_MAX) return false;
-  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
-}
-
-}  // namespace
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   const fs::path target = write_target(path);

@@ -15,6 +15,10 @@ namespace cagebench {
 // when the folder cannot be written. The temporary file is `path` + ".tmp." + the process id.
 void write_file_atomic(const std::string& path, const std::string& content);
 
+// Writes all of `bytes` to the open descriptor `fd`, again after an interruption (EINTR). Returns
+// false when a write fails.
+bool write_all(int fd, const std::string& bytes);
+
 // Reads a whole file. Throws InputError when it is not a regular file (regular_file_size) or
 // cannot be opened.
 std::string read_file(const std::string& path);

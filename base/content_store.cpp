@@ -1,5 +1,7 @@
 #include "cagebench/base/content_store.hpp"
 
+#include "cagebench/base/atomic_file.hpp"
+
 #include "cagebench/base/content_hash.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/number_range.hpp"
@@ -41,17 +43,6 @@ std::string header(std::string_view kind, const std::string& key, const std::str
   const std::array<unsigned char, 32> digest = sha256(payload);
   out.append(reinterpret_cast<const char*>(digest.data()), digest.size());
   return out;
-}
-
-bool write_all(int fd, const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
 }
 
 std::mutex default_mutex;
