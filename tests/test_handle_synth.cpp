@@ -231,7 +231,7 @@ TEST(HandleSynth, SuiteTablesHoldTheHandleRows) {
   const std::string tables = read_text(dir + "/out/tables.md");
   EXPECT_NE(tables.find("### Handles"), std::string::npos);
   EXPECT_NE(tables.find("| mug_handle | 1 | 1 | 1 | 0 | 0 |"), std::string::npos) << tables;
-  EXPECT_NE(tables.find("| mug_handle | region | 1 | handle | 1 | 1 |"), std::string::npos);
+  EXPECT_NE(tables.find("| mug_handle | region | pr2 | 1 | handle | 1 | 1 |"), std::string::npos);
   EXPECT_NE(tables.find("| caged | Handle linking (gap reach) |"), std::string::npos);
   EXPECT_EQ(tables.find("### Necks"), std::string::npos);  // no neck searched
 
