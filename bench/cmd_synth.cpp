@@ -94,9 +94,7 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
                 << f.time_ms << " ms (# stands for the attempt's numbers):\n";
       for (const auto& [why, n] : f.reasons) std::cout << "  " << n << "x " << why << '\n';
       for (const ConditionMargin& m : f.best)
-        std::cout << "  best " << m.condition << ": " << m.value
-                  << (m.condition == "clearance" ? " (needs above " : " (needs below ") << m.limit
-                  << "), attempt " << m.attempt << '\n';
+        std::cout << "  best " << margin_text(m) << ", attempt " << m.attempt << '\n';
     }
   }
   std::cout << "time: features " << scene.features_ms << " ms, synthesis " << scene.synthesis_ms

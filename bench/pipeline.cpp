@@ -216,7 +216,11 @@ SynthesisMethodResult synthesis_method(const PipelineState& state, const Gripper
   }
   m.seed = primary.seed;
   m.caged = result.caged;
-  if (!result.caged) m.failure_reason = main_failure_reason(primary.synthesis);
+  if (!result.caged) {
+    m.failure_reason = main_failure_reason(primary.synthesis);
+    const std::string closest = closest_margins_text(primary.synthesis);
+    if (!closest.empty()) m.failure_reason += "; " + closest;
+  }
   const auto& checks = primary.synthesis.cageability;
   m.ruled_out =
       !result.caged && result.attempts.empty() && !checks.empty() &&

@@ -225,6 +225,32 @@ std::vector<FeatureFailures> feature_failures(const CertifiedSynthesis& s, doubl
   return out;
 }
 
+std::string margin_text(const ConditionMargin& m) {
+  return m.condition + " " + millimetres(m.value) + " mm, needs " +
+         (m.condition == "clearance" ? "above " : "below ") + millimetres(m.limit) + " mm";
+}
+
+std::string closest_margins_text(const CertifiedSynthesis& s, double max_penetration) {
+  if (s.result.caged) return "";
+  std::vector<ConditionMargin> best;
+  for (const FeatureFailures& f : feature_failures(s, max_penetration))
+    for (const ConditionMargin& m : f.best) {
+      const bool above = m.condition == "clearance";
+      const auto same = std::find_if(best.begin(), best.end(), [&](const ConditionMargin& b) {
+        return b.condition == m.condition;
+      });
+      if (same == best.end())
+        best.push_back(m);
+      else if (above ? m.value - m.limit > same->value - same->limit
+                     : m.value - m.limit < same->value - same->limit)
+        *same = m;
+    }
+  std::string text;
+  for (const ConditionMargin& m : best)
+    text += (text.empty() ? "closest: " : "; ") + margin_text(m);
+  return text;
+}
+
 nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   using nlohmann::json;
   const CertifiedSynthesis& c = s.synthesis;

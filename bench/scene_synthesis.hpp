@@ -100,6 +100,15 @@ struct FeatureFailures {
 std::vector<FeatureFailures> feature_failures(const CertifiedSynthesis& s,
                                               double max_penetration = 1e-3);
 
+// One margin for people, in millimetres: "gap reach 4.04 mm, needs below 2.9 mm" (clearance:
+// "needs above").
+std::string margin_text(const ConditionMargin& m);
+
+// The best margin reached on each failed condition over every feature's failed attempts, as
+// "closest: gap reach 4.04 mm, needs below 2.9 mm; reach 12 mm, needs below 9.1 mm"; empty when
+// no attempt was measured against any condition (or something was caged).
+std::string closest_margins_text(const CertifiedSynthesis& s, double max_penetration = 1e-3);
+
 // {"method", "hands", "seed", "feature", "feature_value", "caged", "poses", "loop" and
 // "certificate" (when caged), "attempts" (each with its verdict and reasons when certified),
 // "candidates", "stopped" (true when the time limit ended the search), "time_limit",

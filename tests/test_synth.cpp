@@ -290,6 +290,18 @@ TEST(Synth, AFailedSearchGivesEachFeaturesBestMargins) {
     spent += f.time_ms;
   }
   EXPECT_NEAR(spent, last, 1e-6 * last);
+  // The closest text names the smallest gap excess over all features, in millimetres.
+  const ConditionMargin* closest = nullptr;
+  for (const FeatureFailures& f : failures)
+    for (const ConditionMargin& m : f.best)
+      if (m.condition == "gap reach" &&
+          (!closest || m.value - m.limit < closest->value - closest->limit))
+        closest = &m;
+  ASSERT_NE(closest, nullptr);
+  const std::string text = closest_margins_text(s.synthesis);
+  EXPECT_EQ(text.rfind("closest: ", 0), 0u) << text;
+  EXPECT_NE(text.find(margin_text(*closest)), std::string::npos) << text;
+  EXPECT_NE(margin_text(*closest).find(" mm, needs below "), std::string::npos);
 }
 
 // With five approach directions per site the region method finds no two-hand cage around the
