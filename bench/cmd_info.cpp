@@ -29,6 +29,7 @@ nlohmann::json report_json(const MeshReport& r) {
           {"outward", r.outward},
           {"self_intersecting", r.self_intersecting},
           {"solid", is_solid_surface(r)},
+          {"problems", solid_surface_problems(r)},
           {"volume", r.volume},
           {"area", r.area},
           {"bbox", box_json(r.bbox)},
@@ -57,7 +58,12 @@ void print_report(const std::string& title, const MeshReport& r) {
             << "  degenerate faces " << r.degenerate_faces << ", duplicate faces "
             << r.duplicate_faces << ", duplicate vertices " << r.duplicate_vertices
             << ", unused vertices " << r.isolated_vertices << '\n'
-            << "  usable as a solid: " << (is_solid_surface(r) ? "yes" : "no") << '\n';
+            << "  usable as a solid: " << (is_solid_surface(r) ? "yes" : "no");
+  std::string problems;
+  for (const std::string& p : solid_surface_problems(r))
+    problems += (problems.empty() ? "" : ", ") + p;
+  if (!problems.empty()) std::cout << " (" << problems << ")";
+  std::cout << '\n';
 }
 
 struct Options {

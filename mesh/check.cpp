@@ -257,9 +257,9 @@ bool is_solid_surface(const MeshReport& r) {
          r.degenerate_faces == 0 && r.duplicate_faces == 0;
 }
 
-void require_solid_surface(const MeshReport& r, const std::string& what) {
-  if (is_solid_surface(r)) return;
+std::vector<std::string> solid_surface_problems(const MeshReport& r) {
   std::vector<std::string> problems;
+  if (is_solid_surface(r)) return problems;
   if (!r.closed)
     problems.push_back("open (" + std::to_string(r.boundary_edges) + " boundary edges)");
   if (r.non_manifold_edges)
@@ -268,11 +268,19 @@ void require_solid_surface(const MeshReport& r, const std::string& what) {
     problems.push_back("non-manifold (" + std::to_string(r.non_manifold_vertices) + " vertices)");
   if (r.closed && r.manifold && !r.consistently_oriented)
     problems.push_back("inconsistently oriented");
-  if (r.closed && r.consistently_oriented && !r.outward) problems.push_back("oriented inward");
+  // A volume that is zero (or not a number) says nothing about the orientation.
+  if (r.closed && r.consistently_oriented && !r.outward)
+    problems.push_back(r.volume < 0 ? "oriented inward" : "enclosing no volume");
   if (r.self_intersecting) problems.push_back("self-intersecting");
   if (r.degenerate_faces)
     problems.push_back(std::to_string(r.degenerate_faces) + " degenerate faces");
   if (r.duplicate_faces) problems.push_back(std::to_string(r.duplicate_faces) + " duplicate faces");
+  return problems;
+}
+
+void require_solid_surface(const MeshReport& r, const std::string& what) {
+  if (is_solid_surface(r)) return;
+  const std::vector<std::string> problems = solid_surface_problems(r);
   std::string joined;
   for (const auto& p : problems) joined += (joined.empty() ? "" : ", ") + p;
   throw InputError(what + ": needs a closed, manifold, outward surface but it is " + joined +

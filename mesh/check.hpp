@@ -38,8 +38,12 @@ MeshReport analyze_mesh(const SurfaceMesh& mesh);
 // self-intersection-free surface, the kind the feature detectors need.
 bool is_solid_surface(const MeshReport& report);
 
-// Throws InputError naming what is wrong (open, non-manifold, self-intersecting, inverted) unless
-// is_solid_surface holds; `what` names the input in the message.
+// What keeps the mesh from being a solid surface, one phrase each ("open (3 boundary edges)",
+// "oriented inward", "enclosing no volume", ...); empty when is_solid_surface holds.
+std::vector<std::string> solid_surface_problems(const MeshReport& report);
+
+// Throws InputError naming what is wrong (solid_surface_problems) unless is_solid_surface holds;
+// `what` names the input in the message.
 void require_solid_surface(const MeshReport& report, const std::string& what);
 
 struct RepairOptions {

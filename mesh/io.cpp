@@ -3,6 +3,7 @@
 #include "cagebench/base/atomic_file.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/input_file.hpp"
+#include "cagebench/base/number_range.hpp"
 #include "cagebench/base/printable.hpp"
 
 #include <assimp/postprocess.h>
@@ -641,14 +642,22 @@ std::uint64_t max_reader_memory() {
   return value;
 }
 
+void check_coordinates(const Vec3& p, const std::string& what, const std::string& point) {
+  if (!p.allFinite()) throw InputError(what + ": " + point + " has a NaN or infinite coordinate");
+  if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw InputError(what + ": " + point + " has a coordinate of magnitude " +
+                     number_text(p.cwiseAbs().maxCoeff()) + ", beyond the " +
+                     number_text(kMaxCoordinate) +
+                     " this program computes with (areas and volumes would overflow): rescale "
+                     "the object");
+}
+
 void validate_mesh(const SurfaceMesh& mesh, const std::string& what) {
   if (mesh.vertices.empty() || mesh.faces.empty())
     throw InputError(what + ": empty mesh (" + std::to_string(mesh.vertices.size()) +
                      " vertices, " + std::to_string(mesh.faces.size()) + " faces)");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    if (!mesh.vertices[i].allFinite())
-      throw InputError(what + ": vertex " + std::to_string(i) +
-                       " has a NaN or infinite coordinate");
+    check_coordinates(mesh.vertices[i], what, "vertex " + std::to_string(i));
   const int n = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
     for (int v : mesh.faces[f])

@@ -38,7 +38,16 @@ SurfaceMesh read_mesh(const std::string& path, MeshReadInfo* info = nullptr);
 // unknown extension or an unwritable folder.
 void write_mesh(const std::string& path, const SurfaceMesh& mesh);
 
-// Throws InputError unless every coordinate is finite and every face index names a vertex.
+// The largest coordinate magnitude accepted in a mesh or point cloud: beyond it, areas and
+// volumes (products of three coordinates) would overflow a double.
+inline constexpr double kMaxCoordinate = 1e100;
+
+// Throws InputError naming the point unless every coordinate of `p` is finite and at most
+// kMaxCoordinate in magnitude; `what` names the input and `point` the point ("vertex 3").
+void check_coordinates(const Vec3& p, const std::string& what, const std::string& point);
+
+// Throws InputError unless every coordinate passes check_coordinates and every face index names a
+// vertex.
 void validate_mesh(const SurfaceMesh& mesh, const std::string& what);
 
 }  // namespace cagebench

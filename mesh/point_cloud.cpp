@@ -128,7 +128,8 @@ bool parse_count(const std::string& token, std::uint64_t& value) {
   return *end == '\0' && errno != ERANGE;
 }
 
-// A number read from a text line: a number and finite, or an InputError at `where`.
+// A number read from a text line: a number, finite and at most kMaxCoordinate in magnitude, or an
+// InputError at `where`.
 double text_coordinate(const std::string& token, const std::string& where) {
   double value = 0;
   if (!parse_number(token, value))
@@ -136,6 +137,11 @@ double text_coordinate(const std::string& token, const std::string& where) {
   if (!std::isfinite(value))
     throw InputError(where + ": '" + printable_text(token, 40) +
                      "' is a NaN or infinite coordinate");
+  if (std::abs(value) > kMaxCoordinate)
+    throw InputError(where + ": '" + printable_text(token, 40) + "' is beyond the " +
+                     number_text(kMaxCoordinate) +
+                     " this program computes with (areas and volumes would overflow): rescale "
+                     "the object");
   return value;
 }
 
@@ -158,9 +164,7 @@ void check_declared_points(const std::string& name, const std::string& what, std
 
 void check_point_finite(const std::string& name, const std::string& what, std::uint64_t index,
                         const Vec3& p) {
-  if (!p.allFinite())
-    throw InputError(name + ": " + what + " " + std::to_string(index) +
-                     " has a NaN or infinite coordinate");
+  check_coordinates(p, name, what + " " + std::to_string(index));
 }
 
 // .xyz / .pts: one point per line.
@@ -952,8 +956,7 @@ SurfaceReconstruction reconstruct_surface(const PointCloud& cloud, const std::st
     throw InputError(what + ": " + std::to_string(n) + " points; a surface needs at least " +
                      std::to_string(kMinCloudPoints));
   for (std::size_t i = 0; i < n; ++i)
-    if (!cloud.points[i].allFinite())
-      throw InputError(what + ": point " + std::to_string(i) + " has a NaN or infinite coordinate");
+    check_coordinates(cloud.points[i], what, "point " + std::to_string(i));
   const bool given_normals = !cloud.normals.empty();
   if (given_normals && cloud.normals.size() != n)
     throw InputError(what + ": " + std::to_string(cloud.normals.size()) + " normals for " +

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <tuple>
 
 namespace {
@@ -136,6 +137,40 @@ TEST(IntakeCli, NanAndInfCoordinates) {
                               "property list uchar int vertex_indices\nend_header\n"
                               "0 0 0\n-inf 0 0\n0 1 0\n3 0 1 2\n"),
                    "NaN or infinite");
+}
+
+TEST(IntakeCli, HugeCoordinatesAreRefusedInMeshesAndClouds) {
+  expect_bad_input(write_text("huge.off", "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n"),
+                   "vertex 1 has a coordinate of magnitude 1e300");
+  std::string cloud;
+  for (int i = 0; i < 200; ++i) cloud += std::to_string(i) + " " + std::to_string(i % 7) + " 1\n";
+  cloud += "0 -1e200 0\n";
+  expect_bad_input(write_text("huge.xyz", cloud), "huge.xyz:201: '-1e200' is beyond the 1e100");
+}
+
+TEST(IntakeCli, SaysWhyAMeshIsNotUsableAsASolid) {
+  const auto open = run_cagebench(
+      "info " + shell_quote(write_text("open.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")));
+  ASSERT_EQ(open.exit_code, 0) << open.err;
+  EXPECT_NE(open.out.find("usable as a solid: no (open (3 boundary edges))"), std::string::npos)
+      << open.out;
+  // The cube with every face flipped: inward, and so named in the JSON too.
+  std::string inward = kCubeOff;
+  for (std::size_t at = inward.find("\n3 "); at != std::string::npos;
+       at = inward.find("\n3 ", at + 1)) {
+    const std::size_t end = inward.find('\n', at + 1);
+    std::istringstream corners(inward.substr(at + 3, end - at - 3));
+    int a = 0, b = 0, c = 0;
+    corners >> a >> b >> c;
+    inward.replace(at + 3, end - at - 3,
+                   std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(b));
+  }
+  const auto r = run_cagebench("info --json " + shell_quote(write_text("inward.off", inward)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["report"]["solid"]);
+  EXPECT_EQ(j["report"]["problems"], nlohmann::json::array({"oriented inward"}));
+  EXPECT_LT(j["report"]["volume"].get<double>(), 0);
 }
 
 TEST(IntakeCli, FaceIndicesOutOfRange) {

@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -220,6 +222,50 @@ TEST(MeshIo, SmallValidOffPlyAndGlbStillRead) {
                 .faces.size(),
             1u);
   EXPECT_EQ(cagebench::read_mesh(write_bytes("valid.glb", triangle_glb(0, 44))).faces.size(), 1u);
+}
+
+// A tetrahedron (outward) with its corners scaled by `scale` and its faces flipped when asked.
+std::string tetrahedron_off(double scale, bool inward) {
+  std::string off = "OFF\n4 4 0\n0 0 0\n" + std::to_string(scale) + " 0 0\n0 " +
+                    std::to_string(scale) + " 0\n0 0 " + std::to_string(scale) + "\n";
+  off += inward ? "3 0 1 2\n3 0 3 1\n3 1 3 2\n3 0 2 3\n" : "3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  return off;
+}
+
+TEST(MeshIo, CoordinatesBeyondTheComputableRangeAreRefusedWithTheReason) {
+  const std::string path = write_bytes(
+      "huge_coordinates.off",
+      "OFF\n4 4 0\n0 0 0\n1e300 0 0\n0 1e300 0\n0 0 1e300\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  try {
+    (void)cagebench::read_mesh(path);
+    FAIL() << "a coordinate of 1e300 was accepted";
+  } catch (const cagebench::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("vertex 1 has a coordinate of magnitude 1e300"), std::string::npos) << what;
+    EXPECT_NE(what.find("rescale"), std::string::npos) << what;
+  }
+  // Up to the bound a mesh still reads, and an ordinary size is solid.
+  EXPECT_EQ(
+      cagebench::read_mesh(write_bytes("large.off", tetrahedron_off(1e99, false))).vertices.size(),
+      4u);
+}
+
+TEST(MeshIo, ASolidsProblemsSayInwardOnlyForANegativeVolume) {
+  using cagebench::analyze_mesh;
+  using cagebench::read_mesh;
+  using cagebench::solid_surface_problems;
+  EXPECT_TRUE(solid_surface_problems(
+                  analyze_mesh(read_mesh(write_bytes("tet.off", tetrahedron_off(1, false)))))
+                  .empty());
+  EXPECT_EQ(solid_surface_problems(
+                analyze_mesh(read_mesh(write_bytes("inward.off", tetrahedron_off(1, true))))),
+            std::vector<std::string>{"oriented inward"});
+  // Corners 1e-300 apart: every area and the volume underflow to zero; that is no orientation.
+  SurfaceMesh tiny = read_mesh(write_bytes("tiny.off", tetrahedron_off(1, false)));
+  for (auto& v : tiny.vertices) v *= 1e-300;
+  const auto problems = solid_surface_problems(analyze_mesh(tiny));
+  EXPECT_NE(std::find(problems.begin(), problems.end(), "enclosing no volume"), problems.end());
+  EXPECT_EQ(std::find(problems.begin(), problems.end(), "oriented inward"), problems.end());
 }
 
 }  // namespace
