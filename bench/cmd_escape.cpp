@@ -83,11 +83,11 @@ struct Options {
   EscapeOptions e;
 };
 
-// The object's tet mesh for rigid and deformable trials alike, of the suite's escape stage's cell
-// size unless `cell_size` > 0 is given, so that a trial here is the suite's trial.
-TetMesh object_tets(const SurfaceMesh& mesh, double cell_size) {
+// The object's tet mesh for rigid or deformable trials, of the suite's escape stage's cell size
+// (escape_cell_size) unless `cell_size` > 0 is given, so that a trial here is the suite's trial.
+TetMesh object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
   TetOptions tet_options;
-  tet_options.cell_size = cell_size > 0 ? cell_size : deformable_cell_size(mesh);
+  tet_options.cell_size = escape_cell_size(mesh, deformable, cell_size);
   if (cell_size > 0) tet_options.cell_size_name = "--cell-size";
   const TetMesh tets = tetrahedralize(mesh, tet_options);
   return TetMesh{tets.vertices, tets.tets, {}, {}};
@@ -169,7 +169,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
       std::printf("  nothing to test: %s\n", nothing_to_test_reason(synthesis).c_str());
     return kExitNoResult;
   }
-  const TetMesh tets = object_tets(object.mesh, o.cell_size);
+  const TetMesh tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();
@@ -228,7 +228,7 @@ int run_files(const Options& o, const ObjectInput& object) {
       o.open_boxes.empty() ? std::vector<OrientedBox>{}
                            : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
   // Every file read and checked: now the work.
-  setup.tets = object_tets(object.mesh, o.cell_size);
+  setup.tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   if (o.e.deformable && setup.features.empty())
     std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
   if (o.replay) return print_replay(o, setup);

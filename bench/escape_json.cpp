@@ -13,6 +13,12 @@ double deformable_cell_size(const SurfaceMesh& object) {
   return kDeformableCellFactor * default_cell_size(object);
 }
 
+double escape_cell_size(const SurfaceMesh& object, bool deformable, double given) {
+  if (given > 0) return given;
+  return deformable ? kSoftBodyCellFactor * default_cell_size(object)
+                    : deformable_cell_size(object);
+}
+
 double TimedEscapeReport::wall_ms() const {
   double sum = 0;
   for (double ms : trial_ms) sum += ms;

@@ -19,6 +19,16 @@ constexpr double kDeformableCellFactor = 2;
 // kDeformableCellFactor * default_cell_size(object), in metres.
 double deformable_cell_size(const SurfaceMesh& object);
 
+// The soft body of deformable trials is meshed coarser still, kSoftBodyCellFactor times the
+// default cell size, unless a cell size is given: the kept feature's rigid core, shaped as the
+// feature itself whatever the mesh, carries the guarantee; the shell around it carries the
+// strain and the contacts, and its cost grows with its node count.
+constexpr double kSoftBodyCellFactor = 4;
+
+// The cell size of the trials' tet mesh: `given` when > 0, else kSoftBodyCellFactor (deformable)
+// or kDeformableCellFactor (rigid) times default_cell_size(object), in metres.
+double escape_cell_size(const SurfaceMesh& object, bool deformable, double given = 0);
+
 // An escape run and the wall-clock milliseconds of each of its trials (in trial order).
 struct TimedEscapeReport {
   EscapeReport report;

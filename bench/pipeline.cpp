@@ -311,11 +311,19 @@ void escape_stage(PipelineState& state, int, json& result) {
   const SuiteEscapeOptions& o = suite_of(state).escape;
   if (!runs_on_synthesis(state, o.scenes, "escape")) return;
   TetOptions tet_options;
-  tet_options.cell_size = o.cell_size > 0 ? o.cell_size : deformable_cell_size(state.mesh);
+  tet_options.cell_size = escape_cell_size(state.mesh, false, o.cell_size);
   const Stopwatch tet_watch;
   const TetMesh tet_mesh = tetrahedralize(state.mesh, tet_options);
   const double tet_ms = tet_watch.elapsed_ms();
   const TetMesh tets{tet_mesh.vertices, tet_mesh.tets, {}, {}};
+  // The deformable trials' soft body, meshed coarser (escape_cell_size).
+  TetMesh soft_tets;
+  if (o.deformable_trials > 0) {
+    TetOptions soft_options;
+    soft_options.cell_size = escape_cell_size(state.mesh, true, o.cell_size);
+    const TetMesh soft_mesh = tetrahedralize(state.mesh, soft_options);
+    soft_tets = TetMesh{soft_mesh.vertices, soft_mesh.tets, {}, {}};
+  }
   const SceneSynthesis& s = *state.synthesis;
   EscapeStageResult e;
   e.method = s.method;
@@ -339,7 +347,12 @@ void escape_stage(PipelineState& state, int, json& result) {
     EscapeOptions opt = options;
     opt.deformable = deformable;
     if (deformable) opt.trials = o.deformable_trials;
-    const TimedEscapeReport run = run_timed_escape_trials(set_up, opt);
+    EscapeSetup soft_set_up;
+    if (deformable) {
+      soft_set_up = set_up;
+      soft_set_up.tets = soft_tets;
+    }
+    const TimedEscapeReport run = run_timed_escape_trials(deformable ? soft_set_up : set_up, opt);
     reports[part] = to_json(run);
     return escape_trials_result(run);
   };

@@ -30,6 +30,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Nodes anchored to a feature's rigid core keep this fraction of their mass (the core carries it).
 constexpr double kAnchoredMassFraction = 0.05;
+// Buckets of the soft body's sparse distance-field cache (Bullet's default is 2383): the cells of
+// a trial near the tools number 10^4 to 10^5, so the default's chains were tens of cells long and
+// the lookups a third of a trial's time. The values looked up do not depend on it.
+constexpr int kSparseSdfBuckets = 131071;
 
 btVector3 bt(const Vec3& v) {
   return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
@@ -231,6 +235,8 @@ struct Prepared {
   // Soft
   std::vector<std::array<int, 2>> edges;
   std::vector<double> rest_length;
+  std::vector<std::array<int, 2>> bending;  // far corners of boundary triangles sharing an edge
+  std::vector<double> bending_length;       // their rest distances
   double median_edge = 0;
   std::vector<char> stiff_edge;
   // A kept feature's core: a rigid body shaped as the feature (the tube around its path, the
@@ -268,6 +274,28 @@ std::vector<Segment> loop_segments(const Loop& loop) {
   return segments;
 }
 
+// Bending links of a surface: for every edge shared by two triangles, the pair of their corners
+// off the edge, once each, leaving out pairs that are already `edges` (sorted pairs) and pairs of
+// one node. Ordered (deterministic).
+std::vector<std::array<int, 2>> bending_pairs(const std::vector<std::array<int, 3>>& faces,
+                                              const std::set<std::array<int, 2>>& edges) {
+  std::map<std::array<int, 2>, std::vector<int>> opposite;  // edge -> corners off it
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
+      opposite[{std::min(a, b), std::max(a, b)}].push_back(c);
+    }
+  std::set<std::array<int, 2>> pairs;
+  for (const auto& [edge, corners] : opposite)
+    for (std::size_t i = 0; i < corners.size(); ++i)
+      for (std::size_t j = i + 1; j < corners.size(); ++j) {
+        const std::array<int, 2> pair{std::min(corners[i], corners[j]),
+                                      std::max(corners[i], corners[j])};
+        if (pair[0] != pair[1] && !edges.count(pair)) pairs.insert(pair);
+      }
+  return {pairs.begin(), pairs.end()};
+}
+
 void check_options(const EscapeSetup& s, const EscapeOptions& o) {
   if (s.tets.tets.empty() || s.tets.vertices.empty())
     throw InputError("escape trials need the object's tetrahedral mesh (no tetrahedra given)");
@@ -278,6 +306,7 @@ void check_options(const EscapeSetup& s, const EscapeOptions& o) {
   if (!(o.sim_time > 0)) throw InputError("escape: the simulated time must be positive");
   if (!(o.density > 0)) throw InputError("escape: the density must be positive");
   if (o.solver_iterations < 1) throw InputError("escape: solver iterations must be at least 1");
+  if (o.soft_iterations < 1) throw InputError("escape: soft iterations must be at least 1");
   if (!(o.segment_min > 0) || o.segment_max < o.segment_min)
     throw InputError("escape: push segments need 0 < segment_min <= segment_max");
   if (o.deformable && (!(o.stiffness > 0) || o.stiffness > 1 || !(o.feature_stiffness > 0) ||
@@ -356,6 +385,9 @@ Prepared prepare(const EscapeSetup& s, const EscapeOptions& o) {
       for (int j = i + 1; j < 4; ++j) edge_set.insert({std::min(t[i], t[j]), std::max(t[i], t[j])});
   p.edges.assign(edge_set.begin(), edge_set.end());
   for (const auto& e : p.edges) p.rest_length.push_back((p.nodes[e[0]] - p.nodes[e[1]]).norm());
+  if (o.deformable && o.bending_links) p.bending = bending_pairs(p.boundary_faces, edge_set);
+  for (const auto& b : p.bending)
+    p.bending_length.push_back((p.nodes[b[0]] - p.nodes[b[1]]).norm());
   std::vector<double> sorted = p.rest_length;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   p.median_edge = sorted[sorted.size() / 2];
@@ -579,7 +611,7 @@ TrialResult soft_trial(const Prepared& p, const EscapeSetup& s, const EscapeOpti
   wi.m_gravity = bt(gravity);
   wi.air_density = 0;
   wi.water_density = 0;
-  wi.m_sparsesdf.Initialize();
+  wi.m_sparsesdf.Initialize(kSparseSdfBuckets);
   // Sample the obstacles' distance fields finely enough for millimetre contacts.
   wi.m_sparsesdf.setDefaultVoxelsz(btScalar(0.5 * p.median_edge));
   wi.m_sparsesdf.Reset();
@@ -592,17 +624,20 @@ TrialResult soft_trial(const Prepared& p, const EscapeSetup& s, const EscapeOpti
     m.push_back(btScalar(p.node_mass[i]));
   }
   auto* body = new btSoftBody(&wi, int(x.size()), x.data(), m.data());
+  const double soft_k = stiffness_for_iterations(o.stiffness, o.soft_iterations);
+  const double stiff_k = stiffness_for_iterations(o.feature_stiffness, o.soft_iterations);
   btSoftBody::Material* soft = body->appendMaterial();
-  soft->m_kLST = btScalar(o.stiffness);
-  soft->m_kAST = btScalar(o.stiffness);
-  soft->m_kVST = btScalar(o.stiffness);
+  soft->m_kLST = btScalar(soft_k);
+  soft->m_kAST = btScalar(soft_k);
+  soft->m_kVST = btScalar(soft_k);
   btSoftBody::Material* stiff = body->appendMaterial();
-  stiff->m_kLST = btScalar(o.feature_stiffness);
-  stiff->m_kAST = btScalar(o.feature_stiffness);
-  stiff->m_kVST = btScalar(o.feature_stiffness);
+  stiff->m_kLST = btScalar(stiff_k);
+  stiff->m_kAST = btScalar(stiff_k);
+  stiff->m_kVST = btScalar(stiff_k);
   for (std::size_t e = 0; e < p.edges.size(); ++e)
     body->appendLink(p.edges[e][0], p.edges[e][1], p.stiff_edge[e] ? stiff : soft, false);
-  body->m_cfg.piterations = o.solver_iterations;
+  for (const auto& b : p.bending) body->appendLink(b[0], b[1], soft, false);
+  body->m_cfg.piterations = o.soft_iterations;
   body->m_cfg.kDF = btScalar(o.friction);
   body->m_cfg.kDP = btScalar(0.005);
   body->m_cfg.kCHR = 1;
@@ -721,6 +756,11 @@ TrialResult run_prepared(const Prepared& p, const EscapeSetup& s, const EscapeOp
 
 }  // namespace
 
+double stiffness_for_iterations(double stiffness, int iterations) {
+  if (stiffness >= 1) return 1;
+  return 1 - std::pow(1 - stiffness, double(kStiffnessReferenceIterations) / iterations);
+}
+
 std::uint64_t trial_seed(std::uint64_t seed, int index) {
   return splitmix64(splitmix64(seed) ^ (0xD1B54A32D192ED03ull * std::uint64_t(index + 1)));
 }
@@ -738,7 +778,7 @@ EscapeReport run_escape_trials(const EscapeSetup& setup, const EscapeOptions& op
   report.torque = p.torque;
   report.rigid_pieces = int(p.pieces.hulls.size());
   report.soft_nodes = int(p.nodes.size());
-  report.soft_links = int(p.edges.size());
+  report.soft_links = int(p.edges.size() + p.bending.size());
   report.initial_wide_part = p.initial_wide_part;
   report.initial_overlap = p.initial_overlap;
   report.min_wide_part = p.initial_wide_part;

@@ -29,9 +29,13 @@ struct EscapeSetup {
 struct EscapeOptions {
   int trials = 16;
   std::uint64_t seed = 1;
-  double sim_time = 2.0;        // simulated seconds per trial (a trial stops early on escape)
-  double dt = 1.0 / 480.0;      // fixed time step; at most 1/480 s
-  int solver_iterations = 30;   // rigid: constraint solver iterations; soft: position iterations
+  double sim_time = 2.0;       // simulated seconds per trial (a trial stops early on escape)
+  double dt = 1.0 / 480.0;     // fixed time step; at most 1/480 s
+  int solver_iterations = 30;  // constraint solver iterations of the rigid bodies
+  // Position iterations of the soft body per step. Link stiffness values are given per iteration
+  // at kStiffnessReferenceIterations and converted so that a link closes the same fraction of its
+  // stretch per step: k_n = 1 - (1 - k)^(30 / n).
+  int soft_iterations = 10;
   double escape_threshold = 0;  // metres; 0 = twice the object's size (bounding-box diagonal)
   double density = 500;         // kg/m^3
   double gravity = 9.81;        // m/s^2, in a random direction per trial
@@ -54,6 +58,11 @@ struct EscapeOptions {
   // thickness, or farther (by factors of 1.25) where a mesh coarser than the tube has no node
   // that close to the path, so the core holds the soft body all along the path. Links between
   // anchored nodes get feature_stiffness.
+  // Thin walls (one tet across) have no bending stiffness from the tet edges alone: every pair of
+  // boundary triangles sharing an edge also gets a link of ordinary material between their far
+  // corners (a bending link, as in cloth), so that a shell folds like a soft wall, not like a
+  // hinged sheet whose through-wall edges stretch by multiples of their length.
+  bool bending_links = true;
   double stiffness = 0.05;         // link stiffness (0..1] of ordinary material
   double feature_stiffness = 1.0;  // link stiffness between nodes inside a kept feature
   bool keep_wide_parts = true;     // false: the wide parts are ordinary material (a control)
@@ -67,6 +76,14 @@ struct EscapeOptions {
   double feature_tolerance = 0.20;
   int check_every = 4;  // steps between measurements
 };
+
+// The number of soft-body position iterations the stiffness options are stated for.
+constexpr int kStiffnessReferenceIterations = 30;
+
+// The per-iteration link stiffness for `iterations` position iterations that closes the same
+// fraction of a link's stretch per step as `stiffness` does at kStiffnessReferenceIterations:
+// 1 - (1 - stiffness)^(30 / iterations); 1 stays 1. `stiffness` in (0, 1], iterations >= 1.
+double stiffness_for_iterations(double stiffness, int iterations);
 
 struct TrialResult {
   std::uint64_t seed = 0;   // replay with run_escape_trial(setup, options, seed)
@@ -95,7 +112,7 @@ struct EscapeReport {
   double mass = 0;                     // kg
   double force = 0, torque = 0;        // magnitudes used
   int rigid_pieces = 0;                // convex pieces of the rigid body
-  int soft_nodes = 0, soft_links = 0;  // soft body size
+  int soft_nodes = 0, soft_links = 0;  // soft body size (links: tet edges and bending links)
   double initial_wide_part = 0;        // deformable: smallest wide-part size at rest
   double min_wide_part = 0;            // deformable: smallest wide-part size in any trial
   int initial_overlap = 0;  // surface vertices inside a tool at the start (tools penetrate)

@@ -1,6 +1,6 @@
 // Escape trials on the synthesised cages of the synthesis scenes (dumbbell, queen,
 // monitor_two_hands), as `cagebench escape SCENE` runs them: rigid (tets at the default cell
-// size) and soft (deformable_cell_size, the neck or fork kept), the certified cage and the
+// size) and soft (escape_cell_size, the neck or fork kept), the certified cage and the
 // opened-gripper control. Counters: the median simulated-to-wall time ratio per trial, escapes,
 // trials, (soft) trials that reached 10% strain. Trials per run: CAGEBENCH_ESCAPE_TRIALS
 // (default 1000, the acceptance count). On two cores shared with other work (load 5) 16 trials
@@ -51,7 +51,7 @@ const SceneCage& scene_cage(const std::string& name) {
                                                    cagebench::SceneSynthesisOptions{});
     for (bool deformable : {false, true}) {
       cagebench::TetOptions options;
-      options.cell_size = deformable ? cagebench::deformable_cell_size(entry->mesh)
+      options.cell_size = deformable ? cagebench::escape_cell_size(entry->mesh, true)
                                      : cagebench::default_cell_size(entry->mesh);
       const cagebench::TetMesh tets = cagebench::tetrahedralize(entry->mesh, options);
       entry->tets[deformable] = cagebench::TetMesh{tets.vertices, tets.tets, {}, {}};
