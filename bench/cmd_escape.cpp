@@ -318,7 +318,12 @@ const CommandRegistration registration{Command{
           ->check(number_in(above_up_to(0, 3600)));
       app.add_option("--dt", o->e.dt, "Time step (s; default and at most 1/480)")
           ->check(number_in(above_up_to(0, kLargestTimeStep)));
-      app.add_option("--iterations", o->e.solver_iterations, "Solver iterations (default 30)")
+      app.add_option("--iterations", o->e.solver_iterations,
+                     "Rigid bodies' solver iterations (default 30)")
+          ->transform(integer_in({1, 10000, std::nullopt}));
+      app.add_option("--soft-iterations", o->e.soft_iterations,
+                     "Soft body's position iterations per step (default 10; the stiffness "
+                     "values are converted to close the same stretch per step)")
           ->transform(integer_in({1, 10000, std::nullopt}));
       app.add_option("--threshold", o->e.escape_threshold,
                      "Escape distance from the loop (m; 0 = default: twice the object's size)")
@@ -337,10 +342,9 @@ const CommandRegistration registration{Command{
       app.add_flag(
           "--soft-wide-parts", [o](std::int64_t) { o->e.keep_wide_parts = false; },
           "Control: do not keep the neck's wide parts (outside the deformation class)");
-      app.add_option(
-             "--cell-size", o->cell_size,
-             "Tetrahedral mesh cell size (m; 0 = default: 2/70 of the bounding-box diagonal, "
-             "rigid and deformable, as in the suite)")
+      app.add_option("--cell-size", o->cell_size,
+                     "Tetrahedral mesh cell size (m; 0 = default, as in the suite: 2/70 of the "
+                     "bounding-box diagonal rigid, 4/70 deformable)")
           ->check(number_in(kLengthOrZero));
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");

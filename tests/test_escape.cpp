@@ -187,6 +187,39 @@ TEST(EscapeDeformable, KeptFeatureCagesWhileTheObjectReallyDeforms) {
   expect_same(report.results[0], run_escape_trial(setup, soft_options(), report.results[0].seed));
 }
 
+TEST(EscapeDeformable, StiffnessIsConvertedToCloseTheSameStretchPerStep) {
+  EXPECT_NEAR(stiffness_for_iterations(0.05, kStiffnessReferenceIterations), 0.05, 1e-15);
+  EXPECT_NEAR(stiffness_for_iterations(0.05, 10), 1 - 0.95 * 0.95 * 0.95, 1e-15);
+  EXPECT_EQ(stiffness_for_iterations(1.0, 10), 1.0);
+  for (int n : {1, 5, 10, 60}) {
+    const double k = stiffness_for_iterations(0.2, n);
+    EXPECT_GT(k, 0);
+    EXPECT_LE(k, 1);
+    EXPECT_NEAR(std::pow(1 - k, n), std::pow(0.8, kStiffnessReferenceIterations), 1e-12) << n;
+  }
+}
+
+TEST(EscapeDeformable, BendingLinksJoinTheFarCornersOfBoundaryTrianglesSharingAnEdge) {
+  // Two tets on the triangle 0 1 2, apexes 3 and 4: nine tet edges; the boundary's three edges of
+  // the shared triangle each join a face with apex 3 to one with apex 4, so the one bending link
+  // is 3-4 (every other pair of far corners is a tet edge already).
+  EscapeSetup setup;
+  setup.tets.vertices = {Vec3(0, 0, 0), Vec3(0.02, 0, 0), Vec3(0, 0.02, 0),
+                         Vec3(0.005, 0.005, 0.02), Vec3(0.005, 0.005, -0.02)};
+  setup.tets.tets = {{0, 1, 2, 3}, {0, 2, 1, 4}};
+  setup.obstacles = fixture::ring_boxes(0.1, 0.02, 0.01, 8);
+  setup.loop.tools = {{Vec3(0.1, 0, 0), Vec3(0, 0.1, 0), Vec3(-0.1, 0, 0), Vec3(0, -0.1, 0)}};
+  EscapeOptions o;
+  o.trials = 1;
+  o.sim_time = 0.01;
+  o.deformable = true;
+  EXPECT_EQ(run_escape_trials(setup, o).soft_links, 10);
+  o.bending_links = false;
+  EXPECT_EQ(run_escape_trials(setup, o).soft_links, 9);
+  o.soft_iterations = 0;
+  EXPECT_THROW(run_escape_trials(setup, o), InputError);
+}
+
 TEST(EscapeDeformable, TooSoftWidePartsSqueezeThroughAndAreReportedAsSuch) {
   const EscapeSetup setup = fixture::dumbbell_in_ring(kDumbbell, 0.0125, kCagingRadius);
   EscapeOptions o = soft_options();

@@ -4,6 +4,7 @@
 // the opened-gripper control lets it go; wide parts too soft to keep their size (outside the
 // neck's deformation class) let the soft dumbbell squeeze through, and the report says so.
 
+#include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/scene.hpp"
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <string>
 
 using namespace cagebench;
@@ -25,11 +27,13 @@ struct SynthesisedScene {
   SurfaceMesh mesh;
   GripperModel model;
   SceneSynthesis synthesis;
-  TetMesh tets;
+  TetMesh tets;       // rigid trials
+  TetMesh soft_tets;  // deformable trials: the suite's soft body (escape_cell_size)
 };
 
-// The scene's cage synthesised with its own seed and hands; the tet mesh at three times the
-// default cell size (a soft body coarser than the command's, to keep the trials quick).
+// The scene's cage synthesised with its own seed and hands; the rigid trials' tet mesh at three
+// times the default cell size (coarser than the command's, to keep the trials quick), the soft
+// body's as the suite and `cagebench escape --deformable` mesh it.
 SynthesisedScene synthesise(const std::string& name) {
   const Scene scene = load_scene(std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/" + name + ".json");
   SynthesisedScene s;
@@ -40,8 +44,17 @@ SynthesisedScene synthesise(const std::string& name) {
   tet_options.cell_size = 3 * default_cell_size(s.mesh);
   const TetMesh tets = tetrahedralize(s.mesh, tet_options);
   s.tets = TetMesh{tets.vertices, tets.tets, {}, {}};
+  tet_options.cell_size = escape_cell_size(s.mesh, true);
+  const TetMesh soft = tetrahedralize(s.mesh, tet_options);
+  s.soft_tets = TetMesh{soft.vertices, soft.tets, {}, {}};
   return s;
 }
+
+// The documented bounds on a trial's largest tet-edge strain (docs/cli.md, escape): below 1 on a
+// solid object, below 10 on a thin-walled one (a wall one tet across), where the load of the
+// soft wall concentrates on the few links at the roots of the kept feature's rigid core.
+constexpr double kSolidStrainBound = 1.0;
+constexpr double kThinWallStrainBound = 10.0;
 
 EscapeOptions rigid_options(int trials) {
   EscapeOptions o;
@@ -115,15 +128,17 @@ TEST(EscapeScene, DumbbellCertifiedCageHoldsRigidAndTheOpenedGripperLetsGo) {
 
 TEST(EscapeScene, DumbbellDeformableKeepsItsNeckWhileDeformingAndTooSoftWidePartsEscape) {
   const SynthesisedScene s = synthesise("dumbbell");
-  const EscapeSetup caged = synthesis_escape_setup(s.mesh, s.tets, s.model, s.synthesis);
+  const EscapeSetup caged = synthesis_escape_setup(s.mesh, s.soft_tets, s.model, s.synthesis);
   const EscapeReport held = run_escape_trials(caged, soft_options(2));
   EXPECT_EQ(held.unstable, 0);
   EXPECT_EQ(held.escapes, 0);
   EXPECT_EQ(held.deformed_trials, held.trials);
   for (const TrialResult& t : held.results) {
-    EXPECT_GE(t.max_strain, 0.10);  // really deformed
-    EXPECT_TRUE(t.kept_feature);    // inside the neck's deformation class
+    EXPECT_GE(t.max_strain, 0.10);               // really deformed
+    EXPECT_LT(t.max_strain, kSolidStrainBound);  // and plausibly: a solid object
+    EXPECT_TRUE(t.kept_feature);                 // inside the neck's deformation class
   }
+  expect_same_results(held, run_escape_trials(caged, soft_options(2)));
   EXPECT_GE(held.min_wide_part, 0.8 * held.initial_wide_part);
 
   // The balls as ordinary material five times softer, pushed harder (50 N): outside the
@@ -142,7 +157,7 @@ TEST(EscapeScene, DumbbellDeformableKeepsItsNeckWhileDeformingAndTooSoftWidePart
     }
 
   // The opened gripper lets the soft dumbbell go as well.
-  const EscapeSetup open = synthesis_escape_setup(s.mesh, s.tets, s.model, s.synthesis, true);
+  const EscapeSetup open = synthesis_escape_setup(s.mesh, s.soft_tets, s.model, s.synthesis, true);
   EscapeOptions control = soft_options(2);
   control.sim_time = 2;
   EXPECT_GE(run_escape_trials(open, control).escapes, 1);
@@ -164,6 +179,25 @@ TEST(EscapeScene, MonitorTwoHandCageHoldsRigidAndLettingGoReleasesIt) {
   EscapeOptions control = rigid_options(3);
   control.sim_time = 2;
   EXPECT_GE(run_escape_trials(open, control).escapes, 2);
+}
+
+TEST(EscapeScene, MugHandleDeformableCageHoldsWithAThinWallsStrainBoundAndTheControlEscapes) {
+  const SynthesisedScene s = synthesise("mug_handle");
+  const EscapeConfiguration config = escape_configuration(s.synthesis);
+  ASSERT_TRUE(config.certified);
+  EscapeOptions options = soft_options(2);
+  options.sim_time = 1;  // the default suite's trials
+  const EscapeSetup caged = synthesis_escape_setup(s.mesh, s.soft_tets, s.model, s.synthesis);
+  const EscapeReport held = run_escape_trials(caged, options);
+  EXPECT_EQ(held.unstable, 0);
+  EXPECT_EQ(held.escapes, 0);
+  EXPECT_EQ(held.deformed_trials, held.trials);
+  for (const TrialResult& t : held.results) {
+    EXPECT_TRUE(std::isfinite(t.max_strain));
+    EXPECT_LT(t.max_strain, kThinWallStrainBound);
+  }
+  const EscapeSetup open = synthesis_escape_setup(s.mesh, s.soft_tets, s.model, s.synthesis, true);
+  EXPECT_EQ(run_escape_trials(open, options).escapes, 2);
 }
 
 TEST(EscapeScene, CommandSynthesisesTheCageAndRunsTrialsAndControl) {
