@@ -13,6 +13,7 @@
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/bench/tool_files.hpp"
@@ -78,6 +79,7 @@ struct Options {
   RepairRequest repair;
   bool json = false, no_control = false, open_in_place = false;
   double cell_size = 0;
+  double synthesis_time_limit = 10;  // seconds (scene mode)
   std::optional<std::uint64_t> replay, seed;
   SceneSynthesisRequest synthesis;  // scene mode
   EscapeOptions e;
@@ -133,8 +135,10 @@ std::string reasons_text(const std::vector<std::string>& reasons) {
 int run_scene(const Options& o, const ObjectInput& object) {
   const GripperModel model =
       load_gripper(o.gripper.empty() ? scene_gripper_path(*object.scene) : o.gripper);
+  SceneSynthesisOptions synthesis_options = scene_synthesis_options(o.synthesis);
+  synthesis_options.time_limit = o.synthesis_time_limit;
   const SceneSynthesis synthesis =
-      synthesize_scene(*object.scene, object.mesh, model, scene_synthesis_options(o.synthesis));
+      synthesize_scene(*object.scene, object.mesh, model, synthesis_options);
   const EscapeConfiguration config = escape_configuration(synthesis);
   nlohmann::json j = {{"object", object.name}, {"synthesis", to_json(model, synthesis)}};
   j["certified"] = config.certified;
@@ -304,6 +308,10 @@ const CommandRegistration registration{Command{
                    "Scene control: open every gripper where it is (default: the first opened, "
                    "the others let go)");
       add_scene_synthesis_options(app, o->synthesis);
+      app.add_option("--synth-time-limit", o->synthesis_time_limit,
+                     "Scene synthesis: seconds the search may take (default 10, as synth's "
+                     "--time-limit; a loaded machine may need more to reach the same cage)")
+          ->check(number_in(kSynthesisTimeRange));
       app.add_option("--trials", o->e.trials, "Number of trials (default 16)")
           ->transform(integer_in(kCountRange));
       app.add_option("--seed", o->seed,
@@ -362,10 +370,10 @@ const CommandRegistration registration{Command{
               throw InputError(std::string("escape: ") + name +
                                " is for tools given with --boxes, --grippers or --wire; a scene's "
                                "cage, loop and kept feature come from its synthesis");
-        } else if (scene_synthesis_options_given(app)) {
+        } else if (scene_synthesis_options_given(app) || app.count("--synth-time-limit") > 0) {
           throw InputError(
-              "escape: --method, --hands, --synth-seed and --tries synthesise a scene's cage; "
-              "not with --boxes, --grippers or --wire");
+              "escape: --method, --hands, --synth-seed, --tries and --synth-time-limit "
+              "synthesise a scene's cage; not with --boxes, --grippers or --wire");
         }
         const ObjectInput object = load_object_argument(o->object, o->repair);
         if (!files && !object.scene)
