@@ -370,10 +370,14 @@ const CommandRegistration registration{Command{
               throw InputError(std::string("escape: ") + name +
                                " is for tools given with --boxes, --grippers or --wire; a scene's "
                                "cage, loop and kept feature come from its synthesis");
-        } else if (scene_synthesis_options_given(app) || app.count("--synth-time-limit") > 0) {
+        } else if (scene_synthesis_options_given(app)) {
           throw InputError(
-              "escape: --method, --hands, --synth-seed, --tries and --synth-time-limit "
-              "synthesise a scene's cage; not with --boxes, --grippers or --wire");
+              "escape: --method, --hands, --synth-seed and --tries synthesise a scene's cage; "
+              "not with --boxes, --grippers or --wire");
+        } else if (app.count("--synth-time-limit") > 0) {
+          throw InputError(
+              "escape: --synth-time-limit limits a scene's synthesis; not with --boxes, "
+              "--grippers or --wire");
         }
         const ObjectInput object = load_object_argument(o->object, o->repair);
         if (!files && !object.scene)
