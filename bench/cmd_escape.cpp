@@ -13,6 +13,7 @@
 #include "cagebench/bench/intake_json.hpp"
 #include "cagebench/bench/names.hpp"
 #include "cagebench/bench/object_input.hpp"
+#include "cagebench/bench/scene.hpp"
 #include "cagebench/bench/scene_synthesis.hpp"
 #include "cagebench/bench/timer.hpp"
 #include "cagebench/bench/tool_files.hpp"
@@ -78,16 +79,17 @@ struct Options {
   RepairRequest repair;
   bool json = false, no_control = false, open_in_place = false;
   double cell_size = 0;
+  double synthesis_time_limit = 10;  // seconds (scene mode)
   std::optional<std::uint64_t> replay, seed;
   SceneSynthesisRequest synthesis;  // scene mode
   EscapeOptions e;
 };
 
-// The object's tet mesh for rigid and deformable trials alike, of the suite's escape stage's cell
-// size unless `cell_size` > 0 is given, so that a trial here is the suite's trial.
-TetMesh object_tets(const SurfaceMesh& mesh, double cell_size) {
+// The object's tet mesh for rigid or deformable trials, of the suite's escape stage's cell size
+// (escape_cell_size) unless `cell_size` > 0 is given, so that a trial here is the suite's trial.
+TetMesh object_tets(const SurfaceMesh& mesh, double cell_size, bool deformable) {
   TetOptions tet_options;
-  tet_options.cell_size = cell_size > 0 ? cell_size : deformable_cell_size(mesh);
+  tet_options.cell_size = escape_cell_size(mesh, deformable, cell_size);
   if (cell_size > 0) tet_options.cell_size_name = "--cell-size";
   const TetMesh tets = tetrahedralize(mesh, tet_options);
   return TetMesh{tets.vertices, tets.tets, {}, {}};
@@ -133,8 +135,10 @@ std::string reasons_text(const std::vector<std::string>& reasons) {
 int run_scene(const Options& o, const ObjectInput& object) {
   const GripperModel model =
       load_gripper(o.gripper.empty() ? scene_gripper_path(*object.scene) : o.gripper);
+  SceneSynthesisOptions synthesis_options = scene_synthesis_options(o.synthesis);
+  synthesis_options.time_limit = o.synthesis_time_limit;
   const SceneSynthesis synthesis =
-      synthesize_scene(*object.scene, object.mesh, model, scene_synthesis_options(o.synthesis));
+      synthesize_scene(*object.scene, object.mesh, model, synthesis_options);
   const EscapeConfiguration config = escape_configuration(synthesis);
   nlohmann::json j = {{"object", object.name}, {"synthesis", to_json(model, synthesis)}};
   j["certified"] = config.certified;
@@ -169,7 +173,7 @@ int run_scene(const Options& o, const ObjectInput& object) {
       std::printf("  nothing to test: %s\n", nothing_to_test_reason(synthesis).c_str());
     return kExitNoResult;
   }
-  const TetMesh tets = object_tets(object.mesh, o.cell_size);
+  const TetMesh tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   EscapeSetup setup = synthesis_escape_setup(object.mesh, tets, model, synthesis);
   if (o.replay) return print_replay(o, setup);
   j["tets"] = tets.tets.size();
@@ -228,7 +232,7 @@ int run_files(const Options& o, const ObjectInput& object) {
       o.open_boxes.empty() ? std::vector<OrientedBox>{}
                            : boxes_from_json(read_json_file(o.open_boxes), o.open_boxes);
   // Every file read and checked: now the work.
-  setup.tets = object_tets(object.mesh, o.cell_size);
+  setup.tets = object_tets(object.mesh, o.cell_size, o.e.deformable);
   if (o.e.deformable && setup.features.empty())
     std::cerr << "escape: no --neck or --fork given, the whole object is ordinary material\n";
   if (o.replay) return print_replay(o, setup);
@@ -304,6 +308,10 @@ const CommandRegistration registration{Command{
                    "Scene control: open every gripper where it is (default: the first opened, "
                    "the others let go)");
       add_scene_synthesis_options(app, o->synthesis);
+      app.add_option("--synth-time-limit", o->synthesis_time_limit,
+                     "Scene synthesis: seconds the search may take (default 10, as synth's "
+                     "--time-limit; a loaded machine may need more to reach the same cage)")
+          ->check(number_in(kSynthesisTimeRange));
       app.add_option("--trials", o->e.trials, "Number of trials (default 16)")
           ->transform(integer_in(kCountRange));
       app.add_option("--seed", o->seed,
@@ -318,7 +326,12 @@ const CommandRegistration registration{Command{
           ->check(number_in(above_up_to(0, 3600)));
       app.add_option("--dt", o->e.dt, "Time step (s; default and at most 1/480)")
           ->check(number_in(above_up_to(0, kLargestTimeStep)));
-      app.add_option("--iterations", o->e.solver_iterations, "Solver iterations (default 30)")
+      app.add_option("--iterations", o->e.solver_iterations,
+                     "Rigid bodies' solver iterations (default 30)")
+          ->transform(integer_in({1, 10000, std::nullopt}));
+      app.add_option("--soft-iterations", o->e.soft_iterations,
+                     "Soft body's position iterations per step (default 10; the stiffness "
+                     "values are converted to close the same stretch per step)")
           ->transform(integer_in({1, 10000, std::nullopt}));
       app.add_option("--threshold", o->e.escape_threshold,
                      "Escape distance from the loop (m; 0 = default: twice the object's size)")
@@ -337,10 +350,9 @@ const CommandRegistration registration{Command{
       app.add_flag(
           "--soft-wide-parts", [o](std::int64_t) { o->e.keep_wide_parts = false; },
           "Control: do not keep the neck's wide parts (outside the deformation class)");
-      app.add_option(
-             "--cell-size", o->cell_size,
-             "Tetrahedral mesh cell size (m; 0 = default: 2/70 of the bounding-box diagonal, "
-             "rigid and deformable, as in the suite)")
+      app.add_option("--cell-size", o->cell_size,
+                     "Tetrahedral mesh cell size (m; 0 = default, as in the suite: 2/70 of the "
+                     "bounding-box diagonal rigid, 4/70 deformable)")
           ->check(number_in(kLengthOrZero));
       add_repair_options(app, o->repair);
       app.add_flag("--json", o->json, "Print JSON (keys documented in docs/cli.md)");
@@ -362,6 +374,10 @@ const CommandRegistration registration{Command{
           throw InputError(
               "escape: --method, --hands, --synth-seed and --tries synthesise a scene's cage; "
               "not with --boxes, --grippers or --wire");
+        } else if (app.count("--synth-time-limit") > 0) {
+          throw InputError(
+              "escape: --synth-time-limit limits a scene's synthesis; not with --boxes, "
+              "--grippers or --wire");
         }
         const ObjectInput object = load_object_argument(o->object, o->repair);
         if (!files && !object.scene)
