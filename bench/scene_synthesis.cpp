@@ -151,7 +151,9 @@ std::string millimetres(double metres) {
 
 std::string cageability_reason(const Cageability& c) {
   const std::string eps = millimetres(c.epsilon);
-  const std::string head = to_string(c.feature) + " epsilon " + eps + " mm: ";
+  const std::string head =
+      (c.handle ? std::string("handle epsilon_h ") : to_string(c.feature) + " epsilon ") + eps +
+      " mm: ";
   switch (c.verdict) {
     case CageabilityVerdict::kWindowTooSmall:
       return head + "no window of the hand holds a point " + eps +

@@ -22,6 +22,9 @@ enum class CageabilityVerdict {
 
 struct Cageability {
   FeatureKind feature = FeatureKind::kNeck;  // of the feature checked
+  // The feature is a handle's interior loop h (epsilon is its epsilon_h, `feature` unused): only
+  // the window and gap conditions are checked, for one hand (docs/conditions.md).
+  bool handle = false;
   CageabilityVerdict verdict = CageabilityVerdict::kNotChecked;
   double epsilon = 0;  // the epsilon the certificate uses for the feature (proven, metres)
   // Upper bound on max over x inside the loop of dist(x, tool curves), over the finger angles

@@ -171,9 +171,15 @@ LoopVerifier recording_verifier(const SurfaceQueries& object, const CagingFeatur
 Cageability cageability_of(const GripperModel& model, const CagingFeature& feature,
                            const std::vector<double>& path_epsilons, int hands) {
   if (is_handle(feature)) {
-    // The cageability bound is proved for the neck and fork certificates only: not checked.
+    // One hand's planar loop linked with h holds a point of h, epsilon_h clear of the tool
+    // curves, inside its window, and a gap of positive length must reach less than epsilon_h:
+    // the window and gap conditions of the neck check (docs/conditions.md, "Cageability of a
+    // handle"). Two hands' loops are not planar: not checked.
+    const double epsilon_h = *std::min_element(path_epsilons.begin(), path_epsilons.end());
     Cageability c;
-    c.epsilon = *std::min_element(path_epsilons.begin(), path_epsilons.end());
+    if (hands == 1) c = check_cageability(model, epsilon_h, hands);
+    c.epsilon = epsilon_h;
+    c.handle = true;
     return c;
   }
   return check_cageability(model, feature_kind(feature),
@@ -289,8 +295,9 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
   for (std::size_t site = 0; site < keyed.size() && !s.result.stopped; ++site) {
     const std::size_t i = std::get<2>(keyed[site]);
     s.site_feature.push_back(edge_feature[i]);
-    if (cage_around_edge(world, edges[i].first, edges[i].second, site, verifiers[edge_feature[i]],
-                         options, rng, s.result)) {
+    const auto cage = is_handle(features[edge_feature[i]]) ? cage_through_handle : cage_around_edge;
+    if (cage(world, edges[i].first, edges[i].second, site, verifiers[edge_feature[i]], options, rng,
+             s.result)) {
       s.feature = edge_feature[i];
       break;
     }

@@ -47,29 +47,13 @@ std::optional<GripperPose> approach_and_close(GripperWorld& world, const Vec3& v
   return close_until_collision(world, moved.pose, options.resolution).pose;
 }
 
-// Runs one attempt with one approach (v1, v2, target) per hand and records it; true if caged.
-bool attempt(GripperWorld& world, const std::vector<Vec3>& v1, const std::vector<Vec3>& v2,
-             const std::vector<Vec3>& targets, std::size_t site, int trial,
-             const LoopVerifier& verify, const SynthesisOptions& options, SynthesisResult& result) {
-  Attempt a;
-  a.site = site;
-  a.trial = trial;
-  a.v1 = v1;
-  a.v2 = v2;
-  AttemptOutcome why = AttemptOutcome::kCaged;
-  // A later hand moves in a world holding the earlier hands' final boxes as obstacles.
-  std::vector<LinkBox> placed_hands;
-  for (std::size_t h = 0; h < v1.size(); ++h) {
-    world.set_obstacles(placed_hands);
-    const auto pose = approach_and_close(world, v1[h], v2[h], targets[h], options, why);
-    if (!pose) break;
-    a.poses.push_back(*pose);
-    a.penetration = std::max(a.penetration, penetration_depth(world, *pose));
-    const auto boxes = link_boxes(world.model(), *pose);
-    placed_hands.insert(placed_hands.end(), boxes.begin(), boxes.end());
-  }
-  world.set_obstacles({});
-  if (a.poses.size() == v1.size()) {
+// Ends an attempt whose hands were placed (a.poses, one per hand, or fewer when `why` says why
+// a hand could not be placed): refuses penetration and overlapping hands, reads the loop off the
+// hands and verifies it, records the attempt; true if caged.
+bool finish_attempt(GripperWorld& world, Attempt& a, std::size_t hands, AttemptOutcome why,
+                    const LoopVerifier& verify, const SynthesisOptions& options,
+                    SynthesisResult& result) {
+  if (a.poses.size() == hands) {
     if (a.penetration > options.max_penetration) {
       why = AttemptOutcome::kPenetration;
     } else if (a.poses.size() == 2 && grippers_overlap(world.model(), a.poses[0], a.poses[1])) {
@@ -94,6 +78,31 @@ bool attempt(GripperWorld& world, const std::vector<Vec3>& v1, const std::vector
   if (options.clock) a.end_ms = options.clock();
   result.attempts.push_back(a);
   return result.caged;
+}
+
+// Runs one attempt with one approach (v1, v2, target) per hand and records it; true if caged.
+bool attempt(GripperWorld& world, const std::vector<Vec3>& v1, const std::vector<Vec3>& v2,
+             const std::vector<Vec3>& targets, std::size_t site, int trial,
+             const LoopVerifier& verify, const SynthesisOptions& options, SynthesisResult& result) {
+  Attempt a;
+  a.site = site;
+  a.trial = trial;
+  a.v1 = v1;
+  a.v2 = v2;
+  AttemptOutcome why = AttemptOutcome::kCaged;
+  // A later hand moves in a world holding the earlier hands' final boxes as obstacles.
+  std::vector<LinkBox> placed_hands;
+  for (std::size_t h = 0; h < v1.size(); ++h) {
+    world.set_obstacles(placed_hands);
+    const auto pose = approach_and_close(world, v1[h], v2[h], targets[h], options, why);
+    if (!pose) break;
+    a.poses.push_back(*pose);
+    a.penetration = std::max(a.penetration, penetration_depth(world, *pose));
+    const auto boxes = link_boxes(world.model(), *pose);
+    placed_hands.insert(placed_hands.end(), boxes.begin(), boxes.end());
+  }
+  world.set_obstacles({});
+  return finish_attempt(world, a, v1.size(), why, verify, options, result);
 }
 
 bool same_point(const Vec3& a, const Vec3& b) {
@@ -196,6 +205,66 @@ bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::si
       targets.push_back(chord_middle(world, middle, v2.back()));
     }
     if (attempt(world, v1, v2, targets, site, trial, verify, options, result)) return true;
+  }
+  return false;
+}
+
+Vec3 closed_window_centre(const GripperModel& model) {
+  GripperPose closed;
+  closed.phi = model.phi_min;
+  Eigen::AlignedBox3d box;
+  try {
+    for (const Polyline& curve : caging_loop(model, closed).tools)
+      for (const Vec3& p : curve) box.extend(p);
+  } catch (const NoCagingLoop&) {
+    return Vec3::Zero();
+  }
+  if (box.isEmpty()) return Vec3::Zero();
+  Vec3 centre = box.center();
+  centre.z() = 0;
+  return centre;
+}
+
+bool cage_through_handle(GripperWorld& world, const Vec3& a, const Vec3& b, std::size_t site,
+                         const LoopVerifier& verify, const SynthesisOptions& options,
+                         std::mt19937_64& rng, SynthesisResult& result) {
+  if (options.hands != 1) return cage_around_edge(world, a, b, site, verify, options, rng, result);
+  if ((b - a).norm() < 1e-12) return false;
+  const Vec3 e = (b - a).normalized();
+  const Vec3 middle = 0.5 * (a + b);
+  const auto [u, w] = orthogonal_basis(e);
+  const Vec3 window_centre = closed_window_centre(world.model());
+  for (int trial = 0; trial < options.tries_per_edge; ++trial) {
+    if (stop_requested(options, result)) return false;
+    const double theta = 2 * kPi * uniform01(rng);
+    const Vec3 v1 = std::cos(theta) * u + std::sin(theta) * w;
+    const Vec3 v2 = e.cross(v1);
+    if (trial % 2 == 0) {
+      if (attempt(world, {v1}, {v2}, {chord_middle(world, middle, v2)}, site, trial, verify,
+                  options, result))
+        return true;
+      continue;
+    }
+    // The site's middle at the closed window's centre, the hand open: closing moves the fingers
+    // past the material, around it.
+    Attempt t;
+    t.site = site;
+    t.trial = trial;
+    t.v1 = {v1};
+    t.v2 = {v2};
+    GripperPose open;
+    open.palm.linear() = approach_frame(v1, v2);
+    open.palm.translation() = middle - open.palm.linear() * window_centre;
+    open.phi = world.model().phi_max;
+    AttemptOutcome why = AttemptOutcome::kCaged;
+    if (in_collision(world, open)) {
+      why = AttemptOutcome::kNoFreeStart;
+    } else {
+      const GripperPose closed = close_until_collision(world, open, options.resolution).pose;
+      t.poses.push_back(closed);
+      t.penetration = penetration_depth(world, closed);
+    }
+    if (finish_attempt(world, t, 1, why, verify, options, result)) return true;
   }
   return false;
 }

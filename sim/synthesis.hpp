@@ -87,6 +87,22 @@ bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::si
                       const LoopVerifier& verify, const SynthesisOptions& options,
                       std::mt19937_64& rng, SynthesisResult& result);
 
+// The centre of one hand's window when closed, in the palm frame: the middle of the bounding box
+// of the caging loop's tool points at phi_min, on the palm's mid-plane (z = 0); the origin when
+// the description bounds no window closed.
+Vec3 closed_window_centre(const GripperModel& model);
+
+// Algorithm 6 for an edge (a, b) of a handle's interior loop h, one hand: the even tries are
+// cage_around_edge's (approach along V1 until contact, close until contact: the fingers close on
+// the tube), the odd tries place the edge's middle at closed_window_centre with the palm's z axis
+// along the edge (V1 at a random angle about it, V2 = e x V1) and close the open hand from there
+// until contact, so that the fingers close past the tube, around it; an odd try whose open hand
+// (phi_max, as the opened-gripper control opens it) meets the object ends kNoFreeStart. One random
+// angle per try, from `rng` as cage_around_edge draws them. Two hands: cage_around_edge.
+bool cage_through_handle(GripperWorld& world, const Vec3& a, const Vec3& b, std::size_t site,
+                         const LoopVerifier& verify, const SynthesisOptions& options,
+                         std::mt19937_64& rng, SynthesisResult& result);
+
 // The width of the object's cross-section through the midpoint M of edge (a, b) orthogonal to
 // the edge: the longest of 8 chords through M in directions evenly spaced in that plane
 // (chord_middle's ray tests); infinity when M is not inside the object.
