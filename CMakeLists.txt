@@ -14,12 +14,21 @@ option(CAGEBENCH_BUILD_TESTS "Build the tests" ON)
 option(CAGEBENCH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # The Python module `cagebench` (python/, pybind11).
 option(CAGEBENCH_BUILD_PYTHON "Build the Python module" ON)
-# The sanitizer build (scripts/sanitize.sh): every file of the project compiled and linked with
-# AddressSanitizer and UndefinedBehaviorSanitizer.
-option(CAGEBENCH_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+# The sanitizer build (scripts/sanitize.sh, docs/sanitizers.md): the project's files compiled with
+# AddressSanitizer and UndefinedBehaviorSanitizer at -O1, every program and library linked with
+# them. The files of CAGEBENCH_UNINSTRUMENTED are compiled exactly as in the ordinary build (no
+# instrumentation, the same flags, so that ccache gives the ordinary build's objects): each only
+# hands a mesh to one CGAL algorithm, whose template code alone takes tens of minutes to compile
+# instrumented; docs/sanitizers.md says what that leaves unchecked.
+option(CAGEBENCH_SANITIZE "Build with -fsanitize=address,undefined (but CAGEBENCH_UNINSTRUMENTED)" OFF)
+set(CAGEBENCH_SANITIZE_FLAGS -fsanitize=address -fsanitize=undefined -fno-omit-frame-pointer -O1)
+set(CAGEBENCH_UNINSTRUMENTED mesh/tet_mesh.cpp mesh/wrap.cpp mesh/repair.cpp features/skeleton.cpp)
 if(CAGEBENCH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # Targets made by cagebench_library choose per file (cmake/CagebenchLibrary.cmake); every other
+  # target of the project is instrumented whole.
+  add_compile_options(
+    "$<$<NOT:$<BOOL:$<TARGET_PROPERTY:CAGEBENCH_SANITIZE_PER_FILE>>>:${CAGEBENCH_SANITIZE_FLAGS}>")
+  add_link_options(-fsanitize=address -fsanitize=undefined)
 endif()
 
 include(GNUInstallDirs)

@@ -15,6 +15,17 @@ function(cagebench_library name)
     INSTALL_RPATH "$ORIGIN")
   target_link_libraries(${target} PUBLIC cagebench_headers ${ARG_PUBLIC_DEPS}
     PRIVATE cagebench_warnings ${ARG_PRIVATE_DEPS})
+  # The sanitizer build (CMakeLists.txt, CAGEBENCH_SANITIZE): every file instrumented but those of
+  # CAGEBENCH_UNINSTRUMENTED, which keep the ordinary build's flags.
+  if(CAGEBENCH_SANITIZE)
+    set_target_properties(${target} PROPERTIES CAGEBENCH_SANITIZE_PER_FILE ON)
+    foreach(source ${sources})
+      file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR} ${source})
+      if(NOT relative IN_LIST CAGEBENCH_UNINSTRUMENTED)
+        set_property(SOURCE ${source} APPEND PROPERTY COMPILE_OPTIONS ${CAGEBENCH_SANITIZE_FLAGS})
+      endif()
+    endforeach()
+  endif()
   if(ARG_DEFINITIONS)
     target_compile_definitions(${target} PRIVATE ${ARG_DEFINITIONS})
   endif()

@@ -72,3 +72,9 @@ add_test(NAME install_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR}
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cube.off)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# The sanitizer build's compile commands (docs/sanitizers.md): every file instrumented but the four
+# documented CGAL wrappers, which keep the ordinary build's command line so that ccache shares them.
+add_test(NAME sanitizer_build_flags
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_build_flags.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(sanitizer_build_flags PROPERTIES TIMEOUT 600)
