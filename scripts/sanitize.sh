@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # Builds the project with AddressSanitizer and UndefinedBehaviorSanitizer (GCC, Release,
-# CAGEBENCH_SANITIZE=ON, its own folder $CAGEBENCH_ASAN_BUILD_DIR, default build-asan/, ccache)
-# and runs a fast subset of the tests in it; any sanitizer report fails the run (halt_on_error;
-# leaks too, but for the OpenGL driver's own allocation listed in scripts/lsan-suppressions.txt).
-# The command-line tests run the sanitized cagebench program. Only the subset's targets are built.
+# CAGEBENCH_SANITIZE=ON: the project's files instrumented at -O1 but the few CGAL algorithm
+# wrappers of CMakeLists.txt's CAGEBENCH_UNINSTRUMENTED, which keep the ordinary build's flags and
+# so come from ccache after an ordinary build; its own folder $CAGEBENCH_ASAN_BUILD_DIR, default
+# build-asan/) and runs a fast subset of the tests in it; any sanitizer report fails the run
+# (halt_on_error; leaks too, but for the OpenGL driver's and assimp's own allocations listed in
+# scripts/lsan-suppressions.txt and fuzz/lsan-suppressions.txt). The command-line tests run the
+# sanitized cagebench program. Only the subset's targets are built. scripts/test.sh runs it after
+# the ordinary tests (docs/sanitizers.md).
 #   scripts/sanitize.sh [TEST...]      (default: the subset below; names of tests/test_*.cpp)
 # CAGEBENCH_JOBS (default: the core count) compiles and test programs run at a time.
 # The subset: the readers (meshes, point clouds, scenes, result files), the JSON validation, the
@@ -29,13 +33,35 @@ if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
     -DCAGEBENCH_SANITIZE=ON -DCAGEBENCH_BUILD_BENCHMARKS=OFF >/dev/null
 fi
 cmake --build "$build_dir" --parallel "${CAGEBENCH_JOBS:-$(nproc)}" --target "${tests[@]}" fuzz_targets
-export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo/scripts/lsan-suppressions.txt}
-export CAGEBENCH_SOURCE_DIR=$repo
+# A run without instrumentation would pass without checking anything: every library and program
+# built must call into both runtimes (the uninstrumented files are a few of several per library).
+for binary in "$build_dir"/*/libcagebench_*.so "$build_dir/bench/cagebench" "${tests[@]/#/$build_dir/tests/}"; do
+  symbols=$(nm -D --undefined-only "$binary")
+  if ! grep -q '__asan_report_' <<<"$symbols" || ! grep -q '__ubsan_handle_' <<<"$symbols"; then
+    echo "sanitize: $binary is not instrumented (no AddressSanitizer or UBSan checks)" >&2
+    exit 1
+  fi
+done
 logs="$build_dir/sanitize-logs"
 rm -rf "$logs"
 mkdir -p "$logs"
+# Every report of every process (the cagebench programs the command-line tests start included, whose
+# exit status a test may only compare with "failed") is written to a file sanitize-logs/report.PID:
+# any such file fails the run.
+reports="$logs/report"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1:log_path=$reports}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:log_path=$reports}
+# Leaks inside two libraries, not the project's: the OpenGL driver's context set-up
+# (scripts/lsan-suppressions.txt) and assimp's importers giving up on a malformed file, which the
+# command-line tests and the fuzz replays give it on purpose (fuzz/lsan-suppressions.txt).
+suppressions="$logs/lsan-suppressions.txt"
+cat "$repo/scripts/lsan-suppressions.txt" "$repo/fuzz/lsan-suppressions.txt" >"$suppressions"
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$suppressions}
+export CAGEBENCH_SOURCE_DIR=$repo
+# The tests' own content store, emptied first, so that every tet mesh, distance field and skeleton
+# the subset uses is computed by the sanitized build, not read from an earlier ordinary run.
+export CAGEBENCH_CACHE_DIR="$build_dir/sanitize-cache"
+rm -rf "$CAGEBENCH_CACHE_DIR"
 # Each test program runs whole (one process, its shared fixtures computed once), as many at a time
 # as there are cores; then the fuzz replays through ctest.
 run_one() {
@@ -53,9 +79,17 @@ printf '%s\n' "${tests[@]}" | xargs -P "${CAGEBENCH_JOBS:-$(nproc)}" -I{} bash -
 (cd "$build_dir" && ctest --parallel "${CAGEBENCH_JOBS:-$(nproc)}" --timeout 300 -R '^fuzz_replay_' --output-on-failure \
   >"$logs/fuzz_replay.log" 2>&1) && echo "sanitize fuzz replays: ok" ||
   { echo "sanitize fuzz replays: FAILED, log $logs/fuzz_replay.log" >&2; status=1; }
+shopt -s nullglob
+found=("$reports".*)
+if ((${#found[@]})); then
+  for report in "${found[@]}"; do
+    echo "sanitize: sanitizer report $report:" >&2
+    head -n 40 "$report" | sed 's/^/  /' >&2
+  done
+  status=1
+fi
 if ((status)); then
-  for log in "$logs"/*.log; do grep -l -m1 "ERROR: \(Address\|Leak\)Sanitizer\|runtime error:" "$log" || true; done |
-    sed 's/^/sanitize: sanitizer report in /' >&2
+  echo "sanitize: FAILED" >&2
   exit 1
 fi
-echo "sanitize: ok (${#tests[@]} test programs and the fuzz replays)"
+echo "sanitize: ok (${#tests[@]} test programs and the fuzz replays, no sanitizer report)"
