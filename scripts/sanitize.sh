@@ -45,12 +45,12 @@ done
 logs="$build_dir/sanitize-logs"
 rm -rf "$logs"
 mkdir -p "$logs"
-# Every report of every process (the cagebench programs the command-line tests start included, whose
-# exit status a test may only compare with "failed") is written to a file sanitize-logs/report.PID:
-# any such file fails the run.
-reports="$logs/report"
-export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1:log_path=$reports}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:log_path=$reports}
+# The first report ends its process with abort() (SIGABRT), for both runtimes: a status no test
+# expects of a program it starts (0, 1 or 2), so that a report in a cagebench program a
+# command-line test starts fails that test too. (The runtimes' log_path does not reach every report
+# when both are linked into one program, so the logs are searched for reports instead, below.)
+export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1}
 # Leaks inside two libraries, not the project's: the OpenGL driver's context set-up
 # (scripts/lsan-suppressions.txt) and assimp's importers giving up on a malformed file, which the
 # command-line tests and the fuzz replays give it on purpose (fuzz/lsan-suppressions.txt).
@@ -79,13 +79,9 @@ printf '%s\n' "${tests[@]}" | xargs -P "${CAGEBENCH_JOBS:-$(nproc)}" -I{} bash -
 (cd "$build_dir" && ctest --parallel "${CAGEBENCH_JOBS:-$(nproc)}" --timeout 300 -R '^fuzz_replay_' --output-on-failure \
   >"$logs/fuzz_replay.log" 2>&1) && echo "sanitize fuzz replays: ok" ||
   { echo "sanitize fuzz replays: FAILED, log $logs/fuzz_replay.log" >&2; status=1; }
-shopt -s nullglob
-found=("$reports".*)
-if ((${#found[@]})); then
-  for report in "${found[@]}"; do
-    echo "sanitize: sanitizer report $report:" >&2
-    head -n 40 "$report" | sed 's/^/  /' >&2
-  done
+reported=$(grep -l -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$logs"/*.log || true)
+if [[ -n "$reported" ]]; then
+  sed 's/^/sanitize: sanitizer report in /' <<<"$reported" >&2
   status=1
 fi
 if ((status)); then
