@@ -114,6 +114,14 @@ FeatureLoop grow(FeatureKind kind, const SurfaceGraph& graph, const SurfaceQueri
   return result;
 }
 
+// Keeps the epsilons of the certificate's paths for the feature's later candidates (a path's
+// epsilon depends on the path and the object alone, never on the loop), unless given already.
+// A path outside the object keeps 0, which the certificate does not read for it.
+void keep_path_epsilons(const Certificate& c, CertificateOptions& options) {
+  if (!options.path_epsilons.empty()) return;
+  for (const PathLinking& link : c.paths) options.path_epsilons.push_back(link.epsilon);
+}
+
 }  // namespace
 
 Vec3 neck_loop_start(const SurfaceQueries& surface, const Neck& neck) {
@@ -127,7 +135,7 @@ Vec3 fork_loop_start(const SurfaceQueries& surface, const DoubleFork& fork) {
 FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const Neck& neck, const CagingLoopOptions& options) {
   // The ends' discs depend on the neck (and the gap) alone: searched once, for the first
-  // candidate that needs them.
+  // candidate that needs them. The path's epsilon depends on the path alone: computed once.
   CertificateOptions certificate = options.certificate;
   return grow(
       FeatureKind::kNeck, graph, surface,
@@ -136,6 +144,7 @@ FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& su
         Certificate c = verify_neck(surface, loop, neck, certificate);
         for (int e = 0; e < 2; ++e)
           if (c.end_disc_searched[e]) certificate.end_discs[e] = c.end_discs[e];
+        keep_path_epsilons(c, certificate);
         return c;
       },
       options);
@@ -143,10 +152,16 @@ FeatureLoop neck_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& su
 
 FeatureLoop fork_caging_loop(const SurfaceGraph& graph, const SurfaceQueries& surface,
                              const DoubleFork& fork, const CagingLoopOptions& options) {
+  // The paths' epsilons depend on the paths alone: computed for the first candidate only.
+  CertificateOptions certificate = options.certificate;
   return grow(
       FeatureKind::kDoubleFork, graph, surface,
       options.start ? *options.start : fork_loop_start(surface, fork),
-      [&](const Loop& loop) { return verify_fork(surface, loop, fork, options.certificate); },
+      [&](const Loop& loop) {
+        Certificate c = verify_fork(surface, loop, fork, certificate);
+        keep_path_epsilons(c, certificate);
+        return c;
+      },
       options);
 }
 
