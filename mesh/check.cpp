@@ -3,6 +3,7 @@
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/union_find.hpp"
+#include "cagebench/mesh/cache_codec.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
@@ -11,9 +12,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <map>
+#include <mutex>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
+#include <utility>
 
 namespace cagebench {
 namespace {
@@ -203,7 +208,51 @@ Box bounding_box(const SurfaceMesh& m) {
   return box;
 }
 
+namespace {
+
+// The reports of the meshes analysed last, by the SHA-256 of their vertices and faces: one
+// object's surface is checked by its intake, by the command and by each feature search, and its
+// report is a function of those bytes alone. Thread-safe.
+class RecentReports {
+ public:
+  std::optional<MeshReport> find(const std::string& key) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [k, report] : reports_)
+      if (k == key) return report;
+    return std::nullopt;
+  }
+  void keep(std::string key, const MeshReport& report) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    reports_.emplace_back(std::move(key), report);
+    if (reports_.size() > kKept) reports_.pop_front();
+  }
+
+ private:
+  static constexpr std::size_t kKept = 8;
+  mutable std::mutex mutex_;
+  std::deque<std::pair<std::string, MeshReport>> reports_;
+};
+
+RecentReports recent_reports;
+
+MeshReport compute_mesh_report(const SurfaceMesh& m);
+
+}  // namespace
+
 MeshReport analyze_mesh(const SurfaceMesh& m) {
+  ContentHash hash;
+  hash.add("mesh report");
+  add_to_hash(hash, m);
+  std::string key = hash.hex();
+  if (std::optional<MeshReport> known = recent_reports.find(key)) return *known;
+  const MeshReport report = compute_mesh_report(m);
+  recent_reports.keep(std::move(key), report);
+  return report;
+}
+
+namespace {
+
+MeshReport compute_mesh_report(const SurfaceMesh& m) {
   MeshReport r;
   r.vertices = m.vertices.size();
   r.faces = m.faces.size();
@@ -251,6 +300,8 @@ MeshReport analyze_mesh(const SurfaceMesh& m) {
   r.outward = r.closed && r.consistently_oriented && r.volume > 0;
   return r;
 }
+
+}  // namespace
 
 bool is_solid_surface(const MeshReport& r) {
   return r.closed && r.manifold && r.consistently_oriented && r.outward && !r.self_intersecting &&
