@@ -12,6 +12,7 @@
 #include "cagebench/certificate/caging_loops.hpp"
 #include "cagebench/features/analysis.hpp"
 
+#include <tbb/parallel_for.h>
 #include <nlohmann/json.hpp>
 
 #include <iostream>
@@ -88,30 +89,44 @@ const CommandRegistration registration{Command{
         CagingLoopOptions lo;
         lo.shorten = !o->no_shorten;
 
-        nlohmann::json loops = nlohmann::json::array(), necks = nlohmann::json::array(),
-                       forks = nlohmann::json::array();
-        std::vector<FeatureLoop> results;
+        // One task per feature, necks first; the loops are grown in parallel and reported in
+        // the tasks' order (each loop depends on its feature alone).
+        struct Task {
+          FeatureKind kind;
+          std::size_t index;
+        };
+        std::vector<Task> tasks;
         if (features.necks)
-          for (std::size_t i = 0; i < features.necks->necks.size(); ++i) {
-            const Neck& neck = features.necks->necks[i];
-            necks.push_back(to_json(neck));
-            const Stopwatch watch;
+          for (std::size_t i = 0; i < features.necks->necks.size(); ++i)
+            tasks.push_back({FeatureKind::kNeck, i});
+        if (features.forks)
+          for (std::size_t i = 0; i < features.forks->forks.size(); ++i)
+            tasks.push_back({FeatureKind::kDoubleFork, i});
+        std::vector<FeatureLoop> results(tasks.size());
+        std::vector<double> loop_ms(tasks.size());
+        tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t k) {
+          const Stopwatch watch;
+          const std::size_t i = tasks[k].index;
+          if (tasks[k].kind == FeatureKind::kNeck) {
             // A disc-ended neck's path is nearest the surface in its thin wide parts: its loop
             // grows around the middle of its narrow part.
             CagingLoopOptions neck_options = lo;
             const NeckDetail& detail = features.necks->details[i];
             if (detail.disc_ended) neck_options.start = detail.narrow_point;
-            results.push_back(neck_caging_loop(graph, surface, neck, neck_options));
-            loops.push_back(loop_entry(results.back(), i, watch.elapsed_ms()));
+            results[k] = neck_caging_loop(graph, surface, features.necks->necks[i], neck_options);
+          } else {
+            results[k] = fork_caging_loop(graph, surface, features.forks->forks[i], lo);
           }
+          loop_ms[k] = watch.elapsed_ms();
+        });
+        nlohmann::json loops = nlohmann::json::array(), necks = nlohmann::json::array(),
+                       forks = nlohmann::json::array();
+        if (features.necks)
+          for (const Neck& neck : features.necks->necks) necks.push_back(to_json(neck));
         if (features.forks)
-          for (std::size_t i = 0; i < features.forks->forks.size(); ++i) {
-            const DoubleFork& fork = features.forks->forks[i];
-            forks.push_back(to_json(fork));
-            const Stopwatch watch;
-            results.push_back(fork_caging_loop(graph, surface, fork, lo));
-            loops.push_back(loop_entry(results.back(), i, watch.elapsed_ms()));
-          }
+          for (const DoubleFork& fork : features.forks->forks) forks.push_back(to_json(fork));
+        for (std::size_t k = 0; k < tasks.size(); ++k)
+          loops.push_back(loop_entry(results[k], tasks[k].index, loop_ms[k]));
         nlohmann::json j = {{"object", input.name},
                             {"intake", to_json(input.intake)},
                             {"surface_vertices", input.mesh.vertices.size()},

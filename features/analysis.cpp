@@ -1,17 +1,53 @@
 #include "cagebench/features/analysis.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <set>
+#include <thread>
 
 namespace cagebench {
+
+namespace {
+
+// The neck search and the double-fork analysis side by side: the skeleton needs the surface
+// alone, so it is computed on a thread of its own while the caller's thread runs the neck search
+// (tetrahedralisation, distance field, filtration). Each result is what it would be alone. When
+// both fail, the neck search's error is the one rethrown, as when they run one after the other.
+void necks_beside_forks(const SurfaceMesh& mesh, const FeatureOptions& options,
+                        const StageListener& listener, FeatureAnalysis& analysis) {
+  std::exception_ptr forks_error;
+  std::thread forks([&] {
+    try {
+      analysis.forks = analyze_double_forks(mesh, options.skeleton, options.fork_search, listener);
+    } catch (...) {
+      forks_error = std::current_exception();
+    }
+  });
+  std::exception_ptr necks_error;
+  try {
+    analysis.necks = find_necks(mesh, options.neck, listener);
+  } catch (...) {
+    necks_error = std::current_exception();
+  }
+  forks.join();
+  if (necks_error) std::rethrow_exception(necks_error);
+  if (forks_error) std::rethrow_exception(forks_error);
+}
+
+}  // namespace
 
 FeatureAnalysis detect_features(const SurfaceMesh& mesh, const FeatureOptions& options,
                                 const StageListener& listener) {
   FeatureAnalysis analysis;
-  if (options.necks) analysis.necks = find_necks(mesh, options.neck, listener);
-  const bool no_neck = !analysis.necks || analysis.necks->necks.empty();
-  if (options.forks && (no_neck || options.forks_always)) {
-    analysis.forks = analyze_double_forks(mesh, options.skeleton, options.fork_search, listener);
+  if (options.necks && options.forks && options.forks_always) {
+    necks_beside_forks(mesh, options, listener, analysis);
+  } else {
+    if (options.necks) analysis.necks = find_necks(mesh, options.neck, listener);
+    const bool no_neck = !analysis.necks || analysis.necks->necks.empty();
+    if (options.forks && (no_neck || options.forks_always))
+      analysis.forks = analyze_double_forks(mesh, options.skeleton, options.fork_search, listener);
+  }
+  if (analysis.forks) {
     DoubleForkAnalysis& a = *analysis.forks;
     if (options.fork_search.min_d < 0 && !a.forks.empty() && options.fork_fraction < 1) {
       ForkSearchOptions wider = options.fork_search;
