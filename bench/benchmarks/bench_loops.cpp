@@ -1,9 +1,12 @@
 // Caging loops on the surface (Algorithm 3): one certified loop around the libcgal-demo bear's
 // neck (the bear scene: 0.4 m tall, 13,826 surface vertices), certificate included, with the
-// surface graph and queries prebuilt; and their preparation timed apart. Medians are reported.
+// surface graph and queries prebuilt; the loop search around the bear's widest double fork (every
+// candidate certified and refused, about 26: the paths' epsilons are proven once for all of
+// them); and the preparation timed apart. Medians are reported.
 
 #include "cagebench/bench/scene.hpp"
 #include "cagebench/certificate/caging_loops.hpp"
+#include "cagebench/features/double_fork.hpp"
 #include "cagebench/features/necks.hpp"
 
 #include <benchmark/benchmark.h>
@@ -47,6 +50,31 @@ BENCHMARK(BM_BearNeckLoop)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+// The bear's widest double fork (computed once: the skeleton takes seconds).
+const cagebench::DoubleFork& bear_fork() {
+  static const cagebench::DoubleFork fork =
+      cagebench::analyze_double_forks(bear().mesh).forks.at(0);
+  return fork;
+}
+
+void BM_BearForkLoop(benchmark::State& state) {
+  const BearNeck& b = bear();
+  const cagebench::DoubleFork& fork = bear_fork();
+  const cagebench::SurfaceGraph graph(b.mesh);
+  const cagebench::SurfaceQueries surface(b.mesh);
+  std::size_t candidates = 0;
+  for (auto _ : state) {
+    const cagebench::FeatureLoop loop = cagebench::fork_caging_loop(graph, surface, fork);
+    candidates = loop.candidates;
+    benchmark::DoNotOptimize(loop.length);
+  }
+  state.counters["candidates"] = static_cast<double>(candidates);
+}
+BENCHMARK(BM_BearForkLoop)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 void BM_BearSurfacePreparation(benchmark::State& state) {
