@@ -558,11 +558,11 @@ SurfaceMesh read_obj(const std::string& path, MeshReadInfo& info) {
         char* end = nullptr;
         const long long i = std::strtoll(first.c_str(), &end, 10);
         if (first.empty() || *end != '\0' || i == 0)
-          throw InputError(where + ": bad face corner '" + tok + "'");
+          throw InputError(where + ": bad face corner '" + printable_text(tok, 40) + "'");
         const long long n = static_cast<long long>(mesh.vertices.size());
         const long long zero_based = i > 0 ? i - 1 : n + i;
         if (zero_based < 0 || zero_based >= n)
-          throw InputError(where + ": face names vertex " + std::to_string(i) + " of " +
+          throw InputError(where + ": face names vertex " + printable_text(first, 40) + " of " +
                            std::to_string(n));
         idx.push_back(zero_based);
       }

@@ -180,6 +180,12 @@ TEST(IntakeCli, FaceIndicesOutOfRange) {
                    "names vertex -1");
   expect_bad_input(write_text("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
                    "names vertex 9");
+  // An index beyond 64 bits is named as written, not as the clamped number.
+  expect_bad_input(
+      write_text("huge_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n"),
+      "names vertex 99999999999999999999 of 3");
+  expect_bad_input(write_text("binary_corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\x01\x02\n"),
+                   "bad face corner '3\\x01\\x02'");
   expect_bad_input(write_text("range.ply",
                               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                               "property float y\nproperty float z\nelement face 1\n"
