@@ -6,7 +6,9 @@
 // (default 1000, the acceptance count). On two cores shared with other work (load 5) 16 trials
 // per run took 521 s for the twelve runs, and 1000 rigid trials per run 2365 s for the six rigid
 // runs, so the soft runs at 1000 take many hours; pass a smaller count for a quick look, and
-// --benchmark_filter=rigid for the rigid runs only.
+// --benchmark_filter=rigid for the rigid runs only. BM_SoftTrial/SCENE: one deformable trial on
+// the certified cage of each scene of the default suite's escape stage (run with
+// --benchmark_filter=BM_SoftTrial --benchmark_repetitions=5 for medians).
 
 #include "cagebench/bench/escape_json.hpp"
 #include "cagebench/bench/escape_scene.hpp"
@@ -18,6 +20,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -96,6 +99,36 @@ void run(benchmark::State& state, const std::string& name, bool deformable, bool
   if (deformable) state.counters["deformed"] = deformed;
 }
 
+// One deformable trial on the certified cage, as the suite runs it: 1 s simulated, the suite's
+// first trial seed, on the calling thread so that the CPU time is the trial's own. Counters:
+// soft nodes and links, the trial's largest strain, whether it escaped (0 expected).
+void soft_trial(benchmark::State& state, const std::string& name) {
+  const SceneCage& s = scene_cage(name);
+  const cagebench::EscapeConfiguration config = cagebench::escape_configuration(s.synthesis);
+  if (!config.certified) {
+    state.SkipWithError("no certified cage");
+    return;
+  }
+  const cagebench::EscapeSetup setup =
+      cagebench::synthesis_escape_setup(s.mesh, s.tets.at(true), s.model, s.synthesis);
+  cagebench::EscapeOptions options;
+  options.deformable = true;
+  options.sim_time = 1.0;  // the default suite's escape.sim_time
+  const std::uint64_t seed = cagebench::trial_seed(s.synthesis.seed, 0);
+  cagebench::TrialResult trial;
+  for (auto _ : state) trial = cagebench::run_escape_trial(setup, options, seed);
+  const cagebench::EscapeReport sizes = [&] {
+    cagebench::EscapeOptions one = options;
+    one.trials = 1;
+    one.sim_time = options.dt;  // one step: only the soft body's size is read
+    return cagebench::run_escape_trials(setup, one);
+  }();
+  state.counters["soft_nodes"] = sizes.soft_nodes;
+  state.counters["soft_links"] = sizes.soft_links;
+  state.counters["max_strain"] = trial.max_strain;
+  state.counters["escaped"] = trial.escaped;
+}
+
 void register_all() {
   for (const std::string name : {"dumbbell", "queen", "monitor_two_hands"})
     for (bool deformable : {false, true})
@@ -108,6 +141,12 @@ void register_all() {
             ->Unit(benchmark::kSecond)
             ->Iterations(1)
             ->UseRealTime();
+  for (const std::string name :
+       {"dumbbell", "queen", "bear_synth", "monitor_two_hands", "mug_handle"})
+    benchmark::RegisterBenchmark(("BM_SoftTrial/" + name).c_str(),
+                                 [=](benchmark::State& state) { soft_trial(state, name); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
 }
 
 }  // namespace
