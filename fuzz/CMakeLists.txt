@@ -36,7 +36,6 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(ompl REQUIRED)
   find_package(fcl REQUIRED)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   enable_testing()
 
   # The readers under test, instrumented (an object library: every object is linked whole, so that
@@ -104,7 +103,7 @@ function(cagebench_fuzz_target name source library)
   endif()
   if(CAGEBENCH_FUZZ_PROGRAMS)
     target_link_libraries(${target} PRIVATE cagebench_fuzz_input ${library_build_libraries}
-      ${BULLET_LIBRARIES} ${OMPL_LIBRARIES} fcl PkgConfig::OSMESA TBB::tbb)
+      ${BULLET_LIBRARIES} ${OMPL_LIBRARIES} fcl TBB::tbb)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     # -runs=0: run every input of the folders once, then stop.
     add_test(NAME fuzz_replay_${name} COMMAND ${target} -runs=0 ${inputs})

@@ -565,6 +565,43 @@ TEST(RenderCommand, WritesTheImageWithFeaturesAndRefusesBadInputWithoutWriting) 
   EXPECT_FALSE(std::filesystem::exists(bad));
 }
 
+// The names of the shared objects the dynamic loader loads while `cagebench ARGS` runs (glibc's
+// LD_DEBUG=libs trace), one per line.
+std::string loaded_libraries(const std::string& args) {
+  const auto trace = std::filesystem::temp_directory_path() / "cagebench_test_render_loaded";
+  std::filesystem::remove(trace);
+  const std::string command = "LD_DEBUG=libs " + std::string(CAGEBENCH_BINARY) + " " + args +
+                              " >/dev/null 2>" + trace.string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream in(trace);
+  std::string line, names;
+  while (std::getline(in, line))
+    if (const std::size_t at = line.find("calling init: "); at != std::string::npos)
+      names += line.substr(at + 14) + "\n";
+  return names;
+}
+
+TEST(RenderCommand, OnlyACommandThatDrawsLoadsTheOpenGlDriver) {
+  const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_render_loading";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  write_text(dir / "cube.off",
+             "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
+             "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n"
+             "3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n");
+  const std::string cube = (dir / "cube.off").string();
+  const std::string info = loaded_libraries("info " + cube);
+  ASSERT_NE(info.find("libcagebench_render.so"), std::string::npos) << info;
+  EXPECT_EQ(info.find("libOSMesa"), std::string::npos) << info;
+  EXPECT_EQ(info.find("libLLVM"), std::string::npos) << info;
+  EXPECT_EQ(info.find("libcagebench_render_gl"), std::string::npos) << info;
+  const std::string render = loaded_libraries(
+      "render " + cube + " --out " + (dir / "cube.png").string() + " --width 64 --height 48");
+  EXPECT_NE(render.find("libcagebench_render_gl.so"), std::string::npos) << render;
+  EXPECT_NE(render.find("libOSMesa"), std::string::npos) << render;
+  EXPECT_TRUE(std::filesystem::exists(dir / "cube.png"));
+}
+
 TEST(RenderCommand, GrippersFlagDrawsTheSynthesisedCage) {
   const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_render_grippers";
   std::filesystem::remove_all(dir);
