@@ -21,7 +21,12 @@ option(CAGEBENCH_BUILD_PYTHON "Build the Python module" ON)
 # hands a mesh to one CGAL algorithm, whose template code alone takes tens of minutes to compile
 # instrumented; docs/sanitizers.md says what that leaves unchecked.
 option(CAGEBENCH_SANITIZE "Build with -fsanitize=address,undefined (but CAGEBENCH_UNINSTRUMENTED)" OFF)
-set(CAGEBENCH_SANITIZE_FLAGS -fsanitize=address -fsanitize=undefined -fno-omit-frame-pointer -O1)
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: Eigen chooses its aligned allocator by __SANITIZE_ADDRESS__ (its
+# own header-stored offset under AddressSanitizer, glibc's malloc otherwise), so without it an
+# Eigen block allocated in an uninstrumented file and freed in an instrumented one (an inline
+# function of either kind may be the one the linker keeps) is freed with the wrong allocator.
+set(CAGEBENCH_SANITIZE_FLAGS -fsanitize=address -fsanitize=undefined -fno-omit-frame-pointer -O1
+  -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
 set(CAGEBENCH_UNINSTRUMENTED mesh/tet_mesh.cpp mesh/wrap.cpp mesh/repair.cpp features/skeleton.cpp)
 if(CAGEBENCH_SANITIZE)
   # Targets made by cagebench_library choose per file (cmake/CagebenchLibrary.cmake); every other

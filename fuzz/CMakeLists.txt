@@ -40,8 +40,10 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
 
   # The readers under test, instrumented (an object library: every object is linked whole, so that
   # no uninstrumented copy of these files is taken from the program's library).
+  # EIGEN_MALLOC_ALREADY_ALIGNED=1: Eigen blocks allocated here and in the ordinary build's
+  # libraries use one allocator (CMakeLists.txt, CAGEBENCH_SANITIZE_FLAGS).
   set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-    -gline-tables-only)
+    -gline-tables-only -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_library(cagebench_fuzzed_readers OBJECT
     ${PROJECT_SOURCE_DIR}/base/atomic_file.cpp ${PROJECT_SOURCE_DIR}/base/json_file.cpp
     ${PROJECT_SOURCE_DIR}/base/json_read.cpp ${PROJECT_SOURCE_DIR}/base/printable.cpp

@@ -50,7 +50,9 @@ mkdir -p "$logs"
 # command-line test starts fails that test too. (The runtimes' log_path does not reach every report
 # when both are linked into one program, so the logs are searched for reports instead, below.)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1}
+# One UBSan report inside a library's header is suppressed (scripts/ubsan-suppressions.txt says
+# which and why).
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1:suppressions=$repo/scripts/ubsan-suppressions.txt}
 # Leaks inside two libraries, not the project's: the OpenGL driver's context set-up
 # (scripts/lsan-suppressions.txt) and assimp's importers giving up on a malformed file, which the
 # command-line tests and the fuzz replays give it on purpose (fuzz/lsan-suppressions.txt).
@@ -64,9 +66,19 @@ export CAGEBENCH_CACHE_DIR="$build_dir/sanitize-cache"
 rm -rf "$CAGEBENCH_CACHE_DIR"
 # Each test program runs whole (one process, its shared fixtures computed once), as many at a time
 # as there are cores; then the fuzz replays through ctest.
+# The tests a program leaves out here (a GoogleTest negative filter): the noisy dumbbell's Poisson
+# reconstruction runs several times slower instrumented and overruns the 30 s the program gives
+# that child process (the sphere's reconstruction tests stay in).
+skipped_tests() {
+  case "$1" in
+    test_point_cloud) echo "Reconstruction.NoisyDumbbellKeepsItsNeckAndIsCaged" ;;
+  esac
+}
+export -f skipped_tests
 run_one() {
-  local start=$SECONDS
-  if "$1/tests/$2" >"$3/$2.log" 2>&1; then
+  local start=$SECONDS skipped
+  skipped=$(skipped_tests "$2")
+  if "$1/tests/$2" ${skipped:+"--gtest_filter=-$skipped"} >"$3/$2.log" 2>&1; then
     echo "sanitize $2: ok ($((SECONDS - start)) s)"
   else
     echo "sanitize $2: FAILED ($((SECONDS - start)) s), log $3/$2.log" >&2

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set up, build everything (tests and benchmarks included) and run every test, then a short run of
-# every fuzz target (scripts/fuzz.sh; CAGEBENCH_FUZZ=0 leaves it out) and, with
-# CAGEBENCH_SANITIZERS=1, the sanitizer subset (scripts/sanitize.sh, a second build in build-asan/).
+# every fuzz target (scripts/fuzz.sh; CAGEBENCH_FUZZ=0 leaves it out) and the sanitizer subset
+# (scripts/sanitize.sh, a second build in build-asan/; CAGEBENCH_SANITIZERS=0 leaves it out).
 # Any failure, a sanitizer report included, fails the script (README.md, "Sanitizers and fuzzing").
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -20,8 +20,7 @@ if [[ "${CAGEBENCH_FUZZ:-1}" != 0 ]]; then
   CAGEBENCH_FUZZ_RUNS=${CAGEBENCH_FUZZ_RUNS:-500} bash "$repo/scripts/fuzz.sh"
 fi
 # The sanitizer subset, after the ordinary build so that the files it leaves uninstrumented come
-# from ccache (docs/sanitizers.md). Opt-in (CAGEBENCH_SANITIZERS=1) until its run time on a cold
-# cache is measured to fit the CI budget.
-if [[ "${CAGEBENCH_SANITIZERS:-0}" != 0 ]]; then
+# from ccache (docs/sanitizers.md, Time: about 25 minutes from a cold cache on 2 cores).
+if [[ "${CAGEBENCH_SANITIZERS:-1}" != 0 ]]; then
   bash "$repo/scripts/sanitize.sh"
 fi

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The sanitizer build's compile commands (docs/sanitizers.md), from two fresh configurations of
 # the source tree, an ordinary one and one with -DCAGEBENCH_SANITIZE=ON:
-# - every file is compiled with -fsanitize=address, -fsanitize=undefined and a last -O1, but the
-#   four documented CGAL wrappers;
+# - every file is compiled with -fsanitize=address, -fsanitize=undefined, a last -O1 and
+#   -DEIGEN_MALLOC_ALREADY_ALIGNED=1 (Eigen's ordinary allocator), but the four documented CGAL
+#   wrappers;
 # - those four have the ordinary build's command line, word for word once the build folder's name
 #   is replaced, so that ccache gives the ordinary build's objects.
 #   tests/sanitizer_build_flags.sh SOURCE_DIR
@@ -42,6 +43,8 @@ for (file, output), command in sorted(sanitized.items()):
         levels = [w for w in words if w.startswith("-O")]
         if "-fsanitize=undefined" not in words or not levels or levels[-1] != "-O1":
             failures.append(f"{name}: instrumented, but not with UBSan at -O1")
+        if "-DEIGEN_MALLOC_ALREADY_ALIGNED=1" not in words:
+            failures.append(f"{name}: instrumented, but with Eigen's sanitizer allocator")
         continue
     uninstrumented.add(name)
     if any(w.startswith("-fsanitize") for w in words):
