@@ -80,13 +80,24 @@ struct LoopHull::Impl {
       return true;
     }
     if (!CGAL::coplanar(plane_a, plane_b, plane_c, p)) return false;
+    // The convex polygon is counter-clockwise in the projection: q lies in the fan triangle
+    // (corner 0, corner lo, corner lo + 1) whose wedge at corner 0 holds it, found by bisection
+    // (log n exact orientation tests), and inside it unless right of its outer edge.
     const K::Point_2 q = project(p);
     const std::size_t n = corners.size();
-    for (std::size_t i = 0; i < n; ++i)
-      if (CGAL::orientation(project(corners[i]), project(corners[(i + 1) % n]), q) ==
-          CGAL::RIGHT_TURN)
-        return false;
-    return true;
+    const K::Point_2 o = project(corners[0]);
+    if (CGAL::orientation(o, project(corners[1]), q) == CGAL::RIGHT_TURN ||
+        CGAL::orientation(o, project(corners[n - 1]), q) == CGAL::LEFT_TURN)
+      return false;
+    std::size_t lo = 1, hi = n - 1;  // q is not right of o -> lo and not left of o -> hi
+    while (hi - lo > 1) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (CGAL::orientation(o, project(corners[mid]), q) == CGAL::RIGHT_TURN)
+        hi = mid;
+      else
+        lo = mid;
+    }
+    return CGAL::orientation(project(corners[lo]), project(corners[hi]), q) != CGAL::RIGHT_TURN;
   }
 
   bool meets_segment(const Point& a, const Point& b) const {

@@ -388,6 +388,24 @@ TEST(Certificate, ExactHullMembershipOfAFlatLoop) {
   EXPECT_DOUBLE_EQ(hull.diameter(), 2);
 }
 
+// Membership in a flat hull of many corners (found by bisection over the fan at one corner): every
+// corner belongs to it; points just inside the inscribed circle belong and points just outside the
+// circumscribed one do not, in every direction, the directions of the corners included.
+TEST(Certificate, HullMembershipOfAManyCorneredFlatLoopInEveryDirection) {
+  const int n = 1000;
+  const Polyline polygon = circle(Vec3(0.1, -0.2, 0.3), 1, n);
+  const cagebench::LoopHull hull(polygon);
+  for (const Vec3& corner : polygon) EXPECT_TRUE(hull.contains(corner));
+  const double inradius = std::cos(M_PI / n);
+  for (int k = 0; k < 4 * n; ++k) {
+    const double angle = 2 * M_PI * k / (4 * n);
+    const Vec3 direction(std::cos(angle), std::sin(angle), 0);
+    EXPECT_TRUE(hull.contains(Vec3(0.1, -0.2, 0.3) + 0.999 * inradius * direction)) << k;
+    EXPECT_FALSE(hull.contains(Vec3(0.1, -0.2, 0.3) + 1.001 * direction)) << k;
+  }
+  EXPECT_FALSE(hull.contains(Vec3(0.1, -0.2, 0.3 + 1e-9)));
+}
+
 // A double fork in the dumbbell: p and p' run from one ball to the other on either side of the
 // axis and cross at the bar's centre, where the loop surrounds them.
 cagebench::DoubleFork bar_fork() {
