@@ -506,14 +506,19 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
+// The unit cube [0, 1]^3 as an OFF file, outward oriented.
+void write_unit_cube(const std::filesystem::path& path) {
+  write_text(path,
+             "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
+             "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n"
+             "3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n");
+}
+
 TEST(RenderCommand, WritesTheImageWithFeaturesAndRefusesBadInputWithoutWriting) {
   const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_render_cli";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  write_text(dir / "cube.off",
-             "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
-             "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n"
-             "3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n");
+  write_unit_cube(dir / "cube.off");
   write_text(dir / "neck.json",
              R"({"necks": [{"path": [[0.2,0.5,0.5],[0.8,0.5,0.5]], "d": 0.2, "epsilon": 0.1},
                            {"path": [[0.5,0.2,0.5],[0.5,0.8,0.5]], "d": 0.2, "epsilon": 0.1}]})");
@@ -585,10 +590,7 @@ TEST(RenderCommand, OnlyACommandThatDrawsLoadsTheOpenGlDriver) {
   const auto dir = std::filesystem::temp_directory_path() / "cagebench_test_render_loading";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  write_text(dir / "cube.off",
-             "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
-             "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n"
-             "3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n");
+  write_unit_cube(dir / "cube.off");
   const std::string cube = (dir / "cube.off").string();
   const std::string info = loaded_libraries("info " + cube);
   ASSERT_NE(info.find("libcagebench_render.so"), std::string::npos) << info;
