@@ -19,7 +19,6 @@ struct ViewDrawing {
   const std::vector<ViewCamera>* cameras = nullptr;  // one per view, in image pixels
   int caption_band = 0;                              // height of the caption band, image pixels
   double text_scale = 1;                             // glyph scale of labels and caption
-  double dash = 0;                                   // length of a gap's dashes, world units
   double scene_size = 0;  // diagonal of the bounds of everything drawn, world units
 };
 

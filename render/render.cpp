@@ -21,7 +21,6 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
-#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -396,7 +395,6 @@ Image render_scene(const RenderScene& scene, const RenderOptions& o) {
   drawing.cameras = &cameras;
   drawing.caption_band = caption_band_height(scene, o);
   drawing.text_scale = text_scale(o);
-  drawing.dash = 0.02 * (hi - lo).norm();
   drawing.scene_size = (hi - lo).norm();
   opengl_back_end()(drawing, buffer);
 

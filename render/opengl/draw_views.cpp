@@ -274,7 +274,8 @@ extern "C" void cagebench_render_draw_views(const ViewDrawing& drawing,
   const std::vector<ViewCamera>& cameras = *drawing.cameras;
   const int ss = o.supersample, W = o.width * ss, H = o.height * ss;
   const int band = drawing.caption_band;
-  const double tscale = drawing.text_scale, dash = drawing.dash;
+  const double tscale = drawing.text_scale;
+  const double dash = 0.02 * drawing.scene_size;  // length of a gap's dashes
   if (rgba.size() != std::size_t(W) * H * 4)
     throw std::invalid_argument("draw_views: the buffer does not hold the image's pixels");
   const SurfaceArrays surface = surface_arrays(scene);
