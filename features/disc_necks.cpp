@@ -178,7 +178,7 @@ DiscNeckSearch find_disc_ended_necks(const TetMesh& mesh, const SurfaceQueries& 
     for (int v : nodes) neck.path.push_back(centre[v]);
     if (!is_simple_path(neck.path)) continue;
     neck.d = std::min(d[nodes.front()], d[nodes.back()]);
-    neck.epsilon = surface.min_distance_along(neck.path, 1e-2 * neck.d);
+    neck.epsilon = surface.min_distance_along(neck.path);
     neck.persistence = pair->birth - pair->death;
     if (!(neck.d > 0) || !(neck.epsilon > 0)) continue;
     NeckDetail detail;

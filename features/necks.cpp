@@ -279,7 +279,7 @@ NeckReport find_necks_with(const TetMesh& mesh, const std::vector<double>& dista
           if (!is_simple_path(path)) path = edge_path;
         }
         neck.d = std::min(surface->distance(path.front()), surface->distance(path.back()));
-        neck.epsilon = surface->min_distance_along(path, 1e-2 * pair->death);
+        neck.epsilon = surface->min_distance_along(path);
       } else {
         neck.d = std::min(distance[pair->birth_vertex], distance[pair->elder_vertex]);
         double lowest = neck.d;

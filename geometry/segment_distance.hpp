@@ -1,6 +1,8 @@
 #pragma once
-// The closest points of two segments in space, in closed form.
+// The closest points of two segments in space, and the distance between a segment and a
+// triangle, in closed form.
 
+#include "cagebench/geometry/distance.hpp"
 #include "cagebench/geometry/types.hpp"
 
 #include <algorithm>
@@ -37,6 +39,33 @@ inline double segment_segment_distance(const Vec3& p0, const Vec3& p1, const Vec
                                        const Vec3& q1) {
   const auto [s, t] = closest_segment_parameters(p0, p1, q0, q1);
   return (p0 + s * (p1 - p0) - (q0 + t * (q1 - q0))).norm();
+}
+
+// The squared distance between the segment [p, q] and the triangle (a, b, c): 0 when the segment
+// passes through the triangle from one side of its plane to the other, otherwise the least of
+// the ends' squared distances to the triangle and the segment's to its three edges (a segment
+// that misses the triangle's interior comes nearest at an end or against an edge). Degenerate
+// triangles give the distance to their edges.
+inline double segment_triangle_squared_distance(const Vec3& p, const Vec3& q, const Vec3& a,
+                                                const Vec3& b, const Vec3& c) {
+  const Vec3 normal = (b - a).cross(c - a);
+  const double sp = normal.dot(p - a), sq = normal.dot(q - a);
+  if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) {
+    const Vec3 d = q - p;
+    const double u = d.dot((a - p).cross(b - p)), v = d.dot((b - p).cross(c - p)),
+                 w = d.dot((c - p).cross(a - p));
+    if ((u >= 0 && v >= 0 && w >= 0) || (u <= 0 && v <= 0 && w <= 0)) return 0;
+  }
+  double best = std::min((closest_point_on_triangle(p, a, b, c) - p).squaredNorm(),
+                         (closest_point_on_triangle(q, a, b, c) - q).squaredNorm());
+  const Vec3* corners[3] = {&a, &b, &c};
+  for (int e = 0; e < 3; ++e) {
+    const Vec3& e0 = *corners[e];
+    const Vec3& e1 = *corners[(e + 1) % 3];
+    const auto [s, t] = closest_segment_parameters(p, q, e0, e1);
+    best = std::min(best, (p + s * (q - p) - (e0 + t * (e1 - e0))).squaredNorm());
+  }
+  return best;
 }
 
 }  // namespace cagebench

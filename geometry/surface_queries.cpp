@@ -132,45 +132,22 @@ std::vector<double> SurfaceQueries::distances(const std::vector<Vec3>& points) c
   return result;
 }
 
-double SurfaceQueries::min_distance_along(const Vec3& a, const Vec3& b, double tolerance) const {
-  const double length = (b - a).norm();
-  const double fa = distance(a);
-  const double fb = distance(b);
-  double best = std::min(fa, fb);
-  if (length == 0) return best;
-  tolerance = std::max(tolerance, 1e-12 * std::max(1.0, length));
-  // Branch and bound over sub-intervals [t0, t1] of the parameter: the distance is 1-Lipschitz,
-  // so over an interval with end values f0, f1 and length l it is at least (f0 + f1 - l) / 2.
-  struct Interval {
-    double t0, t1, f0, f1;
-  };
-  std::vector<Interval> stack{{0.0, 1.0, fa, fb}};
-  double pruned_bound = best;
-  while (!stack.empty()) {
-    const Interval iv = stack.back();
-    stack.pop_back();
-    const double l = (iv.t1 - iv.t0) * length;
-    const double bound = 0.5 * (iv.f0 + iv.f1 - l);
-    if (bound >= best - tolerance) {
-      pruned_bound = std::min(pruned_bound, std::max(bound, 0.0));
-      continue;
-    }
-    const double tm = 0.5 * (iv.t0 + iv.t1);
-    const double fm = distance(a + tm * (b - a));
-    best = std::min(best, fm);
-    stack.push_back({iv.t0, tm, iv.f0, fm});
-    stack.push_back({tm, iv.t1, fm, iv.f1});
-  }
-  return std::min(best, pruned_bound);
+double SurfaceQueries::min_distance_along(const Vec3& a, const Vec3& b) const {
+  return impl_->bvh().segment_distance(a, b);
 }
 
-double SurfaceQueries::min_distance_along(const Polyline& path, double tolerance) const {
+double SurfaceQueries::min_distance_along(const Polyline& path) const {
   if (path.empty()) return 0;
   if (path.size() == 1) return distance(path.front());
-  double m = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < path.size(); ++i)
-    m = std::min(m, min_distance_along(path[i], path[i + 1], tolerance));
-  return m;
+  double best = std::numeric_limits<double>::infinity();
+  double previous = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    // The shared vertex bounds the next segment's distance: previous + previous length.
+    const double hint = i == 0 ? previous : previous + (path[i] - path[i - 1]).norm();
+    previous = impl_->bvh().segment_distance(path[i], path[i + 1], hint);
+    best = std::min(best, previous);
+  }
+  return best;
 }
 
 bool SurfaceQueries::contains(const Vec3& p) const {
@@ -282,72 +259,9 @@ bool SurfaceQueries::segment_meets_surface(const Vec3& a, const Vec3& b) const {
   return impl_->cgal().tree->do_intersect(K::Segment_3(to_point(a), to_point(b)));
 }
 
-namespace {
-
-double box_gap2(const CGAL::Bbox_3& a, const CGAL::Bbox_3& b) {
-  double d2 = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double gap = std::max({0.0, a.min(i) - b.max(i), b.min(i) - a.max(i)});
-    d2 += gap * gap;
-  }
-  return d2;
-}
-
-// Closest-triangle search for a segment that meets no triangle: boxes nearer than the best
-// distance so far are opened, nearest first; each triangle's distance is the least of its
-// distances to the segment's ends and of the segment to its edges.
-class SegmentDistanceTraversal {
- public:
-  using Priority = double;
-  SegmentDistanceTraversal(const Mesh& mesh, const Point& a, const Point& b, double best2)
-      : mesh_(mesh), a_(a), b_(b), segment_(a, b), box_(a.bbox() + b.bbox()), best2_(best2) {}
-
-  bool go_further() const { return true; }
-  double best2() const { return best2_; }
-
-  template <class Primitive>
-  void intersection(const Point&, const Primitive& primitive) {
-    const std::array<Point, 3> t = face_corners(mesh_, primitive.id());
-    const CGAL::Bbox_3 tbox = t[0].bbox() + t[1].bbox() + t[2].bbox();
-    if (box_gap2(box_, tbox) >= best2_) return;
-    const K::Triangle_3 tri(t[0], t[1], t[2]);
-    double d2 = std::min(CGAL::squared_distance(a_, tri), CGAL::squared_distance(b_, tri));
-    for (int e = 0; e < 3 && d2 > 0; ++e)
-      d2 = std::min(d2, CGAL::squared_distance(segment_, K::Segment_3(t[e], t[(e + 1) % 3])));
-    best2_ = std::min(best2_, d2);
-  }
-
-  template <class Node>
-  bool do_intersect(const Point&, const Node& node) const {
-    return box_gap2(box_, node.bbox()) < best2_;
-  }
-
-  template <class Node>
-  std::pair<bool, double> do_intersect_with_priority(const Point&, const Node& node) const {
-    const double d2 = box_gap2(box_, node.bbox());
-    return {d2 < best2_, -d2};
-  }
-
- private:
-  const Mesh& mesh_;
-  Point a_, b_;
-  K::Segment_3 segment_;
-  CGAL::Bbox_3 box_;
-  double best2_;
-};
-
-}  // namespace
-
 double SurfaceQueries::segment_distance(const Vec3& a, const Vec3& b, double upper) const {
   if (segment_meets_surface(a, b)) return 0;
-  if (a == b) return distance(a);
-  const Point pa = to_point(a), pb = to_point(b);
-  // Pad the hint so that rounding in the caller cannot make it smaller than the distance.
-  const double start = std::isfinite(upper) ? upper * (1 + 1e-9) + 1e-300 : upper;
-  const auto& cgal = impl_->cgal();
-  SegmentDistanceTraversal traversal(cgal.mesh, pa, pb, start * start);
-  cgal.tree->traversal_with_priority(pa, traversal);
-  return std::sqrt(traversal.best2());
+  return impl_->bvh().segment_distance(a, b, upper);
 }
 
 double polyline_surface_distance(const SurfaceQueries& surface, const Polyline& path) {

@@ -47,12 +47,13 @@ class SurfaceQueries {
   // Distances of many points, computed in parallel; result[i] belongs to points[i].
   std::vector<double> distances(const std::vector<Vec3>& points) const;
 
-  // A lower bound m on the minimum distance to the surface over the segment [a, b], certified
-  // with the 1-Lipschitz bound of the distance and within `tolerance` (> 0) of the true minimum.
-  double min_distance_along(const Vec3& a, const Vec3& b, double tolerance) const;
+  // The least distance to the surface over the points of segment [a, b]: the distance between
+  // the segment and the triangles, up to rounding (0 when the segment passes through a triangle,
+  // decided in floating point; segment_distance decides it exactly, on a manifold surface).
+  double min_distance_along(const Vec3& a, const Vec3& b) const;
 
   // min_distance_along over every segment of a polyline (a single point: its distance).
-  double min_distance_along(const Polyline& path, double tolerance) const;
+  double min_distance_along(const Polyline& path) const;
 
   // True when p lies in the closed solid bounded by the surface (exact ray-parity test; points
   // on the surface count as in).
@@ -77,10 +78,9 @@ class SurfaceQueries {
   // Exact: does the closed segment ab meet the surface (touching counts)?
   bool segment_meets_surface(const Vec3& a, const Vec3& b) const;
 
-  // The distance between the segment ab and the surface: 0 when they meet, otherwise the least
-  // over the triangles near the segment of the segment-triangle distance (attained at an end of
-  // the segment or between the segment and a triangle edge). Floating point. `upper`, when
-  // given, must be an upper bound on that distance (it only speeds up the search).
+  // The distance between the segment ab and the surface: exactly 0 when they meet, otherwise
+  // min_distance_along(a, b). `upper`, when given, must be an upper bound on that distance (it
+  // only speeds up the search).
   double segment_distance(const Vec3& a, const Vec3& b,
                           double upper = std::numeric_limits<double>::infinity()) const;
 

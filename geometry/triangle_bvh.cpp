@@ -1,6 +1,7 @@
 #include "cagebench/geometry/triangle_bvh.hpp"
 
 #include "cagebench/geometry/distance.hpp"
+#include "cagebench/geometry/segment_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -276,6 +277,61 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
   }
   best.triangle = best_slot >= 0 ? triangle_index_[best_slot] : -1;
   return best;
+}
+
+double TriangleBvh::segment_distance(const Vec3& a, const Vec3& b, double upper) const {
+  if (nodes_.empty()) return std::numeric_limits<double>::infinity();
+  // Pad the caller's bound so that its rounding cannot cut off the true distance.
+  double best2 = std::isfinite(upper) ? std::pow(upper * (1 + 1e-9) + 1e-300, 2)
+                                      : std::numeric_limits<double>::infinity();
+  const Vec3 middle = 0.5 * (a + b);
+  const double half_length = 0.5 * (b - a).norm();
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::min(a[k], b[k]), hi[k] = std::max(a[k], b[k]);
+  // The larger of two lower bounds on the squared distance from a node's box to the segment:
+  // the gap between the box and the segment's box, and the midpoint's distance to the box less
+  // half the segment's length; shrunk by a relative 1e-12 against rounding.
+  auto bound = [&](const Node& node) {
+    double gap2 = 0, mid2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double g = std::max({node.lo[k] - hi[k], lo[k] - node.hi[k], 0.0});
+      const double m = std::max({node.lo[k] - middle[k], middle[k] - node.hi[k], 0.0});
+      gap2 += g * g;
+      mid2 += m * m;
+    }
+    const double reach = std::max(std::sqrt(mid2) - half_length, 0.0);
+    return (1 - 1e-12) * std::max(gap2, reach * reach);
+  };
+  struct Entry {
+    int node;
+    double d2;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  stack[top++] = {0, bound(nodes_[0])};
+  while (top > 0 && best2 > 0) {
+    const Entry e = stack[--top];
+    if (!(e.d2 < best2)) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count > 0) {
+      for (int slot = node.first; slot < node.first + node.count; ++slot) {
+        const auto& t = corners_[slot];
+        best2 = std::min(best2, segment_triangle_squared_distance(a, b, t[0], t[1], t[2]));
+      }
+      continue;
+    }
+    const int left = node.first;
+    const double dl = bound(nodes_[left]);
+    const double dr = bound(nodes_[left + 1]);
+    if (dl <= dr) {
+      if (dr < best2) stack[top++] = {left + 1, dr};
+      if (dl < best2) stack[top++] = {left, dl};
+    } else {
+      if (dl < best2) stack[top++] = {left, dl};
+      if (dr < best2) stack[top++] = {left + 1, dr};
+    }
+  }
+  return std::sqrt(best2);
 }
 
 namespace {

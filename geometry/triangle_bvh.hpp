@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace cagebench {
@@ -34,6 +35,13 @@ class TriangleBvh {
   // triangle): its distance to q bounds the search from the start. The answer is the nearest
   // point whatever the hint; only the work depends on it. hint < 0: no hint.
   Nearest nearest(const Vec3& q, int hint) const;
+
+  // The distance between the segment [a, b] and the union of the triangles (0 when the segment
+  // passes through one; a == b: the point's distance), up to rounding: the exact minimum over
+  // the segment's points of their distance to the triangles. `upper`, when finite, must be at
+  // least that distance; it only makes the search faster.
+  double segment_distance(const Vec3& a, const Vec3& b,
+                          double upper = std::numeric_limits<double>::infinity()) const;
 
   // The least lateral distance from c to the triangles' points within `half_thickness` of the
   // plane through c with unit normal n: over every point x of a triangle with

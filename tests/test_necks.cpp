@@ -149,19 +149,28 @@ TEST(DistanceField, MatchesTheAnalyticDistanceInsideABall) {
   }
 }
 
-TEST(SurfaceQueries, SegmentMinimumIsACertifiedLowerBound) {
+TEST(SurfaceQueries, SegmentMinimumIsTheDistanceBetweenSegmentAndSurface) {
   const double R = 0.05;
   const SurfaceQueries distance(sphere(R));
-  // A chord at height h: its closest approach to the surface is at its ends.
-  const Vec3 a(-0.03, 0, 0.02), b(0.03, 0, 0.02);
-  const double m = distance.min_distance_along(a, b, 1e-6);
-  EXPECT_LE(m, std::min(distance.distance(a), distance.distance(b)) + 1e-12);
-  EXPECT_GE(m, std::min(distance.distance(a), distance.distance(b)) - 1e-6);
-  // A segment leaving the ball touches the surface: minimum 0.
-  EXPECT_LT(distance.min_distance_along(Vec3(0, 0, 0), Vec3(0.08, 0, 0), 1e-6), 1e-6);
-  // A segment passing near the centre along an offset line from a deep point to another.
-  const Vec3 c(-0.01, 0.0, 0.0), e(0.01, 0.0, 0.0);
-  EXPECT_NEAR(distance.min_distance_along(c, e, 1e-7), distance.distance(c), 1e-6);
+  // Inside a convex polytope the distance is the least of the face planes' (each linear along a
+  // segment), so a chord's minimum is at one of its ends.
+  const Vec3 a(-0.03, 0, 0.02), b(0.03, 0, 0.025);
+  EXPECT_NEAR(distance.min_distance_along(a, b),
+              std::min(distance.distance(a), distance.distance(b)), 1e-15);
+  // A segment leaving the ball passes through the surface: minimum 0.
+  EXPECT_EQ(distance.min_distance_along(Vec3(0, 0, 0), Vec3(0.08, 0, 0)), 0);
+  // A line outside the ball at distance D from the centre comes within D - R of the true sphere,
+  // and of the polygonal one no nearer, at most a chord's sagitta farther; its ends are far off.
+  const double D = 0.07, sagitta = R * (1 - std::cos(kPi / 40));
+  const Vec3 p(-0.1, 0.01, D), q(0.1, 0.01, D);
+  const double m = distance.min_distance_along(p, q);
+  const double nearest = std::hypot(0.01, D) - R;
+  EXPECT_GE(m, nearest - 1e-12);
+  EXPECT_LE(m, nearest + sagitta);
+  EXPECT_GT(std::min(distance.distance(p), distance.distance(q)), m + 0.04);
+  // A polyline's minimum is its least segment's.
+  EXPECT_DOUBLE_EQ(distance.min_distance_along(Polyline{a, b, p}),
+                   std::min(distance.min_distance_along(a, b), distance.min_distance_along(b, p)));
 }
 
 TEST(SurfaceQueries, ClimbReachesTheCentreOfABall) {
@@ -300,7 +309,7 @@ TEST(Necks, DumbbellHasOneNeckAcrossItsBar) {
   const SurfaceQueries distance(dumbbell.mesh);
   for (const Vec3& p : neck.path) EXPECT_TRUE(distance.contains(p));
   // The certified epsilon holds along the whole path.
-  EXPECT_GE(distance.min_distance_along(neck.path, 1e-5), neck.epsilon - 0.1 * r);
+  EXPECT_GE(distance.min_distance_along(neck.path), neck.epsilon - 0.1 * r);
   EXPECT_GT(report.tet_vertices, report.surface_vertices);
   EXPECT_GT(report.surface_vertices, 0u);
 }

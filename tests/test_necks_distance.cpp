@@ -116,6 +116,59 @@ TEST(TriangleBvh, SkewedTriangleSizesStayExact) {
   }
 }
 
+// The squared distance from the segment pq to t by CGAL: 0 when they meet (exact test), otherwise
+// the least of the ends' distances to t and the segment's distances to its edges.
+double squared_distance(const Point& p, const Point& q, const Triangle& t) {
+  const Kernel::Segment_3 pq(p, q);
+  if (!t.is_degenerate() && CGAL::do_intersect(pq, t)) return 0;
+  double best = std::min(squared_distance(p, t), squared_distance(q, t));
+  for (int e = 0; e < 3; ++e)
+    best = std::min(best, CGAL::squared_distance(pq, Kernel::Segment_3(t[e], t[(e + 1) % 3])));
+  return best;
+}
+
+TEST(TriangleBvh, SegmentDistanceMatchesCgalAndDenseSampling) {
+  std::mt19937 random(13);
+  const SurfaceMesh soup = triangle_soup(400, random);
+  const TriangleBvh bvh(soup);
+  std::vector<Triangle> triangles;
+  for (int f = 0; f < static_cast<int>(soup.faces.size()); ++f)
+    triangles.push_back(triangle(soup, f));
+  std::uniform_real_distribution<double> around(-0.3, 1.3), step(-0.2, 0.2);
+  int crossing = 0;
+  for (int i = 0; i < 300; ++i) {
+    // Short and long segments, points (a == b), and segments through a triangle's centroid.
+    const Vec3 a(around(random), around(random), around(random));
+    Vec3 b = i % 3 == 0 ? Vec3(around(random), around(random), around(random))
+                        : Vec3(a + Vec3(step(random), step(random), step(random)));
+    if (i % 25 == 0) b = a;
+    if (i % 7 == 0) {
+      const auto& f = soup.faces[i % soup.faces.size()];
+      const Vec3 centroid = (soup.vertices[f[0]] + soup.vertices[f[1]] + soup.vertices[f[2]]) / 3;
+      b = 2 * centroid - a;
+    }
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Triangle& t : triangles)
+      brute = std::min(brute, squared_distance(to_point(a), to_point(b), t));
+    crossing += brute == 0;
+    const double d = bvh.segment_distance(a, b);
+    EXPECT_NEAR(d * d, brute, 1e-14 * (1 + brute)) << i;
+    // An upper bound changes only the work.
+    EXPECT_NEAR(bvh.segment_distance(a, b, std::sqrt(brute) + 0.01), d, 1e-15) << i;
+    // The distance is the least point distance along the segment: no sample comes nearer, and
+    // every point lies within half a sample spacing of one.
+    constexpr int kSamples = 400;
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= kSamples; ++k)
+      sampled = std::min(
+          sampled, std::sqrt(bvh.nearest(a + (b - a) * (double(k) / kSamples)).squared_distance));
+    EXPECT_LE(d, sampled + 1e-12) << i;
+    EXPECT_GE(d, sampled - 0.5 * (b - a).norm() / kSamples - 1e-12) << i;
+  }
+  EXPECT_GT(crossing, 20);  // the segments through centroids
+  EXPECT_TRUE(std::isinf(TriangleBvh(SurfaceMesh{}).segment_distance(Vec3::Zero(), Vec3::Ones())));
+}
+
 TEST(TriangleBvh, EmptyAndTinySurfaces) {
   const TriangleBvh empty(SurfaceMesh{});
   EXPECT_EQ(empty.nearest(Vec3(0, 0, 0)).triangle, -1);

@@ -354,7 +354,7 @@ TEST(SuiteHands, TheGripperObjectTableIsWhatTheSceneResultsSay) {
     EXPECT_NE(cell["reason"].get<std::string>().find("no window of the hand holds"),
               std::string::npos);
   }
-  EXPECT_NE(table.find("dumbbell_thick,ruled out: neck epsilon 77.6 mm"), std::string::npos)
+  EXPECT_NE(table.find("dumbbell_thick,ruled out: neck epsilon 78.2 mm"), std::string::npos)
       << table;
   fs::remove_all(root);
 }
