@@ -54,7 +54,7 @@ struct LoopHull::Impl {
   std::vector<Point> corners;  // hull corners (exact)
   std::vector<Vec3> vertices;  // the same as Vec3
   std::vector<std::array<int, 3>> triangles;
-  std::vector<std::pair<int, int>> edges;  // boundary edges (3D) or polygon edges (2D)
+  std::vector<std::pair<int, int>> edges;  // the polytope's edges (3D) or polygon edges (2D)
   std::vector<CGAL::Bbox_3> triangle_boxes;
   CGAL::Bbox_3 box;
   // Flat hull: three corners spanning the plane, and the coordinate dropped by the projection.
@@ -144,10 +144,18 @@ LoopHull::LoopHull(const Polyline& input) : impl_(std::make_unique<Impl>()) {
     CGAL::convex_hull_3(points.begin(), points.end(), mesh);
     std::map<CGAL::Surface_mesh<Point>::Vertex_index, int> index;
     const SurfaceMesh hull = from_cgal(mesh, "convex hull", &index);
+    // The polytope's own edges: an edge between two coplanar triangles is a diagonal that CGAL
+    // drew across a flat facet, and which diagonal it draws depends on the run.
     std::vector<std::pair<int, int>> edges;
-    for (auto e : mesh.edges())
-      edges.emplace_back(index[mesh.source(mesh.halfedge(e))],
-                         index[mesh.target(mesh.halfedge(e))]);
+    for (auto e : mesh.edges()) {
+      const auto he = mesh.halfedge(e);
+      const auto across = mesh.opposite(he);
+      if (CGAL::coplanar(mesh.point(mesh.source(he)), mesh.point(mesh.target(he)),
+                         mesh.point(mesh.target(mesh.next(he))),
+                         mesh.point(mesh.target(mesh.next(across)))))
+        continue;
+      edges.emplace_back(index[mesh.source(he)], index[mesh.target(he)]);
+    }
     // CGAL's hull lists its faces in an order that depends on memory addresses (it walks a map
     // keyed by vertex handles): corners, faces and edges in a canonical order make every later
     // construction on the hull independent of the run.

@@ -335,6 +335,35 @@ TEST(Certificate, BothAugmentationsLieOutsideTheHullAndGiveTheSameLinkingNumber)
   EXPECT_EQ(linked, 3);
 }
 
+TEST(Certificate, ScaledHullAugmentationWalksOnlyThePolytopesEdges) {
+  // A zig-zag loop whose hull has two flat 12-cornered facets (its even and its odd corners).
+  // CGAL triangulates each facet, and which diagonals it draws varies from run to run; a walk
+  // along the polytope's own edges joins corners 1 (a lateral edge) or 2 (a rim edge) apart.
+  constexpr int kCorners = 24;
+  Polyline zigzag;
+  for (int i = 0; i < kCorners; ++i) {
+    const double t = 2 * M_PI * i / kCorners;
+    zigzag.push_back(Vec3(0.03 * std::cos(t), 0.03 * std::sin(t), i % 2 ? 0.01 : -0.01));
+  }
+  const cagebench::LoopHull hull(zigzag);
+  const auto walk = hull.scaled_hull_augmentation(Vec3(0.2, 0.001, 0.05), Vec3(-0.2, -0.001, 0.05));
+  ASSERT_TRUE(walk);
+  ASSERT_GE(walk->size(), 4u);
+  const auto corner_index = [&](const Vec3& m) {
+    const double t = std::atan2(m.y(), m.x());
+    return static_cast<int>(std::lround(t / (2 * M_PI / kCorners)) + kCorners) % kCorners;
+  };
+  int steps = 0;
+  for (std::size_t k = 1; k + 2 < walk->size(); ++k) {
+    const int gap = std::abs(corner_index((*walk)[k]) - corner_index((*walk)[k + 1]));
+    EXPECT_TRUE(std::min(gap, kCorners - gap) == 1 || std::min(gap, kCorners - gap) == 2)
+        << "step " << k << " joins corners " << std::min(gap, kCorners - gap) << " apart";
+    ++steps;
+  }
+  // Half way round the rim, 30 degrees an edge.
+  EXPECT_EQ(steps, 6);
+}
+
 TEST(Certificate, RadialAugmentationIsUsedWhenAskedAndAgrees) {
   cagebench::CertificateOptions options;
   options.augmentation = cagebench::AugmentationMethod::kRadial;
