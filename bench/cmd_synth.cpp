@@ -65,7 +65,10 @@ void print_text(const std::string& name, const GripperModel& model, const SceneS
                          [](const CagingFeature& f) { return is_handle(f); })) {
     std::cout << "not caged: the loop method builds no surface loop around a handle, no attempt "
                  "made (--method region or refine cages through it)\n";
-  } else if (r.stopped) {
+  } else if (r.stop == SearchStop::kAttemptBudget) {
+    std::cout << "not caged: stopped at the attempt budget (" << scene.max_attempts
+              << " attempts), none certified\n";
+  } else if (r.stopped()) {
     std::cout << "not caged: stopped at the time limit (" << scene.time_limit << " s) after "
               << r.attempts.size() << " attempts, none certified\n";
   } else {
@@ -113,6 +116,7 @@ const CommandRegistration registration{Command{
         std::int64_t seed = -1;
         int tries = 50;
         double time_limit = 10;
+        std::size_t max_attempts = 0;
         bool json = false, paper_gap = false;
       };
       auto o = std::make_shared<Options>();
@@ -135,6 +139,10 @@ const CommandRegistration registration{Command{
                      "Seconds the search may take (feature detection not counted; default 10): it "
                      "stops at the first attempt after them and says so")
           ->check(number_in(kSynthesisTimeRange));
+      app.add_option("--max-attempts", o->max_attempts,
+                     "Attempts the search may make (0: no bound, the default): it stops before the "
+                     "next one and says so; unlike the time limit, the same on any machine")
+          ->transform(integer_in(kAttemptBudgetRange));
       app.add_flag("--paper-gap", o->paper_gap,
                    "Hold gaps to the paper's Corollary 1, epsilon' < epsilon, instead of its sharp "
                    "form (every gap point closer than epsilon to the tools; docs/conditions.md)");
@@ -152,6 +160,7 @@ const CommandRegistration registration{Command{
         options.tries_per_edge = o->tries;
         options.paper_gap = o->paper_gap;
         options.time_limit = o->time_limit;
+        options.max_attempts = o->max_attempts;
         const SceneSynthesis s = synthesize_scene(scene, object.mesh, model, options);
         if (o->json) {
           nlohmann::json j = to_json(model, s);

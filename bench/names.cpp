@@ -191,6 +191,25 @@ std::string to_string(AttemptOutcome outcome) {
   return "unknown";
 }
 
+std::string to_string(SearchStop stop) {
+  switch (stop) {
+    case SearchStop::kNone:
+      return "none";
+    case SearchStop::kAttemptBudget:
+      return "attempt budget";
+    case SearchStop::kStopCondition:
+      return "time limit";
+  }
+  return "unknown";
+}
+
+SearchStop search_stop_from_string(const std::string& name) {
+  for (SearchStop s : {SearchStop::kNone, SearchStop::kAttemptBudget, SearchStop::kStopCondition})
+    if (to_string(s) == name) return s;
+  throw InputError("synthesis: a search stops at the attempt budget, the time limit or none, not " +
+                   name);
+}
+
 std::string to_string(CageabilityVerdict verdict) {
   switch (verdict) {
     case CageabilityVerdict::kPossible:

@@ -61,6 +61,11 @@ std::string to_string(SynthesisMethod method);
 
 // Why a synthesis attempt ended, for messages and JSON ("no collision-free start", "caged", ...).
 std::string to_string(AttemptOutcome outcome);
+// "attempt budget"; the stop condition, which the program's runs use for their time limit only,
+// is "time limit"; "none".
+std::string to_string(SearchStop stop);
+// The inverse of to_string(SearchStop); InputError for any other name.
+SearchStop search_stop_from_string(const std::string& name);
 
 // "possible", "window too small", "gap too wide", "not checked".
 std::string to_string(CageabilityVerdict verdict);

@@ -174,6 +174,7 @@ SynthesisMethodResult synthesis_method(const PipelineState& state, const Gripper
     options.seed = static_cast<std::int64_t>(state.scene.seed) + k;
     options.tries_per_edge = o.tries_per_edge;
     options.time_limit = o.time_limit;
+    options.max_attempts = o.max_attempts;
     options.hands = gripper.hands;
     std::vector<double> ms;
     SceneSynthesis run;
@@ -188,7 +189,7 @@ SynthesisMethodResult synthesis_method(const PipelineState& state, const Gripper
     seed.caged = result.caged;
     seed.attempts = result.attempts.size();
     seed.timing_ms = median(ms);
-    seed.stopped = result.stopped;
+    seed.stop = result.stop;
     if (result.caged) {
       ++caged;
       cage_ms.push_back(median(ms));

@@ -465,7 +465,8 @@ Suite load_suite(const std::string& path) {
   };
   if (f.has("synthesis")) {
     const Field s = f.member("synthesis");
-    s.require_object({"methods", "seeds", "tries", "time_limit", "scenes", "grippers"});
+    s.require_object(
+        {"methods", "seeds", "tries", "time_limit", "max_attempts", "scenes", "grippers"});
     if (s.has("methods")) {
       suite.synthesis.methods.clear();
       for (const Field& item : s.member("methods").elements(true)) {
@@ -481,6 +482,9 @@ Suite load_suite(const std::string& path) {
     if (s.has("tries")) suite.synthesis.tries_per_edge = count(s.member("tries"));
     if (s.has("time_limit"))
       suite.synthesis.time_limit = s.member("time_limit").number_in(kSynthesisTimeRange);
+    if (s.has("max_attempts"))
+      suite.synthesis.max_attempts =
+          static_cast<std::size_t>(s.member("max_attempts").integer_in(kAttemptBudgetRange));
     if (s.has("scenes")) suite.synthesis.scenes = scene_names(s.member("scenes"));
     if (s.has("grippers")) suite.synthesis.grippers = parse_grippers(s.member("grippers"), 0);
   }

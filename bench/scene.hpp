@@ -100,6 +100,10 @@ const std::vector<std::string>& suite_stages();
 // Seconds a scene's synthesis may take (synth --time-limit, the suite's synthesis.time_limit).
 inline constexpr NumberRange kSynthesisTimeRange = above_up_to(0, 3600);
 
+// Attempts a synthesis run may make (synth --max-attempts, the suite's synthesis.max_attempts;
+// 0: no bound).
+inline const IntegerRange kAttemptBudgetRange{0, 10000000, std::nullopt};
+
 // Options of a suite's "synthesis" stage (suite key "synthesis").
 struct SuiteSynthesisOptions {
   // The methods to run, each once ("region" and/or "loop" in the file); one table row each.
@@ -107,6 +111,9 @@ struct SuiteSynthesisOptions {
   int seeds = 1;            // runs with seeds scene.seed, scene.seed + 1, ...: the success rate
   int tries_per_edge = 50;  // Algorithm 6
   double time_limit = 10;   // seconds per synthesis run (per seed and method)
+  // Attempts per synthesis run (0: no bound): a budget that ends each run at the same attempt on
+  // any machine, so that the tables do not depend on its speed (with the time limit as a cap).
+  std::size_t max_attempts = 0;
   std::vector<std::string> scenes;  // names of the scenes the stage runs on; empty: every scene
   // The hands to try on every scene, in order ("grippers" as in a scene; hands 0: the scene's
   // hand count); empty: each scene's own grippers.

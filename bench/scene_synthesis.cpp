@@ -48,6 +48,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   if (s.hands != 1 && s.hands != 2) throw InputError("synthesis: hands must be 1 or 2");
   s.seed = options.seed >= 0 ? static_cast<std::uint64_t>(options.seed) : scene.seed;
   s.time_limit = options.time_limit;
+  s.max_attempts = options.max_attempts;
   if (s.features.empty()) return s;
   SynthesisOptions synthesis;
   synthesis.seed = s.seed;
@@ -57,6 +58,7 @@ SceneSynthesis synthesize_features(const Scene& scene, const SurfaceMesh& mesh,
   const Stopwatch watch;
   const double limit_ms = options.time_limit * 1000;
   synthesis.stop = [&watch, limit_ms] { return watch.elapsed_ms() >= limit_ms; };
+  synthesis.max_attempts = options.max_attempts;
   synthesis.clock = [&watch] { return watch.elapsed_ms(); };
   const SurfaceQueries queries(mesh);
   // A scene whose every candidate the cageability check rules out is not searched at all.
@@ -265,8 +267,10 @@ nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s) {
   j["feature"] = feature ? feature_name(*feature) : "none";
   if (feature) j["feature_value"] = std::visit([](const auto& f) { return to_json(f); }, *feature);
   j["caged"] = c.result.caged;
-  j["stopped"] = c.result.stopped;
+  j["stopped"] = c.result.stopped();
+  if (c.result.stopped()) j["stopped_by"] = to_string(c.result.stop);
   j["time_limit"] = s.time_limit;
+  j["max_attempts"] = s.max_attempts;
   const json result = to_json(model, c.result);
   j["poses"] = result["poses"];
   if (c.result.caged) {

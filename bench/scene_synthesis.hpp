@@ -19,12 +19,14 @@ namespace cagebench {
 
 struct SceneSynthesisOptions {
   SynthesisMethod method = SynthesisMethod::kRegion;
-  int hands = 0;            // 1 or 2; 0: the scene's
-  std::int64_t seed = -1;   // negative: the scene's
-  int tries_per_edge = 50;  // Algorithm 6
-  bool paper_gap = false;   // gaps held to the paper's epsilon' < epsilon
-  double time_limit = 10;   // seconds of synthesis (feature detection not counted); the search
-                            // stops at the first attempt after it (SynthesisResult::stopped)
+  int hands = 0;                 // 1 or 2; 0: the scene's
+  std::int64_t seed = -1;        // negative: the scene's
+  int tries_per_edge = 50;       // Algorithm 6
+  bool paper_gap = false;        // gaps held to the paper's epsilon' < epsilon
+  double time_limit = 10;        // seconds of synthesis (feature detection not counted); the search
+                                 // stops at the first attempt after it (SynthesisResult::stop)
+  std::size_t max_attempts = 0;  // at most this many attempts (0: no bound); unlike the time
+                                 // limit, the same on any machine
 };
 
 struct SceneSynthesis {
@@ -33,9 +35,10 @@ struct SceneSynthesis {
   SynthesisMethod method = SynthesisMethod::kRegion;
   int hands = 1;
   std::uint64_t seed = 0;
-  double features_ms = 0;   // feature detection
-  double synthesis_ms = 0;  // approach, close and certify, every attempt
-  double time_limit = 0;    // the options' time limit (s)
+  double features_ms = 0;        // feature detection
+  double synthesis_ms = 0;       // approach, close and certify, every attempt
+  double time_limit = 0;         // the options' time limit (s)
+  std::size_t max_attempts = 0;  // the options' attempt budget (0: none)
   // The feature caged (when caged), else the first candidate; nullptr when there is none.
   const CagingFeature* feature() const;
 };
@@ -111,7 +114,8 @@ std::string closest_margins_text(const CertifiedSynthesis& s, double max_penetra
 
 // {"method", "hands", "seed", "feature", "feature_value", "caged", "poses", "loop" and
 // "certificate" (when caged), "attempts" (each with its verdict and reasons when certified),
-// "candidates", "stopped" (true when the time limit ended the search), "time_limit",
+// "candidates", "stopped" (true when the time limit or the attempt budget ended the search),
+// "stopped_by" ("time limit" or "attempt budget", when stopped), "time_limit", "max_attempts",
 // "cageability" (per candidate), "failures" (per feature, when not caged),
 // "timing_ms": {"features", "synthesis"}}.
 nlohmann::json to_json(const GripperModel& model, const SceneSynthesis& s);

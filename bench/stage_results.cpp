@@ -256,7 +256,10 @@ json to_json(const SynthesisSeedResult& s) {
   json j = {
       {"seed", s.seed}, {"caged", s.caged}, {"attempts", s.attempts}, {"timing_ms", s.timing_ms}};
   if (s.caged) j["theorem"] = to_string(s.theorem);
-  if (s.stopped) j["stopped"] = true;
+  if (s.stop != SearchStop::kNone) {
+    j["stopped"] = true;
+    j["stopped_by"] = to_string(s.stop);
+  }
   return j;
 }
 
@@ -267,7 +270,11 @@ SynthesisSeedResult synthesis_seed_from_json(const JsonField& f) {
   s.attempts = read_count(f.member("attempts"));
   s.timing_ms = f.member("timing_ms").number();
   if (s.caged) s.theorem = read_theorem(f.member("theorem"));
-  if (const auto stopped = f.optional_member("stopped")) s.stopped = stopped->boolean();
+  // Results written before attempt budgets existed say only "stopped": the time limit.
+  if (const auto stopped = f.optional_member("stopped"); stopped && stopped->boolean())
+    s.stop = SearchStop::kStopCondition;
+  if (const auto by = f.optional_member("stopped_by"))
+    s.stop = search_stop_from_string(by->one_of({"attempt budget", "time limit"}));
   return s;
 }
 

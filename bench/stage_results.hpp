@@ -100,9 +100,9 @@ struct SynthesisSeedResult {
   std::uint64_t seed = 0;
   bool caged = false;
   std::size_t attempts = 0;
-  double timing_ms = 0;  // median over the repeats
-  Theorem theorem;       // of the certified cage; written only when caged
-  bool stopped = false;  // the time limit ended the search; written only when true
+  double timing_ms = 0;                 // median over the repeats
+  Theorem theorem;                      // of the certified cage; written only when caged
+  SearchStop stop = SearchStop::kNone;  // what ended the search early; written only when one did
 };
 
 // One synthesis method over the suite's seeds: the table's row.

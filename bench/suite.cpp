@@ -334,12 +334,15 @@ std::vector<Table> suite_tables(const std::vector<SceneResult>& scenes) {
     if (s.synthesis)
       for (const SynthesisMethodResult& m : s.synthesis->methods) {
         const CertificateSummary* c = m.certificate ? &*m.certificate : nullptr;
-        const auto stopped = std::count_if(m.seeds.begin(), m.seeds.end(),
-                                           [](const SynthesisSeedResult& r) { return r.stopped; });
         std::string verdict = "not caged";
-        if (stopped > 0)
-          verdict += " (" + std::to_string(stopped) + " of " + std::to_string(m.seeds.size()) +
-                     " seeds stopped at the time limit)";
+        for (SearchStop stop : {SearchStop::kAttemptBudget, SearchStop::kStopCondition}) {
+          const auto stopped =
+              std::count_if(m.seeds.begin(), m.seeds.end(),
+                            [stop](const SynthesisSeedResult& r) { return r.stop == stop; });
+          if (stopped > 0)
+            verdict += " (" + std::to_string(stopped) + " of " + std::to_string(m.seeds.size()) +
+                       " seeds stopped at the " + to_string(stop) + ")";
+        }
         if (m.caged) verdict = c ? to_string(c->verdict) : kNoValue;
         synthesis.rows.push_back(
             {model, to_string(m.method), m.gripper.empty() ? kNoValue : m.gripper,

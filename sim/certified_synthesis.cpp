@@ -292,7 +292,7 @@ CertifiedSynthesis region_certified_synthesis(GripperWorld& world, const Surface
     return std::tie(std::get<0>(x), std::get<1>(x)) < std::tie(std::get<0>(y), std::get<1>(y));
   });
   std::mt19937_64 rng(options.seed);
-  for (std::size_t site = 0; site < keyed.size() && !s.result.stopped; ++site) {
+  for (std::size_t site = 0; site < keyed.size() && !s.result.stopped(); ++site) {
     const std::size_t i = std::get<2>(keyed[site]);
     s.site_feature.push_back(edge_feature[i]);
     const auto cage = is_handle(features[edge_feature[i]]) ? cage_through_handle : cage_around_edge;
@@ -334,12 +334,9 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
   for (const CagingFeature& f : features)
     all.cageability.push_back(feature_cageability(world.model(), object, f, options.hands));
   const SurfaceGraph graph(object_mesh);
-  for (std::size_t k = 0; k < features.size() && !all.result.stopped; ++k) {
+  for (std::size_t k = 0; k < features.size() && !all.result.stopped(); ++k) {
     if (all.cageability[k].ruled_out()) continue;
-    if (options.stop && options.stop()) {
-      all.result.stopped = true;
-      break;
-    }
+    if (search_must_stop(options, all.result)) break;
     const CagingFeature& f = features[k];
     // Algorithm 4 needs a surface caging loop around a neck or a fork; a handle is caged by the
     // region-based method only.
@@ -364,7 +361,10 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
     Polyline approximate = surface.loop.tools.front();
     if (approximate.size() > 1 && (approximate.front() - approximate.back()).norm() < 1e-12)
       approximate.pop_back();
-    CertifiedSynthesis one = loop_certified_synthesis(world, object, f, approximate, options);
+    // The attempt budget is shared by the features: this one may spend what is left.
+    SynthesisOptions remaining = options;
+    if (options.max_attempts > 0) remaining.max_attempts -= all.result.attempts.size();
+    CertifiedSynthesis one = loop_certified_synthesis(world, object, f, approximate, remaining);
     // Append this feature's attempts, sites and certificates after the earlier ones.
     const std::size_t site_offset = all.site_feature.size();
     const int certificate_offset = static_cast<int>(all.certificates.size());
@@ -377,7 +377,7 @@ CertifiedSynthesis loop_certified_synthesis(GripperWorld& world, const SurfaceMe
     all.certificates.insert(all.certificates.end(), one.certificates.begin(),
                             one.certificates.end());
     all.site_feature.insert(all.site_feature.end(), one.site_feature.size(), k);
-    all.result.stopped = one.result.stopped;
+    all.result.stop = one.result.stop;
     if (one.result.caged) {
       all.result.caged = true;
       all.result.poses = one.result.poses;

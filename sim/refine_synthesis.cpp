@@ -93,10 +93,7 @@ struct Refinement {
     return margin;
   }
 
-  bool stop() {
-    if (!s.result.stopped && options.stop && options.stop()) s.result.stopped = true;
-    return s.result.stopped;
-  }
+  bool stop() { return search_must_stop(options, s.result); }
 
   // The local search from `poses` (margin `margin`); true when it caged.
   bool descend(std::vector<GripperPose> poses, double margin, double epsilon) {
@@ -147,7 +144,7 @@ CertifiedSynthesis refine_certified_synthesis(GripperWorld& world, const Surface
   SynthesisOptions seeding = options;
   seeding.tries_per_edge = std::max(1, std::min(options.tries_per_edge, seed_tries));
   CertifiedSynthesis s = region_certified_synthesis(world, object, features, seeding);
-  if (s.result.caged || s.result.stopped) return s;
+  if (s.result.caged || s.result.stopped()) return s;
   // The verified attempts, least margin first.
   std::vector<std::size_t> verified;
   for (std::size_t i = 0; i < s.result.attempts.size(); ++i)
@@ -175,7 +172,7 @@ CertifiedSynthesis refine_certified_synthesis(GripperWorld& world, const Surface
       s.feature = k;
       break;
     }
-    if (s.result.stopped) break;
+    if (s.result.stopped()) break;
   }
   // Attempts and certificates were appended in step; map them again.
   s.certificate_of.clear();

@@ -170,15 +170,14 @@ std::vector<std::pair<Vec3, Vec3>> cageable_edges(const Polyline& p, const Polyl
   return edges;
 }
 
-namespace {
-
-// True, and the result marked stopped, when the options' stop condition ends the search.
-bool stop_requested(const SynthesisOptions& options, SynthesisResult& result) {
-  if (!result.stopped && options.stop && options.stop()) result.stopped = true;
-  return result.stopped;
+bool search_must_stop(const SynthesisOptions& options, SynthesisResult& result) {
+  if (result.stopped()) return true;
+  if (options.max_attempts > 0 && result.attempts.size() >= options.max_attempts)
+    result.stop = SearchStop::kAttemptBudget;
+  else if (options.stop && options.stop())
+    result.stop = SearchStop::kStopCondition;
+  return result.stopped();
 }
-
-}  // namespace
 
 bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::size_t site,
                       const LoopVerifier& verify, const SynthesisOptions& options,
@@ -189,7 +188,7 @@ bool cage_around_edge(GripperWorld& world, const Vec3& a, const Vec3& b, std::si
   const auto [u, w] = orthogonal_basis(e);
   const double spread = kPi - options.min_hand_angle;  // second hand: pi +- spread
   for (int trial = 0; trial < options.tries_per_edge; ++trial) {
-    if (stop_requested(options, result)) return false;
+    if (search_must_stop(options, result)) return false;
     std::vector<Vec3> v1, v2, targets;
     const double theta = 2 * kPi * uniform01(rng);
     v1.push_back(std::cos(theta) * u + std::sin(theta) * w);
@@ -235,7 +234,7 @@ bool cage_through_handle(GripperWorld& world, const Vec3& a, const Vec3& b, std:
   const auto [u, w] = orthogonal_basis(e);
   const Vec3 window_centre = closed_window_centre(world.model());
   for (int trial = 0; trial < options.tries_per_edge; ++trial) {
-    if (stop_requested(options, result)) return false;
+    if (search_must_stop(options, result)) return false;
     const double theta = 2 * kPi * uniform01(rng);
     const Vec3 v1 = std::cos(theta) * u + std::sin(theta) * w;
     const Vec3 v2 = e.cross(v1);
@@ -297,7 +296,7 @@ SynthesisResult region_based_synthesis(GripperWorld& world,
     throw std::invalid_argument("synthesis: hands must be 1 or 2");
   SynthesisResult result;
   std::mt19937_64 rng(options.seed);
-  for (std::size_t i = 0; i < edges.size() && !result.stopped; ++i)
+  for (std::size_t i = 0; i < edges.size() && !result.stopped(); ++i)
     if (cage_around_edge(world, edges[i].first, edges[i].second, i, verify, options, rng, result))
       break;
   return result;
@@ -315,7 +314,7 @@ SynthesisResult loop_based_synthesis(GripperWorld& world, const Polyline& approx
   centre /= static_cast<double>(n);
   const Vec3 normal = mean_plane_normal(approximate, centre);
   for (std::size_t i = 0; i < n; ++i) {
-    if (stop_requested(options, result)) break;
+    if (search_must_stop(options, result)) break;
     const auto first = loop_vertex_approach(approximate, centre, normal, i);
     if (!first) continue;
     std::vector<Vec3> v1 = {(*first)[0]}, v2 = {(*first)[1]}, targets = {(*first)[2]};

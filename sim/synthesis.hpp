@@ -35,6 +35,9 @@ struct SynthesisOptions {
   // Asked before each attempt; true ends the search there (a time budget, an interruption). None:
   // the search runs until a cage is found or every site is tried.
   std::function<bool()> stop;
+  // At most this many attempts (0: no bound); the search ends before the next one. Unlike a time
+  // budget in `stop`, it ends every run at the same attempt on any machine.
+  std::size_t max_attempts = 0;
   // Read as each attempt ends (milliseconds from any fixed origin), into Attempt::end_ms; none:
   // attempts carry no time. The caller's clock: the search itself measures nothing.
   std::function<double()> clock;
@@ -63,13 +66,25 @@ struct Attempt {
   double end_ms = 0;  // SynthesisOptions::clock when the attempt ended (0 without a clock)
 };
 
+// What ended a search before it found a cage or tried every site.
+enum class SearchStop {
+  kNone,           // nothing: the search ran its course
+  kAttemptBudget,  // SynthesisOptions::max_attempts attempts were made
+  kStopCondition,  // SynthesisOptions::stop said so (a time budget, an interruption)
+};
+
 struct SynthesisResult {
   bool caged = false;
   std::vector<GripperPose> poses;  // the caging configuration, one pose per hand
   Loop loop;                       // its caging loop
   std::vector<Attempt> attempts;   // every attempt, in order
-  bool stopped = false;            // options.stop ended the search before a cage was found
+  SearchStop stop = SearchStop::kNone;
+  bool stopped() const { return stop != SearchStop::kNone; }
 };
+
+// Asked before each attempt: true when the search must end there, with result.stop saying why
+// (the attempt budget is spent, or options.stop says so); stays true once it is.
+bool search_must_stop(const SynthesisOptions& options, SynthesisResult& result);
 
 // The edges G_c of Algorithm 5 as point pairs: the edges of p for a neck (p_prime empty);
 // otherwise the edges shared by p and p_prime and the edges of p or p_prime with exactly one end

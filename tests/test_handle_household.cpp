@@ -70,7 +70,7 @@ TEST(HandleHousehold, TheHandIsSearchedAndNoAttemptIsCertified) {
   // The window holds points epsilon_h clear and the pads close to touching: not ruled out.
   EXPECT_EQ(c.cageability[0].verdict, CageabilityVerdict::kPossible);
   EXPECT_FALSE(c.result.caged);
-  EXPECT_FALSE(c.result.stopped);
+  EXPECT_FALSE(c.result.stopped());
   EXPECT_GT(c.result.attempts.size(), 100u);
   for (const Certificate& refused : c.certificates) EXPECT_FALSE(refused.caged());
   // The tries that open the hand about the tube at the centre of its window find it in

@@ -193,6 +193,7 @@ const std::vector<Meaning> kMeanings{
     {"plan", "--step", "0", "0 = default"},
     {"plan", "--synth-seed", "0", "random seed"},
     {"synth", "--seed", "0", "Random seed"},
+    {"synth", "--max-attempts", "0", "0: no bound"},
     {"suite", "--jobs", "0", "0 = default: the core count"},
 };
 

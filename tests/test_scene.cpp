@@ -101,7 +101,11 @@ TEST(SceneFiles, SuiteStageOptionsAreRead) {
   EXPECT_EQ(paper.synthesis.methods,
             (std::vector<SynthesisMethod>{SynthesisMethod::kRegion, SynthesisMethod::kLoop}));
   EXPECT_EQ(paper.synthesis.seeds, 3);
-  EXPECT_EQ(paper.synthesis.time_limit, 10);  // the default
+  EXPECT_EQ(paper.synthesis.time_limit, 10);    // the default
+  EXPECT_EQ(paper.synthesis.max_attempts, 0u);  // the default: no bound
+  const Suite wild = load_suite((kScenes / "wild.suite.json").string());
+  EXPECT_EQ(wild.synthesis.max_attempts, 200u);
+  EXPECT_EQ(wild.synthesis.time_limit, 120);
   EXPECT_EQ(paper.synthesis.scenes,
             (std::vector<std::string>{"queen", "monitor_two_hands", "bear_synth"}));
   EXPECT_EQ(paper.escape.trials, 8);
@@ -604,6 +608,8 @@ TEST(SceneFiles, SuiteMistakesNameTheExactField) {
        "synthesis.methods[1]: \"loop\" listed twice"},
       {R"({"scenes": ["ok.json"], "synthesis": {"time_limit": 0}})",
        "synthesis.time_limit: expected a number in (0, 3600], got 0"},
+      {R"({"scenes": ["ok.json"], "synthesis": {"max_attempts": -1}})",
+       "synthesis.max_attempts: expected an integer in [0, 10000000], got -1"},
       {R"({"scenes": ["ok.json", {"name": "ok", "object": {"recipe": "mug"}}]})",
        "scenes[1]: scene name \"ok\" already used by scenes[0]"},
   };

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <vector>
 
 namespace cagebench {
 namespace {
@@ -315,7 +316,7 @@ TEST(Synth, RefinementCagesWhereTheRegionMethodDoesNot) {
   options.tries_per_edge = 5;
   const SceneSynthesis region = synthesize_features(p.scene, p.mesh, pr2(), p.features, options);
   EXPECT_FALSE(region.synthesis.result.caged);
-  EXPECT_FALSE(region.synthesis.result.stopped);
+  EXPECT_FALSE(region.synthesis.result.stopped());
   const SceneSynthesis refined = synthesize(p, 1, SynthesisMethod::kRefine);
   expect_certified_cage(p, refined);
   // Its first attempts are the region method's, then the refinement's.
@@ -414,6 +415,33 @@ TEST(SynthCommand, TheTimeLimitStopsTheSearchAndSaysSo) {
   const nlohmann::json all = nlohmann::json::parse(whole.out);
   EXPECT_FALSE(all["stopped"].get<bool>());
   EXPECT_EQ(all["attempts"].size(), 702u);
+}
+
+// The same search with an attempt budget stops after exactly that many attempts, shared by the
+// monitor's candidate features, and makes the same attempts on every run.
+TEST(SynthCommand, TheAttemptBudgetStopsTheSearchAtTheSameAttempt) {
+  const std::string scene = std::string(CAGEBENCH_SOURCE_DIR) + "/scenes/monitor_two_hands.json";
+  const std::string command = "synth " + scene + " --method loop --max-attempts 40";
+  std::vector<nlohmann::json> runs;
+  for (int k = 0; k < 2; ++k) {
+    const testing::CliResult r = testing::run_cagebench(command + " --json");
+    ASSERT_EQ(r.exit_code, 3) << r.err;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["stopped"].get<bool>());
+    EXPECT_EQ(j["stopped_by"], "attempt budget");
+    EXPECT_EQ(j["max_attempts"], 40);
+    EXPECT_EQ(j["attempts"].size(), 40u);
+    runs.push_back(j["attempts"]);
+  }
+  EXPECT_EQ(runs[0], runs[1]);
+  const testing::CliResult text = testing::run_cagebench(command);
+  EXPECT_EQ(text.exit_code, 3);
+  EXPECT_NE(text.out.find("not caged: stopped at the attempt budget (40 attempts), none certified"),
+            std::string::npos)
+      << text.out;
+  const testing::CliResult bad = testing::run_cagebench(command + " --max-attempts -1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--max-attempts"), std::string::npos) << bad.err;
 }
 
 TEST(SynthCommand, BadInputExitsTwo) {

@@ -162,7 +162,7 @@ TEST(Synthesis, StopConditionEndsTheSearchBetweenAttempts) {
   const cagebench::SynthesisResult r =
       cagebench::region_based_synthesis(world, kNeckPath, {}, refuse, options);
   EXPECT_FALSE(r.caged);
-  EXPECT_TRUE(r.stopped);
+  EXPECT_TRUE(r.stopped());
   EXPECT_EQ(r.attempts.size(), 5u);
   EXPECT_EQ(asked, 6);  // asked once more after the search was stopped: never again
   asked = 0;
@@ -172,13 +172,34 @@ TEST(Synthesis, StopConditionEndsTheSearchBetweenAttempts) {
                       0.01);
   const cagebench::SynthesisResult l =
       cagebench::loop_based_synthesis(world, ring, refuse, options);
-  EXPECT_TRUE(l.stopped);
+  EXPECT_TRUE(l.stopped());
   EXPECT_EQ(l.attempts.size(), 5u);
   options.stop = nullptr;
   const cagebench::SynthesisResult all =
       cagebench::region_based_synthesis(world, kNeckPath, {}, refuse, options);
-  EXPECT_FALSE(all.stopped);
+  EXPECT_FALSE(all.stopped());
   EXPECT_EQ(all.attempts.size(), 12u);
+}
+
+// An attempt budget ends the search after exactly that many attempts, says so, and leaves the
+// stop condition unasked from then on.
+TEST(Synthesis, AttemptBudgetEndsTheSearchAfterThatManyAttempts) {
+  cagebench::GripperWorld world(spool(0.015, 0.08), pr2());
+  cagebench::SynthesisOptions options;
+  options.tries_per_edge = 6;
+  options.max_attempts = 7;
+  int asked = 0;
+  options.stop = [&asked] { return ++asked > 100; };
+  const auto refuse = [](const cagebench::Loop&) { return false; };
+  const cagebench::SynthesisResult r =
+      cagebench::region_based_synthesis(world, kNeckPath, {}, refuse, options);
+  EXPECT_EQ(r.stop, cagebench::SearchStop::kAttemptBudget);
+  EXPECT_EQ(r.attempts.size(), 7u);
+  EXPECT_EQ(asked, 7);  // before each of the 7 attempts, not after the budget was spent
+  options.stop = [] { return true; };
+  options.max_attempts = 0;
+  EXPECT_EQ(cagebench::region_based_synthesis(world, kNeckPath, {}, refuse, options).stop,
+            cagebench::SearchStop::kStopCondition);
 }
 
 TEST(Synthesis, TwoHandsApproachInOpposition) {
