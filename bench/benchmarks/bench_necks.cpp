@@ -1,5 +1,6 @@
 // Neck detection speed: the libcgal-demo bear at the paper's size (about 13k tet vertices; the
-// paper reports 2472 ms for its neck detection) and the bear meshed to about 1M tet vertices.
+// paper reports 2472 ms for its neck detection) and the bear meshed to about 1M tet vertices;
+// single distance queries, point and segment.
 // Tetrahedralisation is timed apart from neck detection (distance field, filtration, paths).
 // Stage benchmarks report wall time and the CPU time of all threads (on a shared machine the
 // wall time also counts waiting for a core).
@@ -18,6 +19,8 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <utility>
+#include <vector>
 
 namespace cagebench {
 namespace {
@@ -105,6 +108,23 @@ void BM_BearDistanceQuery(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BearDistanceQuery)->Unit(benchmark::kMicrosecond);
+
+// The least distance along a short segment (a tet edge between interior vertices, as a neck's
+// path is made of): the exact segment-surface distance of the triangle hierarchy.
+void BM_BearSegmentMinimumDistance(benchmark::State& state) {
+  const Meshed& m = paper_size_bear();
+  const SurfaceQueries surface(boundary_surface(m.mesh));
+  std::vector<std::pair<Vec3, Vec3>> edges;
+  for (const auto& t : m.mesh.tets)
+    if (!m.mesh.on_boundary[t[0]] && !m.mesh.on_boundary[t[1]])
+      edges.emplace_back(m.mesh.vertices[t[0]], m.mesh.vertices[t[1]]);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(surface.min_distance_along(edges[next].first, edges[next].second));
+    if (++next == edges.size()) next = 0;
+  }
+}
+BENCHMARK(BM_BearSegmentMinimumDistance)->Unit(benchmark::kMicrosecond);
 
 // Each boundary triangle split into 16 (edges 4 times shorter, the same surface): queries from
 // the same vertices see triangles as small, relative to their distance, as in the mesh with 1M
