@@ -113,6 +113,7 @@ SynthesisMethodResult caged_method() {
   second.caged = false;
   second.attempts = 40;
   second.timing_ms = 250.0;
+  second.stop = SearchStop::kAttemptBudget;
   m.seeds = {first, second};
   m.caged_seeds = 1;
   m.success_rate = 0.5;
@@ -135,6 +136,7 @@ SynthesisMethodResult uncaged_method() {
   only.seed = 7;
   only.attempts = 702;
   only.timing_ms = 912.5;
+  only.stop = SearchStop::kStopCondition;
   m.seeds = {only};
   m.attempts = 702;
   m.seed = 7;
@@ -239,6 +241,10 @@ TEST(StageResults, EveryResultReadsBackToTheSameJson) {
   expect_round_trip(*full_scene().loops, loops_stage_from_json);
   expect_round_trip(caged_method().seeds[0], synthesis_seed_from_json);
   expect_round_trip(caged_method().seeds[1], synthesis_seed_from_json);
+  // Results written before attempt budgets say only "stopped": the time limit stopped them.
+  const json old_seed = {
+      {"seed", 3}, {"caged", false}, {"attempts", 5}, {"timing_ms", 1.0}, {"stopped", true}};
+  EXPECT_EQ(synthesis_seed_from_json(JsonField(old_seed, "seed")).stop, SearchStop::kStopCondition);
   expect_round_trip(caged_method(), synthesis_method_from_json);
   expect_round_trip(uncaged_method(), synthesis_method_from_json);
   expect_round_trip(*full_scene().synthesis, synthesis_stage_from_json);
@@ -326,7 +332,8 @@ TEST(StageResults, TablesShowTheCellsOfAHandMadeScene) {
                                       "0.0025", "0.0011", "0.004", "0.75", "-"}));
   EXPECT_EQ(tables[2].rows[1],
             (std::vector<std::string>{"toy", "loop", "-", "1", "none", "1", "0", "702", "-",
-                                      "not caged", "-", "-", "-", "-", "-",
+                                      "not caged (1 of 1 seeds stopped at the time limit)", "-",
+                                      "-", "-", "-", "-",
                                       "gap epsilon' # not below epsilon # (650 of 702 attempts)"}));
   EXPECT_EQ(tables[3].title, "Escape trials");
   EXPECT_EQ(tables[3].rows.at(0),
