@@ -25,7 +25,7 @@ namespace {
 // The commands that compute tet meshes, distance fields or skeletons (through the content store,
 // base/content_store.hpp): they take --no-cache.
 bool uses_content_store(const std::string& command) {
-  static const std::set<std::string> names = {"necks", "forks",  "loops", "synth",
+  static const std::set<std::string> names = {"info",  "necks",  "forks", "loops", "synth",
                                               "suite", "escape", "plan",  "render"};
   return names.count(command) > 0;
 }
@@ -54,8 +54,8 @@ std::unique_ptr<CLI::App> make_app(std::map<CLI::App*, std::function<int()>>& ru
     if (uses_content_store(command.name))
       sub->add_flag("--no-cache")
           ->description(
-              "Compute tet meshes, distance fields and skeletons afresh, neither reading nor "
-              "writing the cache (as CAGEBENCH_NO_CACHE=1; docs/cli.md, Cache)");
+              "Compute mesh checks, tet meshes, distance fields and skeletons afresh, neither "
+              "reading nor writing the cache (as CAGEBENCH_NO_CACHE=1; docs/cli.md, Cache)");
   }
   return app;
 }

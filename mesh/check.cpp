@@ -1,5 +1,6 @@
 #include "cagebench/mesh/check.hpp"
 
+#include "cagebench/base/content_store.hpp"
 #include "cagebench/base/error.hpp"
 #include "cagebench/base/number_range.hpp"
 #include "cagebench/geometry/union_find.hpp"
@@ -8,6 +9,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
+#include <CGAL/version.h>
 
 #include <algorithm>
 #include <cmath>
@@ -237,15 +239,56 @@ RecentReports recent_reports;
 
 MeshReport compute_mesh_report(const SurfaceMesh& m);
 
+// Raised whenever compute_mesh_report's answers change, so that stored reports of older code are
+// not read.
+constexpr std::uint32_t kMeshReportCacheVersion = 1;
+
+// Reports of meshes with fewer faces are computed about as fast as an entry is read, and are not
+// stored (a repair checks many intermediate meshes).
+constexpr std::size_t kStoredReportMinFaces = 2000;
+
+void write_report(const MeshReport& r, ByteWriter& out) {
+  for (std::size_t n : {r.vertices, r.faces, r.components, r.boundary_edges, r.non_manifold_edges,
+                        r.non_manifold_vertices, r.degenerate_faces, r.duplicate_faces,
+                        r.isolated_vertices, r.duplicate_vertices})
+    out.value(static_cast<std::uint64_t>(n));
+  for (bool b : {r.closed, r.manifold, r.consistently_oriented, r.self_intersecting, r.outward})
+    out.value(static_cast<std::uint8_t>(b));
+  for (double x : {r.volume, r.area}) out.value(x);
+  write_points(out, {r.bbox.min, r.bbox.max});
+}
+
+MeshReport read_report(ByteReader& in) {
+  MeshReport r;
+  for (std::size_t* n : {&r.vertices, &r.faces, &r.components, &r.boundary_edges,
+                         &r.non_manifold_edges, &r.non_manifold_vertices, &r.degenerate_faces,
+                         &r.duplicate_faces, &r.isolated_vertices, &r.duplicate_vertices})
+    *n = static_cast<std::size_t>(in.value<std::uint64_t>());
+  for (bool* b :
+       {&r.closed, &r.manifold, &r.consistently_oriented, &r.self_intersecting, &r.outward})
+    *b = in.value<std::uint8_t>() != 0;
+  r.volume = in.value<double>();
+  r.area = in.value<double>();
+  const std::vector<Vec3> box = read_points(in);
+  if (box.size() != 2) throw MalformedBytes("mesh report: a bounding box needs two corners");
+  r.bbox.min = box[0];
+  r.bbox.max = box[1];
+  return r;
+}
+
 }  // namespace
 
 MeshReport analyze_mesh(const SurfaceMesh& m) {
   ContentHash hash;
-  hash.add("mesh report");
+  hash.add("mesh report").add_value(kMeshReportCacheVersion).add(CGAL_VERSION_STR);
   add_to_hash(hash, m);
   std::string key = hash.hex();
   if (std::optional<MeshReport> known = recent_reports.find(key)) return *known;
-  const MeshReport report = compute_mesh_report(m);
+  const MeshReport report = m.faces.size() < kStoredReportMinFaces
+                                ? compute_mesh_report(m)
+                                : cached<MeshReport>(
+                                      "meshreport", key, [&] { return compute_mesh_report(m); },
+                                      write_report, read_report);
   recent_reports.keep(std::move(key), report);
   return report;
 }

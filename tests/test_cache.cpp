@@ -213,9 +213,9 @@ TEST_F(CacheCli, WarmNecksAndLoopsAreByteIdenticalToColdAndToNoCache) {
   const std::string cache = fresh_temp_dir("cache_warm");
   const std::string cold_loops = run(cache, "loops", "--features both");
   const std::map<std::string, std::string> after_cold = entries(cache);
-  for (const char* kind : {"tetmesh", "distance", "tetwidths", "skeleton"})
+  for (const char* kind : {"meshreport", "tetmesh", "distance", "tetwidths", "skeleton"})
     EXPECT_FALSE(entry_of_kind(after_cold, kind).empty()) << "no " << kind << " entry";
-  EXPECT_EQ(after_cold.size(), 4u);
+  EXPECT_EQ(after_cold.size(), 5u);
   const std::string warm_loops = run(cache, "loops", "--features both");
   EXPECT_EQ(warm_loops, cold_loops);
   EXPECT_EQ(entries(cache), after_cold) << "a warm run rewrites nothing";
@@ -224,6 +224,9 @@ TEST_F(CacheCli, WarmNecksAndLoopsAreByteIdenticalToColdAndToNoCache) {
   EXPECT_EQ(warm_necks, run(cache, "necks", "--no-cache"));
   EXPECT_EQ(warm_loops, run(cache, "loops", "--features both --no-cache"));
   EXPECT_EQ(entries(cache), after_cold) << "--no-cache writes nothing";
+  // The mesh checks' report, read back from the loops' entry, is the one computed afresh.
+  EXPECT_EQ(run(cache, "info"), run(cache, "info", "--no-cache"));
+  EXPECT_EQ(entries(cache), after_cold) << "info shares the loops' mesh report";
 
   const std::string other = fresh_temp_dir("cache_necks_cold");
   EXPECT_EQ(run(other, "necks"), warm_necks) << "necks cold";
@@ -234,7 +237,7 @@ TEST_F(CacheCli, CorruptedOrTruncatedEntriesAreRebuiltTheSame) {
   const std::string cache = fresh_temp_dir("cache_corrupt");
   const std::string cold = run(cache, "loops", "--features both");
   const std::map<std::string, std::string> whole = entries(cache);
-  ASSERT_EQ(whole.size(), 4u);
+  ASSERT_EQ(whole.size(), 5u);
   int n = 0;
   for (const auto& [name, bytes] : whole) {
     const std::string path = cache + "/" + name;
@@ -254,13 +257,13 @@ TEST_F(CacheCli, AChangedParameterMisses) {
   const std::string cache = fresh_temp_dir("cache_parameter");
   const nlohmann::json first = nlohmann::json::parse(run(cache, "necks"));
   const std::map<std::string, std::string> before = entries(cache);
-  ASSERT_EQ(before.size(), 3u);  // tet mesh, distance field, tet widths
+  ASSERT_EQ(before.size(), 4u);  // mesh report, tet mesh, distance field, tet widths
   const double cell = first.at("cell_size").get<double>();
   const nlohmann::json finer =
       nlohmann::json::parse(run(cache, "necks", "--cell-size " + std::to_string(0.8 * cell)));
   EXPECT_NE(finer.at("tet_vertices"), first.at("tet_vertices"));
   const std::map<std::string, std::string> after = entries(cache);
-  EXPECT_EQ(after.size(), 6u) << "three new entries beside the old ones";
+  EXPECT_EQ(after.size(), 7u) << "three new entries beside the old ones (the same mesh report)";
   for (const auto& [name, bytes] : before) EXPECT_EQ(after.at(name), bytes);
   EXPECT_EQ(nlohmann::json::parse(run(cache, "necks")), first);
 }
