@@ -15,6 +15,41 @@ constexpr int kLeafSize = 4;
 constexpr int kMaxSahDepth = 48;
 constexpr int kStackSize = kMaxSahDepth + 34;  // median splits halve: 2^32 triangles at most
 
+// Visits the hierarchy's leaves depth-first, the child of the lower bound first, skipping every
+// node whose lower bound `bound(node)` is not below `best` (which the visits lower as they find
+// nearer triangles). `leaf(node)` visits a leaf's triangles and returns true to end the search.
+template <class Node, class Bound, class Leaf>
+void search_lowest_first(const std::vector<Node>& nodes, const double& best, Bound&& bound,
+                         Leaf&& leaf) {
+  struct Entry {
+    int node;
+    double lower;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  stack[top++] = {0, bound(nodes[0])};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (!(e.lower < best)) continue;
+    const Node& node = nodes[e.node];
+    if (node.count > 0) {
+      if (leaf(node)) return;
+      continue;
+    }
+    const int left = node.first;
+    const double dl = bound(nodes[left]);
+    const double dr = bound(nodes[left + 1]);
+    // The lower bound goes on top of the stack.
+    if (dl <= dr) {
+      if (dr < best) stack[top++] = {left + 1, dr};
+      if (dl < best) stack[top++] = {left, dl};
+    } else {
+      if (dl < best) stack[top++] = {left, dl};
+      if (dr < best) stack[top++] = {left + 1, dr};
+    }
+  }
+}
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const SurfaceMesh& surface) {
@@ -247,34 +282,10 @@ TriangleBvh::Nearest TriangleBvh::nearest(const Vec3& q, int hint) const {
   };
   if (hint >= 0 && hint < static_cast<int>(slot_of_triangle_.size()))
     visit(slot_of_triangle_[hint]);
-  // Depth-first, nearer child first; a box is skipped once it is no nearer than the best.
-  struct Entry {
-    int node;
-    double d2;
-  };
-  Entry stack[kStackSize];
-  int top = 0;
-  stack[top++] = {0, bound(nodes_[0])};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (!(e.d2 < best.squared_distance)) continue;
-    const Node& node = nodes_[e.node];
-    if (node.count > 0) {
-      for (int slot = node.first; slot < node.first + node.count; ++slot) visit(slot);
-      continue;
-    }
-    const int left = node.first;
-    const double dl = bound(nodes_[left]);
-    const double dr = bound(nodes_[left + 1]);
-    // The nearer child goes on top of the stack.
-    if (dl <= dr) {
-      if (dr < best.squared_distance) stack[top++] = {left + 1, dr};
-      if (dl < best.squared_distance) stack[top++] = {left, dl};
-    } else {
-      if (dl < best.squared_distance) stack[top++] = {left, dl};
-      if (dr < best.squared_distance) stack[top++] = {left + 1, dr};
-    }
-  }
+  search_lowest_first(nodes_, best.squared_distance, bound, [&](const Node& node) {
+    for (int slot = node.first; slot < node.first + node.count; ++slot) visit(slot);
+    return false;
+  });
   best.triangle = best_slot >= 0 ? triangle_index_[best_slot] : -1;
   return best;
 }
@@ -302,35 +313,13 @@ double TriangleBvh::segment_distance(const Vec3& a, const Vec3& b, double upper)
     const double reach = std::max(std::sqrt(mid2) - half_length, 0.0);
     return (1 - 1e-12) * std::max(gap2, reach * reach);
   };
-  struct Entry {
-    int node;
-    double d2;
-  };
-  Entry stack[kStackSize];
-  int top = 0;
-  stack[top++] = {0, bound(nodes_[0])};
-  while (top > 0 && best2 > 0) {
-    const Entry e = stack[--top];
-    if (!(e.d2 < best2)) continue;
-    const Node& node = nodes_[e.node];
-    if (node.count > 0) {
-      for (int slot = node.first; slot < node.first + node.count; ++slot) {
-        const auto& t = corners_[slot];
-        best2 = std::min(best2, segment_triangle_squared_distance(a, b, t[0], t[1], t[2]));
-      }
-      continue;
+  search_lowest_first(nodes_, best2, bound, [&](const Node& node) {
+    for (int slot = node.first; slot < node.first + node.count; ++slot) {
+      const auto& t = corners_[slot];
+      best2 = std::min(best2, segment_triangle_squared_distance(a, b, t[0], t[1], t[2]));
     }
-    const int left = node.first;
-    const double dl = bound(nodes_[left]);
-    const double dr = bound(nodes_[left + 1]);
-    if (dl <= dr) {
-      if (dr < best2) stack[top++] = {left + 1, dr};
-      if (dl < best2) stack[top++] = {left, dl};
-    } else {
-      if (dl < best2) stack[top++] = {left, dl};
-      if (dr < best2) stack[top++] = {left + 1, dr};
-    }
-  }
+    return best2 == 0;  // the segment passes through a triangle
+  });
   return std::sqrt(best2);
 }
 
@@ -409,36 +398,13 @@ double TriangleBvh::slab_lateral_distance(const Vec3& c, const Vec3& n, double h
       return std::numeric_limits<double>::infinity();
     return (1 - 1e-12) * std::sqrt(std::max(0.0, d2 - h2));
   };
-  struct Entry {
-    int node;
-    double lower;
-  };
-  Entry stack[kStackSize];
-  int top = 0;
-  stack[top++] = {0, bound(nodes_[0])};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (!(e.lower < best)) continue;
-    const Node& node = nodes_[e.node];
-    if (node.count > 0) {
-      for (int slot = node.first; slot < node.first + node.count; ++slot) {
-        const auto& t = corners_[slot];
-        best = std::min(best, slab_triangle_lateral(t[0] - c, t[1] - c, t[2] - c, n, e1, e2, h));
-      }
-      if (best < stop_below) return best;
-      continue;
+  search_lowest_first(nodes_, best, bound, [&](const Node& node) {
+    for (int slot = node.first; slot < node.first + node.count; ++slot) {
+      const auto& t = corners_[slot];
+      best = std::min(best, slab_triangle_lateral(t[0] - c, t[1] - c, t[2] - c, n, e1, e2, h));
     }
-    const int left = node.first;
-    const double dl = bound(nodes_[left]);
-    const double dr = bound(nodes_[left + 1]);
-    if (dl <= dr) {
-      if (dr < best) stack[top++] = {left + 1, dr};
-      if (dl < best) stack[top++] = {left, dl};
-    } else {
-      if (dl < best) stack[top++] = {left, dl};
-      if (dr < best) stack[top++] = {left + 1, dr};
-    }
-  }
+    return best < stop_below;
+  });
   return best;
 }
 
