@@ -136,18 +136,32 @@ double SurfaceQueries::min_distance_along(const Vec3& a, const Vec3& b) const {
   return impl_->bvh().segment_distance(a, b);
 }
 
-double SurfaceQueries::min_distance_along(const Polyline& path) const {
-  if (path.empty()) return 0;
-  if (path.size() == 1) return distance(path.front());
+namespace {
+
+// The least of segment_distance(a, b, upper) over the segments of `path` (at least two points),
+// each asked with an upper bound: the previous segment's distance plus its length (the distance
+// is 1-Lipschitz and the segments share a vertex).
+template <class SegmentDistance>
+double least_over_segments(const Polyline& path, SegmentDistance&& segment_distance) {
   double best = std::numeric_limits<double>::infinity();
   double previous = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    // The shared vertex bounds the next segment's distance: previous + previous length.
     const double hint = i == 0 ? previous : previous + (path[i] - path[i - 1]).norm();
-    previous = impl_->bvh().segment_distance(path[i], path[i + 1], hint);
+    previous = segment_distance(path[i], path[i + 1], hint);
     best = std::min(best, previous);
   }
   return best;
+}
+
+}  // namespace
+
+double SurfaceQueries::min_distance_along(const Polyline& path) const {
+  if (path.empty()) return 0;
+  if (path.size() == 1) return distance(path.front());
+  const TriangleBvh& bvh = impl_->bvh();
+  return least_over_segments(path, [&bvh](const Vec3& a, const Vec3& b, double upper) {
+    return bvh.segment_distance(a, b, upper);
+  });
 }
 
 bool SurfaceQueries::contains(const Vec3& p) const {
@@ -267,15 +281,9 @@ double SurfaceQueries::segment_distance(const Vec3& a, const Vec3& b, double upp
 double polyline_surface_distance(const SurfaceQueries& surface, const Polyline& path) {
   if (path.empty()) return std::numeric_limits<double>::infinity();
   if (path.size() == 1) return surface.distance(path.front());
-  double best = std::numeric_limits<double>::infinity();
-  double previous = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    // The shared vertex bounds the next segment's distance: previous + previous length.
-    const double hint = i == 0 ? previous : previous + (path[i] - path[i - 1]).norm();
-    previous = surface.segment_distance(path[i], path[i + 1], hint);
-    best = std::min(best, previous);
-  }
-  return best;
+  return least_over_segments(path, [&surface](const Vec3& a, const Vec3& b, double upper) {
+    return surface.segment_distance(a, b, upper);
+  });
 }
 
 namespace {
